@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.25)
+project(talus VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TALUS_BUILD_TESTS "Build the test suite" ON)
+option(TALUS_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# Warnings are errors in our own code only; third-party headers come in as SYSTEM.
+set(TALUS_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+
+add_subdirectory(src)
+add_subdirectory(app)
+
+if(TALUS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TALUS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

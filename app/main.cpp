@@ -1,0 +1,94 @@
+// The talus command: parses arguments and hands over to the library.
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+
+#include "talus/core/error.hpp"
+#include "talus/core/version.hpp"
+#include "talus/io/case_file.hpp"
+#include "talus/io/check_report.hpp"
+#include "talus/sim/run_case.hpp"
+
+namespace {
+
+constexpr const char* kDescription =
+    "Talus: discrete-element (DEM) simulation of granular flow with Hertz-Mindlin contacts.\n"
+    "Case files are TOML in SI units; see README.md and examples/.";
+
+int run(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
+        int threads, bool quiet) {
+  const talus::io::Case c = talus::io::load_case(case_file, sets);
+  for (const std::string& w : c.warnings) fmt::print(stderr, "warning: {}\n", w);
+  talus::sim::RunOptions opt;
+  opt.out_dir = out.empty() ? std::filesystem::path("out") / std::filesystem::path(case_file).stem()
+                            : std::filesystem::path(out);
+  opt.threads = threads;
+  opt.progress = !quiet && isatty(fileno(stderr));
+  const talus::sim::CaseResult r = talus::sim::run_case(c, opt);
+  if (!quiet) {
+    fmt::print(
+        "{}: {} steps to t = {:.6g} s in {:.3g} s wall time, {:.3g} particle-steps/s "
+        "({} threads)\nresults in {}\n",
+        case_file, r.run.steps, r.summary["simulated_time"].value_or(0.0), r.run.wall_time,
+        r.run.particle_steps_per_second(), r.summary["threads"].value_or(0), opt.out_dir.string());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{kDescription, "talus"};
+  app.set_version_flag("--version", std::string(talus::core::kVersion));
+  app.require_subcommand(1);
+
+  std::string case_file, out;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool quiet = false;
+
+  CLI::App* run_cmd = app.add_subcommand("run", "Run a case file and write its results");
+  run_cmd->add_option("case", case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--out,-o", out, "Output folder (default: out/<case name>)");
+  run_cmd->add_option("--set", sets,
+                      "Override a case value, e.g. --set simulation.end_time=0.01 or "
+                      "--set materials.0.density=2600 (repeatable)");
+  run_cmd->add_option("--threads,-j", threads, "OpenMP threads (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_flag("--quiet,-q", quiet, "No progress line and no closing message");
+  run_cmd->footer(
+      "Writes summary.json (the resolved case, steps, wall time, particle-steps per second),\n"
+      "trajectory.csv when [output.trajectory] is set, and VTK files (particles.pvd, vtk/)\n"
+      "when [output.vtk] is set. Exit status: 0 success, 2 invalid input, 3 run failed.");
+
+  CLI::App* check_cmd =
+      app.add_subcommand("check", "Validate a case file and print its derived quantities");
+  check_cmd->add_option("case", case_file, "Case file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  check_cmd->add_option("--set", sets, "Override a case value (as for run)");
+  check_cmd->footer(
+      "Prints the Rayleigh time per species, dt / T_R, the Hertz contact time at a typical\n"
+      "speed and the steps per contact, the particle count and the estimated cost.");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (run_cmd->parsed()) return run(case_file, out, sets, threads, quiet);
+    if (check_cmd->parsed()) {
+      fmt::print("{}", talus::io::check_report(talus::io::load_case(case_file, sets)));
+      return 0;
+    }
+  } catch (const talus::core::InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,22 @@
+add_library(talus_lib STATIC
+  talus/state/particle_store.cpp
+  talus/state/pair_table.cpp
+  talus/neighbor/verlet_list.cpp
+  talus/neighbor/wall_candidates.cpp
+  talus/contact/force_loops.cpp
+  talus/sim/simulation.cpp
+  talus/sim/runner.cpp
+  talus/sim/run_case.cpp
+  talus/io/toml_reader.cpp
+  talus/io/case_file.cpp
+  talus/io/check_report.cpp
+  talus/io/atomic_file.cpp
+  talus/io/trajectory_writer.cpp
+  talus/io/vtk_writer.cpp
+  talus/io/progress.cpp
+  talus/io/summary.cpp
+)
+target_include_directories(talus_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(talus_lib PUBLIC TALUS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(talus_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX)
+target_compile_options(talus_lib PRIVATE ${TALUS_WARNINGS})

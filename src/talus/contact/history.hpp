@@ -1,0 +1,71 @@
+#pragma once
+// Contact history (the tangential spring xi) in flat arrays parallel to a contact list,
+// keyed by stable ids, never by array slot. Before a neighbour rebuild the live springs are
+// saved sorted by key; after it each new contact looks its key up (a binary search, only at
+// rebuilds) and starts at zero when it is new.
+//
+// A pair's spring is stored oriented from the lower id to the higher, so a pair whose slots
+// swap order between builds keeps its spring: xi_ji = -xi_ij.
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "talus/core/vec3.hpp"
+
+namespace talus::contact {
+
+using core::Vec3;
+
+inline std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
+  const std::uint32_t lo = std::min(id_a, id_b), hi = std::max(id_a, id_b);
+  return (static_cast<std::uint64_t>(lo) << 32) | hi;
+}
+// +1 when the list's (a, b) order is the stored (low id, high id) orientation.
+inline double pair_orientation(std::uint32_t id_a, std::uint32_t id_b) {
+  return id_a < id_b ? 1.0 : -1.0;
+}
+inline std::uint64_t wall_key(std::uint32_t wall, std::uint32_t primitive,
+                              std::uint32_t particle_id) {
+  // 16 bits of wall, 16 of primitive, 32 of particle id.
+  return (static_cast<std::uint64_t>(wall) << 48) |
+         (static_cast<std::uint64_t>(primitive & 0xffffu) << 32) | particle_id;
+}
+
+class SavedHistory {
+ public:
+  // Saves the nonzero springs; orientation[k] maps slot k's spring to the stored frame.
+  void save(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
+            std::span<const double> orientation) {
+    entries_.clear();
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (xi[k] == Vec3{}) continue;
+      entries_.push_back({keys[k], xi[k] * orientation[k]});
+    }
+    std::sort(entries_.begin(), entries_.end(),
+              [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  }
+
+  // Fills xi for the new list: the saved spring where the key matches, else zero.
+  void restore(std::span<const std::uint64_t> keys, std::span<const double> orientation,
+               std::span<Vec3> xi) const {
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      const auto it =
+          std::lower_bound(entries_.begin(), entries_.end(), keys[k],
+                           [](const Entry& e, std::uint64_t key) { return e.key < key; });
+      xi[k] = (it != entries_.end() && it->key == keys[k]) ? it->xi * orientation[k] : Vec3{};
+    }
+  }
+
+  std::size_t size() const { return entries_.size(); }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    Vec3 xi;
+  };
+  std::vector<Entry> entries_;
+};
+
+}  // namespace talus::contact

@@ -1,0 +1,98 @@
+#pragma once
+// Wall shapes: the nearest point of the surface to a sphere centre. No physics here.
+//
+// Every shape answers nearest(x): the distance from x to the surface and the unit normal
+// from the surface towards x. A plane is one-sided (a half-space: distance is signed, so a
+// sphere that has passed through it is still pushed back); the bounded shapes are thin
+// two-sided sheets, exact up to their edges, where the nearest point is on the edge.
+// A triangle mesh fits the same interface, with the triangle index as the primitive.
+
+#include <algorithm>
+#include <cstdint>
+#include <variant>
+
+#include "talus/core/vec3.hpp"
+
+namespace talus::geometry {
+
+using core::Vec3;
+
+struct SurfacePoint {
+  double distance = 0.0;  // from the surface to x, m (signed for a plane)
+  Vec3 normal;            // unit, from the surface towards x
+  std::uint32_t primitive = 0;
+};
+
+// The surface point for x given its closest point cp; `fallback` is the normal used when x
+// lies exactly on the surface.
+inline SurfacePoint from_closest(const Vec3& x, const Vec3& cp, const Vec3& fallback) {
+  const Vec3 diff = x - cp;
+  const double dist = core::norm(diff);
+  if (dist > 0.0) return {dist, diff / dist, 0};
+  return {0.0, fallback, 0};
+}
+
+// Infinite plane through `point` with unit `normal`; the solid side is behind the normal.
+struct Plane {
+  Vec3 point;
+  Vec3 normal;
+
+  SurfacePoint nearest(const Vec3& x) const { return {core::dot(x - point, normal), normal, 0}; }
+};
+
+// Rectangle centred on `center`, spanned by the orthonormal in-plane axes u and v with
+// half-extents half_u and half_v.
+struct Rectangle {
+  Vec3 center;
+  Vec3 u;
+  Vec3 v;
+  double half_u = 0.0;
+  double half_v = 0.0;
+
+  Vec3 normal() const { return core::cross(u, v); }
+
+  SurfacePoint nearest(const Vec3& x) const {
+    const Vec3 d = x - center;
+    const double a = std::clamp(core::dot(d, u), -half_u, half_u);
+    const double b = std::clamp(core::dot(d, v), -half_v, half_v);
+    return from_closest(x, center + u * a + v * b, normal());
+  }
+};
+
+// The inside of a cylinder of `radius` around the axis from `origin` along unit `axis`,
+// between s = 0 and s = length. With `half` set, only the half away from the unit direction
+// `open` (perpendicular to the axis) is wall: a half pipe open towards `open`.
+struct Cylinder {
+  Vec3 origin;
+  Vec3 axis;
+  double length = 0.0;
+  double radius = 0.0;
+  bool half = false;
+  Vec3 open;
+
+  SurfacePoint nearest(const Vec3& x) const {
+    // The squared distance to the point at (s, phi) separates into an axial and a radial
+    // part, so clamping s to [0, L] and phi to the arc independently gives the exact nearest
+    // point of the patch.
+    const Vec3 d = x - origin;
+    const double s_raw = core::dot(d, axis);
+    const double s = std::clamp(s_raw, 0.0, length);
+    const Vec3 radial = d - axis * s_raw;
+    const double r = core::norm(radial);
+    Vec3 dir = r > 0.0 ? radial / r : -open;
+    if (half && core::dot(dir, open) > 0.0) {
+      // Beyond the rim: the nearest point is on the rim line on the same side.
+      const Vec3 side = core::cross(axis, open);
+      dir = core::dot(dir, side) >= 0.0 ? side : -side;
+    }
+    return from_closest(x, origin + axis * s + dir * radius, -dir);
+  }
+};
+
+using WallShape = std::variant<Plane, Rectangle, Cylinder>;
+
+inline SurfacePoint nearest(const WallShape& shape, const Vec3& x) {
+  return std::visit([&](const auto& s) { return s.nearest(x); }, shape);
+}
+
+}  // namespace talus::geometry

@@ -1,0 +1,32 @@
+#include "talus/io/progress.hpp"
+
+#include <fmt/format.h>
+
+#include "talus/sim/simulation.hpp"
+
+namespace talus::io {
+
+void ProgressLine::observe(const sim::Simulation& sim) {
+  particle_steps_ += static_cast<double>(sim.particles().size());
+  if (sim.step_count() % 64 != 0) return;
+  const auto now = Clock::now();
+  if (now - last_ < std::chrono::milliseconds(500)) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double done = sim.time() / end_time_;
+  const double left = done > 0.0 ? elapsed * (1.0 - done) / done : 0.0;
+  const auto secs = static_cast<long>(left);
+  fmt::print(out_,
+             "\rt = {:.4f} s  {:5.1f} %  {} particles  {:.3g} particle-steps/s  "
+             "{:02d}:{:02d}:{:02d} left ",
+             sim.time(), 100.0 * done, sim.particles().size(), particle_steps_ / elapsed,
+             secs / 3600, (secs / 60) % 60, secs % 60);
+  std::fflush(out_);
+  printed_ = true;
+}
+
+void ProgressLine::finish(const sim::Simulation&) {
+  if (printed_) fmt::print(out_, "\n");
+}
+
+}  // namespace talus::io

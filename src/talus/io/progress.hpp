@@ -1,0 +1,28 @@
+#pragma once
+// The progress line of a long run on a terminal: simulated time, percentage, particles,
+// particle-steps per second and time left. Only created when stderr is a terminal.
+
+#include <chrono>
+#include <cstdio>
+
+#include "talus/sim/observer.hpp"
+
+namespace talus::io {
+
+class ProgressLine : public sim::Observer {
+ public:
+  ProgressLine(double end_time, std::FILE* out) : end_time_(end_time), out_(out) {}
+  void observe(const sim::Simulation& sim) override;
+  void finish(const sim::Simulation& sim) override;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double end_time_;
+  std::FILE* out_;
+  Clock::time_point start_ = Clock::now();
+  Clock::time_point last_ = start_;
+  double particle_steps_ = 0.0;
+  bool printed_ = false;
+};
+
+}  // namespace talus::io

@@ -1,0 +1,51 @@
+#include "talus/io/summary.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "talus/core/version.hpp"
+
+namespace talus::io {
+
+toml::table make_summary(const Case& c, const sim::Simulation& sim, const sim::RunResult& run,
+                         int threads) {
+  toml::table phases;
+  for (std::size_t k = 0; k < sim::kPhaseNames.size(); ++k)
+    phases.insert(sim::kPhaseNames[k], sim.phase_times().seconds(static_cast<sim::Phase>(k)));
+
+  const TimingReport timing = analyse_timing(c);
+  double dt_over_rayleigh = 0.0;
+  for (const auto& s : timing.species)
+    dt_over_rayleigh = std::max(dt_over_rayleigh, c.settings.time_step / s.rayleigh_time);
+
+  toml::array warnings;
+  for (const auto& w : c.warnings) warnings.push_back(w);
+
+  return toml::table{
+      {"talus_version", std::string(core::kVersion)},
+      {"case_file", c.file},
+      {"case", c.resolved},
+      {"steps", static_cast<std::int64_t>(run.steps)},
+      {"simulated_time", sim.time()},
+      {"wall_time", run.wall_time},
+      {"threads", threads},
+      {"particle_steps", run.particle_steps},
+      {"particle_steps_per_second", run.particle_steps_per_second()},
+      {"particles", toml::table{{"initial", static_cast<std::int64_t>(c.particles.size())},
+                                {"final", static_cast<std::int64_t>(sim.particles().size())}}},
+      {"contacts_at_end", static_cast<std::int64_t>(sim.contact_count())},
+      {"max_overlap_ratio", sim.max_overlap_ratio()},
+      {"dt_over_rayleigh_time", dt_over_rayleigh},
+      {"neighbor_builds", static_cast<std::int64_t>(sim.neighbor_builds())},
+      {"phase_seconds", phases},
+      {"warnings", warnings},
+  };
+}
+
+std::string to_json(const toml::table& t) {
+  std::ostringstream s;
+  s << toml::json_formatter{t} << "\n";
+  return s.str();
+}
+
+}  // namespace talus::io

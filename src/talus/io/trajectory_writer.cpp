@@ -1,0 +1,37 @@
+#include "talus/io/trajectory_writer.hpp"
+
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include "talus/sim/simulation.hpp"
+
+namespace talus::io {
+
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& file,
+                                   std::vector<std::uint32_t> ids, std::int64_t every)
+    : file_(file), ids_(std::move(ids)), every_(static_cast<std::uint64_t>(every)) {
+  file_.stream() << "time,id,x,y,z,vx,vy,vz,wx,wy,wz\n";
+}
+
+void TrajectoryWriter::observe(const sim::Simulation& sim) {
+  if (sim.step_count() % every_ != 0) return;
+  const auto& p = sim.particles();
+  // Ids are slots until particles are removed or re-ordered; look them up otherwise.
+  for (std::uint32_t id : ids_) {
+    std::size_t i = id;
+    if (i >= p.size() || p.id[i] != id) {
+      i = 0;
+      while (i < p.size() && p.id[i] != id) ++i;
+      if (i == p.size()) continue;  // the particle has left
+    }
+    file_.stream() << fmt::format(
+        "{:.9g},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},"
+        "{:.12g},{:.12g},{:.12g}\n",
+        sim.time(), id, p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z, p.w[i].x,
+        p.w[i].y, p.w[i].z);
+  }
+}
+
+void TrajectoryWriter::finish(const sim::Simulation&) { file_.commit(); }
+
+}  // namespace talus::io

@@ -1,0 +1,27 @@
+#pragma once
+// trajectory.csv: the history of chosen particles, for verification and plotting.
+// Header: time,id,x,y,z,vx,vy,vz,wx,wy,wz (SI units).
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "talus/io/atomic_file.hpp"
+#include "talus/sim/observer.hpp"
+
+namespace talus::io {
+
+class TrajectoryWriter : public sim::Observer {
+ public:
+  TrajectoryWriter(const std::filesystem::path& file, std::vector<std::uint32_t> ids,
+                   std::int64_t every);
+  void observe(const sim::Simulation& sim) override;
+  void finish(const sim::Simulation& sim) override;
+
+ private:
+  AtomicFile file_;
+  std::vector<std::uint32_t> ids_;
+  std::uint64_t every_;
+};
+
+}  // namespace talus::io

@@ -1,0 +1,40 @@
+#pragma once
+// Verlet neighbour list with a skin, built from a cell grid in O(N).
+//
+// Pairs (i, j) with |x_i - x_j| < R_i + R_j + skin are listed once, i < j, in compressed
+// rows: the partners of i are second[first[i] .. first[i+1]). The transpose (for each j the
+// pairs that name it second) lets forces be summed per particle in a fixed order, so results
+// do not depend on the thread count. The list stays valid until some particle has moved more
+// than half the skin since the build.
+
+#include <cstdint>
+#include <vector>
+
+#include "talus/state/particle_store.hpp"
+
+namespace talus::neighbor {
+
+class VerletList {
+ public:
+  void build(const state::ParticleStore& p, double skin);
+  bool needs_rebuild(const state::ParticleStore& p) const;
+
+  std::size_t pair_count() const { return second.size(); }
+
+  std::vector<std::uint32_t> first;      // size N + 1
+  std::vector<std::uint32_t> second;     // partner j of each pair
+  std::vector<std::uint32_t> rev_first;  // size N + 1: pairs naming j as second
+  std::vector<std::uint32_t> rev_pair;   // pair indices, grouped by j
+
+  std::size_t builds() const { return builds_; }
+
+ private:
+  double skin_ = 0.0;
+  std::vector<state::Vec3> x_at_build_;
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> cell_items_;
+  std::vector<std::uint32_t> cell_of_;
+  std::size_t builds_ = 0;
+};
+
+}  // namespace talus::neighbor

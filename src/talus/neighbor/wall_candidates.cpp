@@ -1,0 +1,25 @@
+#include "talus/neighbor/wall_candidates.hpp"
+
+#include "talus/contact/history.hpp"
+
+namespace talus::neighbor {
+
+void WallCandidates::build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
+                           const std::vector<char>& wall_active, double skin) {
+  particle.clear();
+  wall.clear();
+  key.clear();
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (!wall_active[w]) continue;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const geometry::SurfacePoint sp = geometry::nearest(walls[w].shape, p.x[i]);
+      if (sp.distance < p.radius[i] + skin) {
+        particle.push_back(static_cast<std::uint32_t>(i));
+        wall.push_back(static_cast<std::uint16_t>(w));
+        key.push_back(contact::wall_key(static_cast<std::uint32_t>(w), sp.primitive, p.id[i]));
+      }
+    }
+  }
+}
+
+}  // namespace talus::neighbor

@@ -1,0 +1,31 @@
+#pragma once
+// Runs a case as `talus run` does: builds the simulation, attaches the writers the case asks
+// for, runs to the end time and writes summary.json into the output folder.
+
+#include <cstdio>
+#include <filesystem>
+
+#include <toml++/toml.h>
+
+#include "talus/io/case_file.hpp"
+#include "talus/sim/runner.hpp"
+
+namespace talus::sim {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  int threads = 0;        // 0: OpenMP's default (one per core)
+  bool progress = false;  // show the progress line on stderr
+};
+
+struct CaseResult {
+  RunResult run;
+  toml::table summary;
+};
+
+// Builds the simulation of a case (particles added, not yet stepped).
+Simulation build_simulation(const io::Case& c);
+
+CaseResult run_case(const io::Case& c, const RunOptions& options);
+
+}  // namespace talus::sim

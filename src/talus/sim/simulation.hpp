@@ -1,0 +1,99 @@
+#pragma once
+// The simulation: particles, walls, the mixed pair table, neighbour lists and contact
+// history, and the time step. Observers read it through a const reference; only the step
+// and the explicit updaters (add, remove) change it.
+
+#include <cstdint>
+#include <vector>
+
+#include "talus/contact/force_loops.hpp"
+#include "talus/contact/history.hpp"
+#include "talus/geometry/wall.hpp"
+#include "talus/neighbor/verlet_list.hpp"
+#include "talus/neighbor/wall_candidates.hpp"
+#include "talus/sim/phase_timer.hpp"
+#include "talus/state/pair_table.hpp"
+#include "talus/state/particle_store.hpp"
+
+namespace talus::sim {
+
+using core::Vec3;
+
+struct StepContext {
+  std::uint64_t step = 0;
+  double time = 0.0;  // s
+  double dt = 0.0;    // s
+};
+
+struct Settings {
+  double time_step = 0.0;  // s
+  Vec3 gravity;            // m/s^2
+  double skin = 0.0;       // neighbour skin, m
+};
+
+class Simulation {
+ public:
+  Simulation(state::PairTable table, std::vector<geometry::Wall> walls, Settings settings);
+
+  std::uint32_t add_particle(const state::ParticleInit& p);
+  // Removes the particles whose flag is set; their contact history goes with them.
+  void remove_particles(const std::vector<char>& flag);
+
+  // Advances one time step.
+  void step();
+
+  StepContext context() const { return {step_, time_, settings_.time_step}; }
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return step_; }
+  const Settings& settings() const { return settings_; }
+  const state::ParticleStore& particles() const { return particles_; }
+  const state::PairTable& pair_table() const { return table_; }
+  const std::vector<geometry::Wall>& walls() const { return walls_; }
+  bool wall_active(std::size_t w) const { return wall_active_[w]; }
+  const neighbor::VerletList& neighbor_list() const { return list_; }
+  const std::vector<std::uint64_t>& pair_keys() const { return pair_keys_; }
+  const std::vector<Vec3>& pair_history() const { return pair_xi_; }
+  const neighbor::WallCandidates& wall_candidates() const { return wall_cand_; }
+  const std::vector<Vec3>& wall_history() const { return wall_xi_; }
+  const PhaseTimes& phase_times() const { return times_; }
+  PhaseTimes& phase_times() { return times_; }
+  std::size_t contact_count() const { return contacts_; }
+  double max_overlap_ratio() const { return max_overlap_ratio_; }
+  std::size_t neighbor_builds() const { return list_.builds(); }
+
+  // Builds the lists and computes the forces of the current state, so that the first half
+  // kick uses them; step() calls it when needed. Springs are not advanced by it.
+  void prepare();
+  // Rebuilds the neighbour lists now, carrying the contact history over.
+  void rebuild_neighbors();
+
+ private:
+  void compute_forces(double spring_dt);
+
+  state::PairTable table_;
+  std::vector<geometry::Wall> walls_;
+  std::vector<char> wall_active_;
+  Settings settings_;
+  state::ParticleStore particles_;
+
+  neighbor::VerletList list_;
+  std::vector<std::uint64_t> pair_keys_;
+  std::vector<double> pair_orientation_;
+  std::vector<Vec3> pair_xi_;
+  contact::PairBuffer pair_buffer_;
+  neighbor::WallCandidates wall_cand_;
+  std::vector<Vec3> wall_xi_;
+  std::vector<double> wall_orientation_;
+  contact::SavedHistory saved_pairs_;
+  contact::SavedHistory saved_walls_;
+
+  std::uint64_t step_ = 0;
+  double time_ = 0.0;
+  bool prepared_ = false;
+  bool topology_changed_ = true;
+  std::size_t contacts_ = 0;
+  double max_overlap_ratio_ = 0.0;
+  PhaseTimes times_;
+};
+
+}  // namespace talus::sim

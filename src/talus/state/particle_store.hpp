@@ -1,0 +1,52 @@
+#pragma once
+// All particle state as a structure of arrays: one contiguous array per quantity, indexed by
+// the particle's current slot. Slots change when particles are removed or re-ordered; the id
+// never does, and is what contact history and output refer to.
+
+#include <cstdint>
+#include <vector>
+
+#include "talus/core/vec3.hpp"
+
+namespace talus::state {
+
+using core::Vec3;
+
+struct ParticleInit {
+  std::uint16_t species = 0;  // index into the case's species (a material and a diameter)
+  std::uint16_t material = 0;
+  double radius = 0.0;
+  Vec3 position;
+  Vec3 velocity;
+  Vec3 angular_velocity;
+};
+
+struct ParticleStore {
+  std::vector<std::uint32_t> id;
+  std::vector<std::uint16_t> species;
+  std::vector<std::uint16_t> material;
+  std::vector<double> radius;
+  std::vector<double> mass;
+  std::vector<double> inv_mass;
+  std::vector<double> inv_inertia;
+  std::vector<Vec3> x;  // position, m
+  std::vector<Vec3> v;  // velocity, m/s
+  std::vector<Vec3> w;  // angular velocity, rad/s
+  std::vector<Vec3> f;  // force, N
+  std::vector<Vec3> t;  // torque, N m
+
+  std::size_t size() const { return id.size(); }
+
+  // Appends a particle of the given density and returns its id (ids are never reused).
+  std::uint32_t add(const ParticleInit& p, double density);
+
+  // Removes the particles whose flag is set, keeping the others in their order.
+  void remove_flagged(const std::vector<char>& flag);
+
+  std::uint32_t next_id() const { return next_id_; }
+
+ private:
+  std::uint32_t next_id_ = 0;
+};
+
+}  // namespace talus::state

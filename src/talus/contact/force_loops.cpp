@@ -16,7 +16,8 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
   std::size_t contacts = 0;
   double max_ratio = 0.0;
 
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_ratio)
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_ratio) \
+    if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi_pos = p.x[i];
     const double ri = p.radius[i];
@@ -51,7 +52,7 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
     }
   }
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f, t;
     for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {

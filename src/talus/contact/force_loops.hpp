@@ -15,6 +15,9 @@ namespace talus::contact {
 
 using core::Vec3;
 
+// Below this many particles a loop runs on one thread: starting the team costs more.
+inline constexpr std::size_t kParallelMin = 1024;
+
 // Per-pair results, written independently for each pair (so threads never collide) and
 // summed per particle in the list's fixed order.
 struct PairBuffer {

@@ -10,7 +10,7 @@ namespace talus::integrate {
 inline void half_kick(state::ParticleStore& p, double dt) {
   const double h = 0.5 * dt;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= 1024)
   for (std::size_t i = 0; i < n; ++i) {
     p.v[i] += p.f[i] * (h * p.inv_mass[i]);
     p.w[i] += p.t[i] * (h * p.inv_inertia[i]);
@@ -19,7 +19,7 @@ inline void half_kick(state::ParticleStore& p, double dt) {
 
 inline void drift(state::ParticleStore& p, double dt) {
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= 1024)
   for (std::size_t i = 0; i < n; ++i) p.x[i] += p.v[i] * dt;
 }
 

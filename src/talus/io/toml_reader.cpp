@@ -19,7 +19,14 @@ std::string type_name(const toml::node& n) {
   return s.str();
 }
 
-int node_line(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+// The name overrides are parsed under, so their values report no line of the case file.
+constexpr std::string_view kOverrideSource = "--set";
+
+int node_line(const toml::node& n) {
+  const auto& src = n.source();
+  if (src.path && *src.path == kOverrideSource) return 0;
+  return static_cast<int>(src.begin.line);
+}
 
 }  // namespace
 
@@ -34,8 +41,7 @@ int TableReader::line() const { return node_line(*table_); }
 
 int TableReader::line_of(std::string_view key) const {
   const toml::node* n = table_->get(key);
-  const int l = n ? node_line(*n) : 0;
-  return l > 0 ? l : line();
+  return n ? node_line(*n) : line();
 }
 
 std::string TableReader::location(int l) const {
@@ -57,8 +63,18 @@ bool TableReader::has(std::string_view key) { return get(key) != nullptr; }
 
 const toml::node& TableReader::require(std::string_view key) {
   const toml::node* n = get(key);
-  if (!n) fail(key, "required key is missing");
-  return *n;
+  if (n) return *n;
+  // A required key is often missing because it is misspelt: point at the misspelling.
+  for (auto&& [k, node] : *table_) {
+    const std::string_view other = k.str();
+    if (edit_distance(other, key) <= 2) {
+      const int l = node_line(node) > 0 ? node_line(node) : line();
+      throw core::InputError(key_path(other), l,
+                             fmt::format("{}: unknown key '{}' (did you mean '{}'? it is required)",
+                                         location(l), key_path(other), key));
+    }
+  }
+  fail(key, "required key is missing");
 }
 
 double TableReader::number(std::string_view key) {
@@ -224,7 +240,7 @@ void apply_override(toml::table& root, std::string_view assignment) {
   const std::string text(assignment.substr(eq + 1));
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + text);
+    parsed = toml::parse("v = " + text, kOverrideSource);
   } catch (const toml::parse_error&) {
     parsed = toml::table{{"v", text}};  // not a TOML value: take it as a string
   }

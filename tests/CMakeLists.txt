@@ -1,0 +1,43 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(talus_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE talus_lib GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${TALUS_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+endfunction()
+
+talus_test(unit_tests
+  unit/test_mixing.cpp
+  unit/test_wall_shapes.cpp
+  unit/test_history.cpp
+  unit/test_neighbor.cpp
+  unit/test_case_file.cpp
+)
+talus_test(physics_tests
+  physics/test_normal_impact.cpp
+  physics/test_oblique_impact.cpp
+  physics/test_energy.cpp
+  physics/test_rolling.cpp
+)
+
+# The command line, the examples and the files a run writes, as a user meets them.
+set(TALUS_BIN $<TARGET_FILE:talus>)
+set(PY /usr/bin/python3)
+add_test(NAME cli.vtk_read_by_vtk
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_vtk_output.py ${TALUS_BIN}
+          ${PROJECT_SOURCE_DIR}/examples/drop.toml ${CMAKE_CURRENT_BINARY_DIR}/vtk_out)
+add_test(NAME cli.examples_run
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_examples.py ${TALUS_BIN}
+          ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/examples_out)
+add_test(NAME cli.bad_input_exit_codes
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_cli_errors.py ${TALUS_BIN}
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_errors)
+add_test(NAME style.clang_format
+  COMMAND make -s -C ${PROJECT_SOURCE_DIR} format-check)
+# ctest runs tests side by side: one OpenMP thread each keeps the cores from being oversubscribed.
+set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""The command line as a user meets it: bad input exits 2 with a message naming the key and
+line, before any output is written; --help answers; a good run exits 0."""
+
+import os
+import subprocess
+import sys
+
+GOOD = """[simulation]
+time_step = 1e-5
+end_time = 1e-4
+
+[[materials]]
+name = "glass"
+density = 2500.0
+youngs_modulus = 5e6
+poisson_ratio = 0.45
+
+[[contacts]]
+between = ["glass", "glass"]
+restitution = 0.9
+friction = 0.3
+
+[[particles]]
+material = "glass"
+diameter = 0.002
+position = [0.0, 0.0, 0.01]
+"""
+
+
+def run(talus, *args):
+    return subprocess.run([talus, *args], capture_output=True, text=True)
+
+
+def main():
+    talus, work = sys.argv[1:3]
+    os.makedirs(work, exist_ok=True)
+    good = os.path.join(work, "good.toml")
+    with open(good, "w") as f:
+        f.write(GOOD)
+    bad = os.path.join(work, "bad.toml")
+    with open(bad, "w") as f:
+        f.write(GOOD.replace("poisson_ratio = 0.45", "poisson_ratio = 0.7"))
+    out = os.path.join(work, "bad_out")
+
+    r = run(talus, "run", bad, "--out", out)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert "bad.toml:9" in r.stderr and "materials[0].poisson_ratio" in r.stderr, r.stderr
+    assert not os.path.exists(out), "nothing may be written for invalid input"
+
+    r = run(talus, "check", bad)
+    assert r.returncode == 2 and "(-1, 0.5)" in r.stderr, r.stderr
+
+    r = run(talus, "run", good, "--out", os.path.join(work, "good_out"), "--set",
+            "simulation.end_time=abc")
+    assert r.returncode == 2 and "must be a number" in r.stderr, r.stderr
+
+    r = run(talus, "run", good, "--out", os.path.join(work, "good_out"), "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert os.path.exists(os.path.join(work, "good_out", "summary.json"))
+
+    r = run(talus, "check", good)
+    assert r.returncode == 0 and "T_Rayleigh" in r.stdout, r.stdout
+
+    for args in (["--help"], ["run", "--help"], ["check", "--help"]):
+        r = run(talus, *args)
+        assert r.returncode == 0 and "Usage" in r.stdout, (args, r.stdout)
+    assert "--set" in run(talus, "run", "--help").stdout
+
+    r = run(talus, "run", os.path.join(work, "missing.toml"))
+    assert r.returncode != 0
+    print("command-line errors: ok")
+
+
+if __name__ == "__main__":
+    main()

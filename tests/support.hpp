@@ -1,0 +1,32 @@
+#pragma once
+// Shared set-up for tests: the paper's Table 2 glass and small simulations built in code.
+
+#include <vector>
+
+#include "talus/sim/simulation.hpp"
+#include "talus/state/pair_table.hpp"
+
+namespace talus::test {
+
+inline state::Material glass() { return {"glass", 2500.0, 5e6, 0.45}; }
+
+// A table with one material (glass) and the given pair properties.
+inline state::PairTable glass_table(double restitution, double friction,
+                                    double rolling_friction = 0.0) {
+  state::PairTable t({glass()});
+  t.set(0, 0, {restitution, friction, rolling_friction});
+  return t;
+}
+
+inline sim::Simulation make_sim(state::PairTable table, std::vector<geometry::Wall> walls,
+                                double dt, core::Vec3 gravity = {}, double skin = 2e-4) {
+  return sim::Simulation(std::move(table), std::move(walls), sim::Settings{dt, gravity, skin});
+}
+
+inline geometry::Wall floor_wall(double z = 0.0) {
+  geometry::Wall w;
+  w.shape = geometry::Plane{{0.0, 0.0, z}, {0.0, 0.0, 1.0}};
+  return w;
+}
+
+}  // namespace talus::test

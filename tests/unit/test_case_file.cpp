@@ -1,0 +1,208 @@
+// Case files: a valid case resolves; every kind of bad input is an InputError that names the
+// key and its line before anything runs.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "talus/core/error.hpp"
+#include "talus/io/case_file.hpp"
+#include "talus/io/check_report.hpp"
+#include "talus/io/toml_reader.hpp"
+
+using namespace talus;
+
+namespace {
+
+const std::string kValid = R"([simulation]
+time_step = 1e-6
+end_time = 0.002
+gravity = [0.0, 0.0, -9.81]
+
+[[materials]]
+name = "glass"
+density = 2500.0
+youngs_modulus = 5e6
+poisson_ratio = 0.45
+
+[[contacts]]
+between = ["glass", "glass"]
+restitution = 0.9
+friction = 0.3
+rolling_friction = 0.0
+
+[[particles]]
+material = "glass"
+diameter = 0.002
+position = [0.0, 0.0, 0.0]
+velocity = [0.5, 0.0, 0.0]
+angular_velocity = [0.0, 0.0, 0.0]
+
+[[particles]]
+material = "glass"
+diameter = 0.003
+position = [0.01, 0.0, 0.0]
+
+[[walls]]
+type = "plane"
+point = [0.0, 0.0, -0.01]
+normal = [0.0, 0.0, 1.0]
+material = "glass"
+
+[output.trajectory]
+particles = [0, 1]
+every = 1
+)";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+// Parses and expects an InputError whose message contains each of `parts`.
+void expect_error(const std::string& text, std::initializer_list<std::string> parts, int line = -1,
+                  const std::vector<std::string>& overrides = {}) {
+  try {
+    io::parse_case(text, "case.toml", overrides);
+    ADD_FAILURE() << "no error; expected one mentioning " << *parts.begin();
+  } catch (const core::InputError& e) {
+    const std::string msg = e.what();
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
+    if (line >= 0) {
+      EXPECT_EQ(e.line(), line) << msg;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(CaseFile, TheIssueExampleIsValid) {
+  const io::Case c = io::parse_case(kValid, "case.toml");
+  EXPECT_EQ(c.particles.size(), 2u);
+  EXPECT_EQ(c.walls.size(), 1u);
+  EXPECT_EQ(c.settings.time_step, 1e-6);
+  EXPECT_EQ(c.particles[0].radius, 0.001);
+  EXPECT_EQ(c.particles[0].velocity.x, 0.5);
+  EXPECT_EQ(c.species.size(), 2u);
+  EXPECT_EQ(c.particles[1].species, 1);
+  EXPECT_TRUE(c.trajectory.enabled);
+  EXPECT_NEAR(c.table(0, 0).youngs_eff, 3134796.2382445, 1e-6);
+  // Defaults are written into the resolved case.
+  EXPECT_TRUE(c.resolved["simulation"]["neighbor_skin"].is_number());
+  EXPECT_TRUE(c.resolved["particles"][1]["velocity"].is_array());
+}
+
+TEST(CaseFile, UnknownKeyNamesLineAndSuggestion) {
+  expect_error(replace(kValid, "end_time = 0.002", "end_tme = 0.002"),
+               {"case.toml:3", "simulation.end_tme", "did you mean 'end_time'"}, 3);
+  expect_error(replace(kValid, "[output.trajectory]", "[output.trajectroy]"),
+               {"output.trajectroy", "did you mean 'trajectory'"});
+  expect_error(kValid + "\n[solver]\nx = 1\n", {"unknown key 'solver'"});
+}
+
+TEST(CaseFile, WrongTypes) {
+  expect_error(replace(kValid, "time_step = 1e-6", "time_step = \"small\""),
+               {"case.toml:2", "simulation.time_step", "must be a number"}, 2);
+  expect_error(replace(kValid, "position = [0.0, 0.0, 0.0]", "position = [0.0, 0.0]"),
+               {"particles[0].position", "three numbers"});
+  expect_error(replace(kValid, "particles = [0, 1]", "particles = [\"a\"]"),
+               {"output.trajectory.particles", "integers"});
+}
+
+TEST(CaseFile, MissingRequiredKeys) {
+  expect_error(replace(kValid, "density = 2500.0\n", ""),
+               {"materials[0].density", "required key is missing"}, 6);
+  expect_error(replace(kValid, "[simulation]", "[sim]"), {"sim"});
+  expect_error("", {"[simulation]"});
+}
+
+TEST(CaseFile, PhysicallyInvalidValues) {
+  expect_error(replace(kValid, "youngs_modulus = 5e6", "youngs_modulus = -5e6"),
+               {"case.toml:9", "materials[0].youngs_modulus", "> 0"}, 9);
+  expect_error(replace(kValid, "poisson_ratio = 0.45", "poisson_ratio = 0.5"),
+               {"materials[0].poisson_ratio", "(-1, 0.5)"}, 10);
+  expect_error(replace(kValid, "restitution = 0.9", "restitution = 1.2"),
+               {"contacts[0].restitution", "(0, 1]"}, 14);
+  expect_error(replace(kValid, "restitution = 0.9", "restitution = 0.0"), {"(0, 1]"});
+  expect_error(replace(kValid, "friction = 0.3", "friction = -0.1"), {"contacts[0].friction"});
+  expect_error(replace(kValid, "diameter = 0.002", "diameter = 0"), {"particles[0].diameter"});
+  expect_error(replace(kValid, "normal = [0.0, 0.0, 1.0]", "normal = [0.0, 0.0, 0.0]"),
+               {"walls[0].normal", "non-zero"});
+  expect_error(replace(kValid, "type = \"plane\"", "type = \"sphere\""),
+               {"walls[0].type", "half_cylinder"});
+}
+
+TEST(CaseFile, UnknownMaterialAndMissingPair) {
+  expect_error(replace(kValid, "material = \"glass\"\ndiameter = 0.003",
+                       "material = \"steel\"\ndiameter = 0.003"),
+               {"particles[1].material", "no material named 'steel'"});
+  const std::string two = replace(kValid, "[[contacts]]", R"([[materials]]
+name = "steel"
+density = 7800.0
+youngs_modulus = 2e11
+poisson_ratio = 0.3
+
+[[contacts]])");
+  expect_error(
+      replace(two, "point = [0.0, 0.0, -0.01]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"",
+              "point = [0.0, 0.0, -0.01]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"steel\""),
+      {"no [[contacts]] entry between 'glass' and 'steel'"});
+}
+
+TEST(CaseFile, OverlappingParticlesNameBoth) {
+  expect_error(replace(kValid, "position = [0.01, 0.0, 0.0]", "position = [0.002, 0.0, 0.0]"),
+               {"particles[1].position", "overlaps particle 0", "particles[0]", "line 18"}, 28);
+  expect_error(replace(kValid, "point = [0.0, 0.0, -0.01]", "point = [0.0, 0.0, -0.0005]"),
+               {"particles[0].position", "overlaps wall"});
+}
+
+TEST(CaseFile, TimeStepTooLargeIsAnErrorAndLargeIsAWarning) {
+  expect_error(replace(kValid, "time_step = 1e-6", "time_step = 1e-4"),
+               {"simulation.time_step", "cannot resolve a contact"}, 2);
+  const io::Case c =
+      io::parse_case(replace(kValid, "time_step = 1e-6", "time_step = 3e-5"), "case.toml");
+  ASSERT_FALSE(c.warnings.empty());
+  EXPECT_NE(c.warnings[0].find("Rayleigh"), std::string::npos) << c.warnings[0];
+  EXPECT_TRUE(io::parse_case(kValid, "case.toml").warnings.empty());
+}
+
+TEST(CaseFile, BadTrajectoryIdAndEvery) {
+  expect_error(replace(kValid, "particles = [0, 1]", "particles = [0, 5]"),
+               {"output.trajectory.particles", "no particle with id 5"});
+  expect_error(replace(kValid, "every = 1\n", "every = 0\n"), {"output.trajectory.every"});
+}
+
+TEST(CaseFile, SyntaxErrorAndGarbage) {
+  expect_error("[simulation\ntime_step = 1", {"case.toml:1", "not valid TOML"});
+  expect_error(std::string("\x7f\x45\x4c\x46\x02\x01\x00\xff\xfe", 9), {"not valid TOML"});
+}
+
+TEST(CaseFile, OverridesApplyAndAreValidated) {
+  const io::Case c = io::parse_case(
+      kValid, "case.toml",
+      {"simulation.end_time=0.01", "materials.0.density=2600", "walls.0.name=floor"});
+  EXPECT_EQ(c.end_time, 0.01);
+  EXPECT_EQ(c.table.materials()[0].density, 2600.0);
+  EXPECT_EQ(c.walls[0].name, "floor");
+  expect_error(kValid, {"--set", "poisson_ratio", "(-1, 0.5)"}, 0,
+               {"materials.0.poisson_ratio=0.7"});
+  expect_error(kValid, {"--set", "materials.3"}, 0, {"materials.3.density=1"});
+  expect_error(kValid, {"unknown key", "simulation.tim_step"}, -1, {"simulation.tim_step=1e-6"});
+  expect_error(kValid, {"expected key.path=value"}, 0, {"simulation.end_time"});
+}
+
+TEST(CaseFile, CheckReportShowsDerivedQuantities) {
+  const std::string r = io::check_report(io::parse_case(kValid, "case.toml"));
+  EXPECT_NE(r.find("T_Rayleigh"), std::string::npos) << r;
+  EXPECT_NE(r.find("0.0001259"), std::string::npos) << r;  // T_R of the 2 mm bead
+  EXPECT_NE(r.find("2 particles"), std::string::npos) << r;
+  EXPECT_NE(r.find("estimated cost"), std::string::npos) << r;
+}
+
+TEST(EditDistance, Basics) {
+  EXPECT_EQ(io::edit_distance("end_time", "end_tme"), 1u);
+  EXPECT_EQ(io::edit_distance("", "abc"), 3u);
+  EXPECT_EQ(io::edit_distance("kitten", "sitting"), 3u);
+}

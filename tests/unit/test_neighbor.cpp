@@ -1,0 +1,206 @@
+// The Verlet list against a brute-force N^2 search, on random dense packings of mixed sizes,
+// before and after many rebuilds; contact history across rebuilds and removals.
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "support.hpp"
+#include "talus/contact/history.hpp"
+#include "talus/neighbor/verlet_list.hpp"
+
+using namespace talus;
+using core::Vec3;
+
+namespace {
+
+using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+PairSet brute_force(const state::ParticleStore& p, double skin) {
+  PairSet s;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double cut = p.radius[i] + p.radius[j] + skin;
+      if (core::norm2(p.x[i] - p.x[j]) < cut * cut)
+        s.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    }
+  }
+  return s;
+}
+
+PairSet listed(const state::ParticleStore& p, const neighbor::VerletList& l) {
+  PairSet s;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = l.first[i]; k < l.first[i + 1]; ++k) {
+      const std::uint32_t a = p.id[i], b = p.id[l.second[k]];
+      s.insert({std::min(a, b), std::max(a, b)});
+    }
+  }
+  return s;
+}
+
+// Pairs actually touching, by id.
+PairSet touching(const state::ParticleStore& p) { return brute_force(p, 0.0); }
+
+}  // namespace
+
+TEST(VerletList, MatchesBruteForceOnRandomMixedPackings) {
+  std::mt19937 rng(42);
+  for (int trial = 0; trial < 5; ++trial) {
+    state::ParticleStore p;
+    std::uniform_real_distribution<double> pos(0.0, 0.03), rad(0.0005, 0.0025);
+    for (int i = 0; i < 1500; ++i)
+      p.add({0, 0, rad(rng), {pos(rng), pos(rng), pos(rng)}, {}, {}}, 2500.0);
+    neighbor::VerletList l;
+    const double skin = 0.0004 * trial;
+    l.build(p, skin);
+    const PairSet bf = brute_force(p, skin);
+    EXPECT_EQ(listed(p, l), bf) << "trial " << trial;
+    EXPECT_EQ(l.pair_count(), bf.size());
+    // The transpose lists every pair once under its second particle.
+    ASSERT_EQ(l.rev_pair.size(), l.pair_count());
+    for (std::size_t j = 0; j < p.size(); ++j)
+      for (std::uint32_t r = l.rev_first[j]; r < l.rev_first[j + 1]; ++r)
+        EXPECT_EQ(l.second[l.rev_pair[r]], j);
+  }
+}
+
+TEST(VerletList, AFarOutlierDoesNotBlowUpTheGrid) {
+  state::ParticleStore p;
+  p.add({0, 0, 0.001, {0, 0, 0}, {}, {}}, 2500.0);
+  p.add({0, 0, 0.001, {0.0015, 0, 0}, {}, {}}, 2500.0);
+  p.add({0, 0, 0.001, {1000.0, -500.0, 300.0}, {}, {}}, 2500.0);
+  neighbor::VerletList l;
+  l.build(p, 0.0001);
+  EXPECT_EQ(listed(p, l), brute_force(p, 0.0001));
+}
+
+namespace {
+
+// A dense, agitated mixture of 2 mm and 3 mm beads in a closed box under gravity.
+sim::Simulation agitated_box(int n_side, std::uint32_t seed) {
+  std::vector<geometry::Wall> walls;
+  const double L = 0.004 * n_side;
+  for (int a = 0; a < 3; ++a) {
+    for (double side : {0.0, 1.0}) {
+      Vec3 pt{}, nrm{};
+      pt[a] = side * L;
+      nrm[a] = side == 0.0 ? 1.0 : -1.0;
+      geometry::Wall w;
+      w.shape = geometry::Plane{pt, nrm};
+      walls.push_back(w);
+    }
+  }
+  auto s = test::make_sim(test::glass_table(0.9, 0.3), walls, 1e-5, {0.0, 0.0, -9.81}, 3e-4);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jit(-0.0002, 0.0002), vel(-0.5, 0.5);
+  for (int i = 0; i < n_side; ++i)
+    for (int j = 0; j < n_side; ++j)
+      for (int k = 0; k < n_side; ++k) {
+        const double r = ((i + j + k) % 3 == 0) ? 0.0015 : 0.001;
+        s.add_particle({0,
+                        0,
+                        r,
+                        {0.004 * (i + 0.5) + jit(rng), 0.004 * (j + 0.5) + jit(rng),
+                         0.004 * (k + 0.5) + jit(rng)},
+                        {vel(rng), vel(rng), vel(rng)},
+                        {}});
+      }
+  return s;
+}
+
+}  // namespace
+
+TEST(VerletList, NeverMissesAContactAcrossManyRebuilds) {
+  sim::Simulation s = agitated_box(8, 7);
+  std::size_t seen_contacts = 0;
+  for (int step = 0; step < 3000; ++step) {
+    s.step();
+    if (step % 50 == 0) {
+      const PairSet in_list = listed(s.particles(), s.neighbor_list());
+      for (const auto& pr : touching(s.particles())) {
+        EXPECT_TRUE(in_list.count(pr))
+            << "pair " << pr.first << "-" << pr.second << " at step " << step;
+        ++seen_contacts;
+      }
+    }
+  }
+  EXPECT_GT(s.neighbor_builds(), 20u);
+  EXPECT_GT(seen_contacts, 100u);
+  // Right after a rebuild the list is exactly the brute-force set.
+  s.rebuild_neighbors();
+  EXPECT_EQ(listed(s.particles(), s.neighbor_list()),
+            brute_force(s.particles(), s.settings().skin));
+}
+
+namespace {
+std::map<std::uint64_t, Vec3> history_by_key(const sim::Simulation& s) {
+  // Oriented from the lower id to the higher, as stored.
+  std::map<std::uint64_t, Vec3> m;
+  const auto& p = s.particles();
+  const auto& l = s.neighbor_list();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = l.first[i]; k < l.first[i + 1]; ++k)
+      if (!(s.pair_history()[k] == Vec3{}))
+        m[s.pair_keys()[k]] =
+            s.pair_history()[k] * contact::pair_orientation(p.id[i], p.id[l.second[k]]);
+  return m;
+}
+}  // namespace
+
+TEST(ContactHistory, SurvivesARebuildUnchanged) {
+  // Settled for 0.2 s: a bed with many sticking contacts.
+  sim::Simulation s = agitated_box(6, 11);
+  for (int step = 0; step < 20000; ++step) s.step();
+  const auto before = history_by_key(s);
+  ASSERT_GT(before.size(), 50u) << "the test needs sticking contacts";
+  s.rebuild_neighbors();
+  EXPECT_EQ(history_by_key(s), before);
+}
+
+TEST(ContactHistory, SurvivesRemovalOfOtherParticles) {
+  sim::Simulation s = agitated_box(6, 13);
+  for (int step = 0; step < 20000; ++step) s.step();
+  const auto before = history_by_key(s);
+  // Remove every particle with an odd id: contacts between even ids keep their springs.
+  std::vector<char> flag(s.particles().size());
+  for (std::size_t i = 0; i < flag.size(); ++i) flag[i] = s.particles().id[i] % 2;
+  s.remove_particles(flag);
+  s.rebuild_neighbors();
+  const auto after = history_by_key(s);
+  std::size_t kept = 0;
+  for (const auto& [key, xi] : before) {
+    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
+    if (a % 2 == 0 && b % 2 == 0) {
+      ASSERT_TRUE(after.count(key));
+      EXPECT_EQ(after.at(key), xi);
+      ++kept;
+    } else {
+      EXPECT_FALSE(after.count(key));
+    }
+  }
+  EXPECT_GT(kept, 5u);
+}
+
+TEST(ContactHistory, DroppedWhenTheContactOpens) {
+  // Two spheres in an oblique glancing contact: the spring loads while touching and is zero
+  // from the step the contact opens.
+  auto s = test::make_sim(test::glass_table(0.9, 0.3), {}, 1e-6);
+  s.add_particle({0, 0, 0.001, {0, 0, 0}, {0.1, 0.02, 0}, {}});
+  s.add_particle({0, 0, 0.001, {0.00199, 0.0, 0}, {-0.1, -0.02, 0}, {}});
+  bool loaded = false;
+  for (int step = 0; step < 4000; ++step) {
+    s.step();
+    const auto& p = s.particles();
+    const bool touching_now = core::norm(p.x[1] - p.x[0]) < 0.002;
+    const bool has_spring = !s.pair_history().empty() && !(s.pair_history()[0] == Vec3{});
+    if (touching_now && has_spring) loaded = true;
+    if (!touching_now) {
+      EXPECT_FALSE(has_spring) << "step " << step;
+    }
+  }
+  EXPECT_TRUE(loaded);
+}

@@ -34,6 +34,8 @@ test-asan: deps build/asan-ubsan/CMakeCache.txt
 	ctest --preset asan-ubsan -j $(JOBS)
 
 bench: build
+	build/release/bench/talus_dense_bench 2000 1
+	build/release/bench/talus_dense_bench 2000 2
 	build/release/bench/talus_micro_bench --benchmark_min_time=0.2
 
 format:

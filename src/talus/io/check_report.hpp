@@ -7,9 +7,9 @@
 
 namespace talus::io {
 
-// Particle-steps per second assumed for the cost estimate: the median of `make bench`'s
-// dense case on one core of the development machine (see bench/README.md).
-inline constexpr double kEstimateParticleStepsPerSecond = 5.0e6;
+// Particle-steps per second assumed for the cost estimate: `make bench`'s dense bed (about
+// 2.6 contacts per bead) on one core of the 2-core development machine (bench/README.md).
+inline constexpr double kEstimateParticleStepsPerSecond = 6.0e6;
 
 std::string check_report(const Case& c);
 

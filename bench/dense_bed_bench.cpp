@@ -1,0 +1,32 @@
+// Whole-engine speed on the dense bed: particle-steps per second and time per phase.
+// Usage: talus_dense_bench [steps] [threads]
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cstdlib>
+
+#include "dense_bed.hpp"
+
+int main(int argc, char** argv) {
+  const int steps = argc > 1 ? std::atoi(argv[1]) : 5000;
+  if (argc > 2) omp_set_num_threads(std::atoi(argv[2]));
+  talus::sim::Simulation s = talus::bench::dense_bed();
+  const talus::sim::PhaseTimes before = s.phase_times();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int n = 0; n < steps; ++n) s.step();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double ps = static_cast<double>(s.particles().size()) * steps;
+  fmt::print("dense bed: {} particles, {} steps, {} threads, {} contacts, {} neighbour builds\n",
+             s.particles().size(), steps, omp_get_max_threads(), s.contact_count(),
+             s.neighbor_builds());
+  fmt::print("wall time {:.3f} s, {:.4g} particle-steps/s\n", wall, ps / wall);
+  for (std::size_t k = 0; k < talus::sim::kPhaseNames.size(); ++k) {
+    const auto p = static_cast<talus::sim::Phase>(k);
+    const double sec = s.phase_times().seconds(p) - before.seconds(p);
+    fmt::print("  {:<12} {:8.3f} s  {:5.1f} %\n", talus::sim::kPhaseNames[k], sec,
+               100.0 * sec / wall);
+  }
+  return 0;
+}

@@ -11,6 +11,7 @@
 #include "talus/core/version.hpp"
 #include "talus/io/case_file.hpp"
 #include "talus/io/check_report.hpp"
+#include "talus/io/chute_output.hpp"
 #include "talus/sim/run_case.hpp"
 
 namespace {
@@ -30,6 +31,8 @@ int run(const std::string& case_file, const std::string& out, const std::vector<
   opt.progress = !quiet && isatty(fileno(stderr));
   const talus::sim::CaseResult r = talus::sim::run_case(c, opt);
   if (!quiet) {
+    if (c.chute) fmt::print("{}\n", talus::io::chute_report(r.summary));
+    if (!r.figures.empty()) fmt::print("{}\n", r.figures);
     fmt::print(
         "{}: {} steps to t = {:.6g} s in {:.3g} s wall time, {:.3g} particle-steps/s "
         "({} threads)\nresults in {}\n",

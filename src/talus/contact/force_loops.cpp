@@ -42,7 +42,8 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
       kin.w_lever = p.w[i] * ri + p.w[j] * rj;
       kin.w_rel = p.w[i] - p.w[j];
       kin.r_eff = harmonic(ri, rj);
-      kin.m_eff = harmonic(p.mass[i], p.mass[j]);
+      // 1/m* = 1/m_i + 1/m_j; a fixed particle has 1/m = 0, like a wall.
+      kin.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
       const ContactForce c = hertz_mindlin(table(p.material[i], p.material[j]), kin, dt, xi[k]);
       buf.force[k] = c.force;
       buf.torque_i[k] = c.n_cross_ft * ri + c.rolling_torque;

@@ -5,13 +5,14 @@
 // from the surface towards x. A plane is one-sided (a half-space: distance is signed, so a
 // sphere that has passed through it is still pushed back); the bounded shapes are thin
 // two-sided sheets, exact up to their edges, where the nearest point is on the edge.
-// A triangle mesh fits the same interface, with the triangle index as the primitive.
+// ChuteSurface (chute_surface.hpp) is the swept chute wall. A triangle mesh fits the same interface, with the triangle index as the primitive.
 
 #include <algorithm>
 #include <cstdint>
 #include <variant>
 
 #include "talus/core/vec3.hpp"
+#include "talus/geometry/chute_surface.hpp"
 
 namespace talus::geometry {
 
@@ -89,7 +90,7 @@ struct Cylinder {
   }
 };
 
-using WallShape = std::variant<Plane, Rectangle, Cylinder>;
+using WallShape = std::variant<Plane, Rectangle, Cylinder, ChuteSurface>;
 
 inline SurfacePoint nearest(const WallShape& shape, const Vec3& x) {
   return std::visit([&](const auto& s) { return s.nearest(x); }, shape);

@@ -8,14 +8,14 @@
 
 #include "talus/contact/mixing.hpp"
 #include "talus/core/error.hpp"
+#include "talus/io/case_readers.hpp"
+#include "talus/io/chute_case.hpp"
 #include "talus/io/toml_reader.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 
 namespace talus::io {
 
 using core::Vec3;
-
-namespace {
 
 std::uint16_t material_index(TableReader& r, std::string_view key,
                              const std::vector<state::Material>& materials) {
@@ -28,6 +28,18 @@ std::uint16_t material_index(TableReader& r, std::string_view key,
   r.fail(key,
          fmt::format("no material named '{}' (defined: {})", name, names.empty() ? "none" : names));
 }
+
+std::uint16_t species_index(std::vector<Species>& species, std::uint16_t material,
+                            double diameter) {
+  for (std::size_t s = 0; s < species.size(); ++s) {
+    if (species[s].material == material && species[s].diameter == diameter)
+      return static_cast<std::uint16_t>(s);
+  }
+  species.push_back({material, diameter});
+  return static_cast<std::uint16_t>(species.size() - 1);
+}
+
+namespace {
 
 state::Material read_material(TableReader& r) {
   state::Material m;
@@ -42,16 +54,6 @@ state::Material read_material(TableReader& r) {
     r.fail("poisson_ratio", fmt::format("must be in (-1, 0.5), got {}", m.poisson_ratio));
   r.finish();
   return m;
-}
-
-std::uint16_t species_index(std::vector<Species>& species, std::uint16_t material,
-                            double diameter) {
-  for (std::size_t s = 0; s < species.size(); ++s) {
-    if (species[s].material == material && species[s].diameter == diameter)
-      return static_cast<std::uint16_t>(s);
-  }
-  species.push_back({material, diameter});
-  return static_cast<std::uint16_t>(species.size() - 1);
 }
 
 Vec3 unit(TableReader& r, std::string_view key) {
@@ -184,7 +186,10 @@ Case parse_case(std::string_view text, const std::string& name,
     sim->fail("time_step", fmt::format("must be > 0 s, got {}", c.settings.time_step));
   c.end_time = sim->number("end_time");
   if (!(c.end_time > 0.0)) sim->fail("end_time", fmt::format("must be > 0 s, got {}", c.end_time));
-  c.settings.gravity = sim->vec3_or("gravity", {0.0, 0.0, -9.81});
+  const bool chute = root.has("chute");
+  if (chute && sim->has("gravity"))
+    sim->fail("gravity", "a chute case tilts gravity by chute.inclination_deg; set its size with chute.gravity");
+  c.settings.gravity = chute ? Vec3{} : sim->vec3_or("gravity", {0.0, 0.0, -9.81});
 
   std::vector<state::Material> materials;
   for (TableReader& m : root.tables("materials")) {
@@ -241,6 +246,11 @@ Case parse_case(std::string_view text, const std::string& name,
   }
 
   for (TableReader& e : root.tables("walls")) c.walls.push_back(read_wall(e, materials));
+  if (chute) {
+    if (!c.walls.empty()) root.fail("walls", "a chute case builds its own walls from [chute]");
+    read_chute_case(root, c, materials);
+    for (const Species& sp : c.species) d_max = std::max(d_max, sp.diameter);
+  }
   if (c.walls.size() > 0xffff) root.fail("walls", "at most 65535 walls");
 
   // Every material pair that can meet needs its contact properties.

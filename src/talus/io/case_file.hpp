@@ -3,12 +3,14 @@
 // Everything a user can get wrong is caught here, before anything runs.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <toml++/toml.h>
 
 #include "talus/geometry/wall.hpp"
+#include "talus/sim/chute_spec.hpp"
 #include "talus/sim/simulation.hpp"
 #include "talus/state/pair_table.hpp"
 #include "talus/state/particle_store.hpp"
@@ -41,6 +43,7 @@ struct Case {
   std::vector<Species> species;
   std::vector<state::ParticleInit> particles;
   std::vector<geometry::Wall> walls;
+  std::optional<sim::ChuteCase> chute;  // a chute case: [chute] and the tables around it
   TrajectoryOutput trajectory;
   VtkOutput vtk;
   toml::table resolved;  // the case as run: overrides applied, defaults filled in

@@ -13,7 +13,7 @@ void ProgressLine::observe(const sim::Simulation& sim) {
   if (now - last_ < std::chrono::milliseconds(500)) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double done = sim.time() / end_time_;
+  const double done = (sim.time() - start_time_) / (end_time_ - start_time_);
   const double left = done > 0.0 ? elapsed * (1.0 - done) / done : 0.0;
   const auto secs = static_cast<long>(left);
   fmt::print(out_,

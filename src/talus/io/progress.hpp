@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "talus/sim/observer.hpp"
 
@@ -11,12 +12,16 @@ namespace talus::io {
 
 class ProgressLine : public sim::Observer {
  public:
-  ProgressLine(double end_time, std::FILE* out) : end_time_(end_time), out_(out) {}
+  // Shows progress from start_time to end_time (simulation time), under a label.
+  ProgressLine(std::string label, double start_time, double end_time, std::FILE* out)
+      : label_(std::move(label)), start_time_(start_time), end_time_(end_time), out_(out) {}
   void observe(const sim::Simulation& sim) override;
   void finish(const sim::Simulation& sim) override;
 
  private:
   using Clock = std::chrono::steady_clock;
+  std::string label_;
+  double start_time_;
   double end_time_;
   std::FILE* out_;
   Clock::time_point start_ = Clock::now();

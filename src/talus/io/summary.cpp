@@ -7,11 +7,10 @@
 
 namespace talus::io {
 
-toml::table make_summary(const Case& c, const sim::Simulation& sim, const sim::RunResult& run,
-                         int threads) {
+toml::table make_summary(const Case& c, const RunFacts& f) {
   toml::table phases;
   for (std::size_t k = 0; k < sim::kPhaseNames.size(); ++k)
-    phases.insert(sim::kPhaseNames[k], sim.phase_times().seconds(static_cast<sim::Phase>(k)));
+    phases.insert(sim::kPhaseNames[k], f.phase_times.seconds(static_cast<sim::Phase>(k)));
 
   const TimingReport timing = analyse_timing(c);
   double dt_over_rayleigh = 0.0;
@@ -25,18 +24,18 @@ toml::table make_summary(const Case& c, const sim::Simulation& sim, const sim::R
       {"talus_version", std::string(core::kVersion)},
       {"case_file", c.file},
       {"case", c.resolved},
-      {"steps", static_cast<std::int64_t>(run.steps)},
-      {"simulated_time", sim.time()},
-      {"wall_time", run.wall_time},
-      {"threads", threads},
-      {"particle_steps", run.particle_steps},
-      {"particle_steps_per_second", run.particle_steps_per_second()},
-      {"particles", toml::table{{"initial", static_cast<std::int64_t>(c.particles.size())},
-                                {"final", static_cast<std::int64_t>(sim.particles().size())}}},
-      {"contacts_at_end", static_cast<std::int64_t>(sim.contact_count())},
-      {"max_overlap_ratio", sim.max_overlap_ratio()},
+      {"steps", static_cast<std::int64_t>(f.run.steps)},
+      {"simulated_time", f.simulated_time},
+      {"wall_time", f.run.wall_time},
+      {"threads", f.threads},
+      {"particle_steps", f.run.particle_steps},
+      {"particle_steps_per_second", f.run.particle_steps_per_second()},
+      {"particle_count", toml::table{{"initial", static_cast<std::int64_t>(c.particles.size())},
+                                     {"final", static_cast<std::int64_t>(f.final_particles)}}},
+      {"contacts_at_end", static_cast<std::int64_t>(f.contacts_at_end)},
+      {"max_overlap_ratio", f.max_overlap_ratio},
       {"dt_over_rayleigh_time", dt_over_rayleigh},
-      {"neighbor_builds", static_cast<std::int64_t>(sim.neighbor_builds())},
+      {"neighbor_builds", static_cast<std::int64_t>(f.neighbor_builds)},
       {"phase_seconds", phases},
       {"warnings", warnings},
   };

@@ -6,13 +6,23 @@
 #include <toml++/toml.h>
 
 #include "talus/io/case_file.hpp"
+#include "talus/sim/phase_timer.hpp"
 #include "talus/sim/runner.hpp"
-#include "talus/sim/simulation.hpp"
 
 namespace talus::io {
 
-toml::table make_summary(const Case& c, const sim::Simulation& sim, const sim::RunResult& run,
-                         int threads);
+struct RunFacts {
+  sim::RunResult run;
+  double simulated_time = 0.0;  // s
+  int threads = 1;
+  std::size_t final_particles = 0;
+  std::size_t contacts_at_end = 0;
+  double max_overlap_ratio = 0.0;
+  std::size_t neighbor_builds = 0;
+  sim::PhaseTimes phase_times;
+};
+
+toml::table make_summary(const Case& c, const RunFacts& facts);
 std::string to_json(const toml::table& t);
 
 }  // namespace talus::io

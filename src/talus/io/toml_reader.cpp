@@ -158,6 +158,34 @@ std::vector<std::string> TableReader::string_list(std::string_view key) {
   return out;
 }
 
+std::vector<double> TableReader::number_list(std::string_view key) {
+  const toml::node& n = require(key);
+  const toml::array* a = n.as_array();
+  if (!a || !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
+    fail(key, "must be an array of numbers");
+  std::vector<double> out;
+  for (const toml::node& e : *a) out.push_back(*e.value<double>());
+  return out;
+}
+
+std::vector<std::pair<double, double>> TableReader::pair_list(std::string_view key) {
+  const toml::node& n = require(key);
+  const toml::array* a = n.as_array();
+  std::vector<std::pair<double, double>> out;
+  if (a) {
+    for (const toml::node& e : *a) {
+      const toml::array* p = e.as_array();
+      if (!p || p->size() != 2 || !(*p)[0].is_number() || !(*p)[1].is_number()) {
+        out.clear();
+        break;
+      }
+      out.emplace_back(*(*p)[0].value<double>(), *(*p)[1].value<double>());
+    }
+  }
+  if (!a || out.size() != a->size()) fail(key, "must be an array of [a, b] number pairs");
+  return out;
+}
+
 std::optional<TableReader> TableReader::table(std::string_view key) {
   if (!has(key)) return std::nullopt;
   toml::table* t = table_->get(key)->as_table();

@@ -30,6 +30,9 @@ class TableReader {
   core::Vec3 vec3_or(std::string_view key, const core::Vec3& fallback);
   std::vector<std::int64_t> integer_list(std::string_view key);
   std::vector<std::string> string_list(std::string_view key);
+  std::vector<double> number_list(std::string_view key);
+  // An array of [a, b] number pairs.
+  std::vector<std::pair<double, double>> pair_list(std::string_view key);
 
   // Sub-tables and arrays of tables; absent ones are empty.
   std::optional<TableReader> table(std::string_view key);

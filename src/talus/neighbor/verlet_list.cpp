@@ -78,6 +78,7 @@ void VerletList::build(const state::ParticleStore& p, double skin) {
           for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             const std::uint32_t j = cell_items_[k];
             if (j <= i) continue;
+            if (p.inv_mass[i] == 0.0 && p.inv_mass[j] == 0.0) continue;  // two fixed spheres
             const double cut = p.radius[i] + p.radius[j] + skin;
             if (core::norm2(p.x[j] - xi) < cut * cut) second.push_back(j);
           }

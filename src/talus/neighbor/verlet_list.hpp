@@ -1,7 +1,8 @@
 #pragma once
 // Verlet neighbour list with a skin, built from a cell grid in O(N).
 //
-// Pairs (i, j) with |x_i - x_j| < R_i + R_j + skin are listed once, i < j, in compressed
+// Pairs (i, j) with |x_i - x_j| < R_i + R_j + skin are listed once, i < j (two fixed
+// particles never), in compressed
 // rows: the partners of i are second[first[i] .. first[i+1]). The transpose (for each j the
 // pairs that name it second) lets forces be summed per particle in a fixed order, so results
 // do not depend on the thread count. The list stays valid until some particle has moved more

@@ -12,6 +12,7 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (!wall_active[w]) continue;
     for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.is_fixed(i)) continue;
       const geometry::SurfacePoint sp = geometry::nearest(walls[w].shape, p.x[i]);
       if (sp.distance < p.radius[i] + skin) {
         particle.push_back(static_cast<std::uint32_t>(i));

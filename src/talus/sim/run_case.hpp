@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include <toml++/toml.h>
 
@@ -16,11 +17,13 @@ struct RunOptions {
   std::filesystem::path out_dir;
   int threads = 0;        // 0: OpenMP's default (one per core)
   bool progress = false;  // show the progress line on stderr
+  bool figures = true;    // draw the chute figures (PNG) after a chute run
 };
 
 struct CaseResult {
   RunResult run;
   toml::table summary;
+  std::string figures;  // what drawing the figures said (empty when none were asked for)
 };
 
 // Builds the simulation of a case (particles added, not yet stepped).

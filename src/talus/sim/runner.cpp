@@ -4,12 +4,12 @@
 
 namespace talus::sim {
 
-RunResult run_until(Simulation& sim, double end_time, std::span<Observer* const> observers) {
+RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
   const auto start = std::chrono::steady_clock::now();
   RunResult r;
   auto notify = [&] {
     ScopedPhase timer(sim.phase_times(), Phase::kObservers);
-    for (Observer* o : observers) o->observe(sim);
+    for (Observer* o : loop.observers) o->observe(sim);
   };
   if (sim.step_count() == 0) notify();
   // Stop at the step nearest end_time (half a step of tolerance against rounding).
@@ -18,11 +18,16 @@ RunResult run_until(Simulation& sim, double end_time, std::span<Observer* const>
     r.particle_steps += static_cast<double>(sim.particles().size());
     sim.step();
     ++r.steps;
+    {
+      ScopedPhase timer(sim.phase_times(), Phase::kUpdaters);
+      for (Updater* u : loop.updaters) u->update(sim);
+    }
     notify();
+    if (loop.done && loop.done(sim)) break;
   }
-  {
+  if (loop.finish_observers) {
     ScopedPhase timer(sim.phase_times(), Phase::kObservers);
-    for (Observer* o : observers) o->finish(sim);
+    for (Observer* o : loop.observers) o->finish(sim);
   }
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

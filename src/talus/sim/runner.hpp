@@ -1,11 +1,13 @@
 #pragma once
-// Runs a simulation to an end time, calling the observers after every step.
+// Runs a simulation to an end time: after every step the updaters, then the observers.
 
 #include <cstdint>
+#include <functional>
 #include <span>
 
 #include "talus/sim/observer.hpp"
 #include "talus/sim/simulation.hpp"
+#include "talus/sim/updater.hpp"
 
 namespace talus::sim {
 
@@ -16,8 +18,27 @@ struct RunResult {
   double particle_steps_per_second() const {
     return wall_time > 0.0 ? particle_steps / wall_time : 0.0;
   }
+  RunResult& operator+=(const RunResult& o) {
+    steps += o.steps;
+    wall_time += o.wall_time;
+    particle_steps += o.particle_steps;
+    return *this;
+  }
 };
 
-RunResult run_until(Simulation& sim, double end_time, std::span<Observer* const> observers);
+struct Loop {
+  std::span<Updater* const> updaters;
+  std::span<Observer* const> observers;
+  // Checked after each step; true ends the run early.
+  std::function<bool(const Simulation&)> done;
+  // Observers' finish() is called at the end (false for a phase followed by another).
+  bool finish_observers = true;
+};
+
+RunResult run_until(Simulation& sim, double end_time, const Loop& loop);
+
+inline RunResult run_until(Simulation& sim, double end_time, std::span<Observer* const> observers) {
+  return run_until(sim, end_time, Loop{{}, observers, {}, true});
+}
 
 }  // namespace talus::sim

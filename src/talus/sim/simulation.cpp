@@ -24,6 +24,12 @@ void Simulation::remove_particles(const std::vector<char>& flag) {
   topology_changed_ = true;
 }
 
+void Simulation::deactivate_wall(std::size_t w) {
+  if (!wall_active_[w]) return;
+  wall_active_[w] = 0;
+  topology_changed_ = true;
+}
+
 void Simulation::rebuild_neighbors() {
   saved_pairs_.save(pair_keys_, pair_xi_, pair_orientation_);
   saved_walls_.save(wall_cand_.key, wall_xi_, wall_orientation_);
@@ -88,10 +94,7 @@ void Simulation::step() {
     // Updaters: a gate whose time has come is removed.
     ScopedPhase timer(times_, Phase::kUpdaters);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-      if (wall_active_[w] && walls_[w].remove_time <= t_new) {
-        wall_active_[w] = 0;
-        topology_changed_ = true;
-      }
+      if (walls_[w].remove_time <= t_new) deactivate_wall(w);
     }
   }
   {

@@ -39,6 +39,9 @@ class Simulation {
   // Removes the particles whose flag is set; their contact history goes with them.
   void remove_particles(const std::vector<char>& flag);
 
+  // Removes a wall from the next step on (a gate opening).
+  void deactivate_wall(std::size_t w);
+
   // Advances one time step.
   void step();
 

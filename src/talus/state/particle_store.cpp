@@ -11,11 +11,11 @@ std::uint32_t ParticleStore::add(const ParticleInit& p, double density) {
   material.push_back(p.material);
   radius.push_back(p.radius);
   mass.push_back(m);
-  inv_mass.push_back(1.0 / m);
-  inv_inertia.push_back(1.0 / core::sphere_inertia(m, p.radius));
+  inv_mass.push_back(p.fixed ? 0.0 : 1.0 / m);
+  inv_inertia.push_back(p.fixed ? 0.0 : 1.0 / core::sphere_inertia(m, p.radius));
   x.push_back(p.position);
-  v.push_back(p.velocity);
-  w.push_back(p.angular_velocity);
+  v.push_back(p.fixed ? Vec3{} : p.velocity);
+  w.push_back(p.fixed ? Vec3{} : p.angular_velocity);
   f.push_back({});
   t.push_back({});
   return next_id_++;

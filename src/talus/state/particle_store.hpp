@@ -19,6 +19,7 @@ struct ParticleInit {
   Vec3 position;
   Vec3 velocity;
   Vec3 angular_velocity;
+  bool fixed = false;  // glued in place (roughness): infinite mass, never moves
 };
 
 struct ParticleStore {
@@ -27,7 +28,7 @@ struct ParticleStore {
   std::vector<std::uint16_t> material;
   std::vector<double> radius;
   std::vector<double> mass;
-  std::vector<double> inv_mass;
+  std::vector<double> inv_mass;  // 0 for a fixed particle
   std::vector<double> inv_inertia;
   std::vector<Vec3> x;  // position, m
   std::vector<Vec3> v;  // velocity, m/s
@@ -36,6 +37,7 @@ struct ParticleStore {
   std::vector<Vec3> t;  // torque, N m
 
   std::size_t size() const { return id.size(); }
+  bool is_fixed(std::size_t i) const { return inv_mass[i] == 0.0; }
 
   // Appends a particle of the given density and returns its id (ids are never reused).
   std::uint32_t add(const ParticleInit& p, double density);

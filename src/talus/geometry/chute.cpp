@@ -1,0 +1,65 @@
+#include "talus/geometry/chute.hpp"
+
+#include <cmath>
+
+#include "talus/core/constants.hpp"
+
+namespace talus::geometry {
+
+namespace {
+double rad(double deg) { return deg * core::kPi / 180.0; }
+}  // namespace
+
+Chute::Chute(ChuteSpec spec) : spec_(std::move(spec)) {}
+
+core::Vec3 Chute::gravity() const {
+  const double th = rad(spec_.inclination_deg);
+  return {spec_.gravity * std::sin(th), 0.0, -spec_.gravity * std::cos(th)};
+}
+
+std::vector<Wall> Chute::walls() const {
+  std::vector<Wall> w(2);
+  w[0].shape = ChuteSurface{spec_.section, spec_.base, spec_.length};
+  w[0].material = spec_.material;
+  w[0].name = "chute";
+  w[1].shape = Plane{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}};
+  w[1].material = spec_.material;
+  w[1].name = "upper_end";
+  if (spec_.gate > 0.0) {
+    Wall g;
+    g.shape = Plane{{spec_.gate, 0.0, 0.0}, {-1.0, 0.0, 0.0}};
+    g.material = spec_.material;
+    g.name = "gate";
+    w.push_back(g);
+  }
+  return w;
+}
+
+double Chute::base_height(double s, double t) const {
+  return spec_.base->elevation(s) + spec_.section->wall_height(t);
+}
+
+double Chute::height_above_base(const core::Vec3& x) const { return x.z - base_height(x.x, x.y); }
+
+Place Chute::classify(const core::Vec3& x, double radius) const {
+  if (x.x > spec_.length) return Place::kPastExit;
+  if (x.x < -radius) return Place::kBehindUpperEnd;
+  const CrossSection& c = *spec_.section;
+  const double n = x.z - spec_.base->elevation(x.x);
+  const double rim = c.half_width(c.depth());
+  if (std::fabs(x.y) > rim + radius) return n >= c.depth() ? Place::kOverRim : Place::kThroughWall;
+  if (n < c.wall_height(x.y) - radius) return Place::kThroughWall;
+  return Place::kInside;
+}
+
+core::Vec3 Chute::world_s() const {
+  const double th = rad(spec_.inclination_deg);
+  return {std::cos(th), 0.0, -std::sin(th)};
+}
+
+core::Vec3 Chute::world_n() const {
+  const double th = rad(spec_.inclination_deg);
+  return {std::sin(th), 0.0, std::cos(th)};
+}
+
+}  // namespace talus::geometry

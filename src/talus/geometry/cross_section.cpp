@@ -1,0 +1,170 @@
+#include "talus/geometry/cross_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "talus/core/constants.hpp"
+
+namespace talus::geometry {
+
+namespace {
+
+double deg(double a) { return a * core::kPi / 180.0; }
+
+SectionPoint nearest_on_segment(const Point2& a, const Point2& b, double t, double n) {
+  const double dt = b.t - a.t, dn = b.n - a.n;
+  const double len2 = dt * dt + dn * dn;
+  const double u = std::clamp(((t - a.t) * dt + (n - a.n) * dn) / len2, 0.0, 1.0);
+  const Point2 q{a.t + u * dt, a.n + u * dn};
+  const double len = std::sqrt(len2);
+  return {q, {dt / len, dn / len}, std::hypot(t - q.t, n - q.n)};
+}
+
+}  // namespace
+
+CrossSection CrossSection::semicircle(double radius) {
+  CrossSection c("semicircle");
+  c.radius_ = radius;
+  c.depth_ = radius;
+  return c;
+}
+
+CrossSection CrossSection::rectangle(double width, double height) {
+  CrossSection c("rectangle");
+  c.poly_ = {{-0.5 * width, height}, {-0.5 * width, 0.0}, {0.5 * width, 0.0}, {0.5 * width, height}};
+  c.depth_ = height;
+  return c;
+}
+
+CrossSection CrossSection::vee(double half_angle_deg, double height) {
+  CrossSection c("v");
+  const double w = height * std::tan(deg(half_angle_deg));
+  c.poly_ = {{-w, height}, {0.0, 0.0}, {w, height}};
+  c.depth_ = height;
+  return c;
+}
+
+CrossSection CrossSection::trapezoid(double base_width, double half_angle_deg, double height) {
+  CrossSection c("trapezoid");
+  const double b = 0.5 * base_width, w = b + height * std::tan(deg(half_angle_deg));
+  c.poly_ = {{-w, height}, {-b, 0.0}, {b, 0.0}, {w, height}};
+  c.depth_ = height;
+  return c;
+}
+
+double CrossSection::half_width(double h) const {
+  h = std::clamp(h, 0.0, depth_);
+  if (radius_ > 0.0) return std::sqrt(std::max(0.0, radius_ * radius_ - (radius_ - h) * (radius_ - h)));
+  // Right half of the polyline: vertices from the bottom-right to the rim.
+  const Point2* prev = nullptr;
+  for (std::size_t k = poly_.size() / 2; k < poly_.size(); ++k) {
+    const Point2& p = poly_[k];
+    if (prev && p.n >= h && p.n > prev->n)
+      return prev->t + (p.t - prev->t) * (h - prev->n) / (p.n - prev->n);
+    prev = &p;
+  }
+  return poly_.back().t;
+}
+
+double CrossSection::area_below(double h) const {
+  h = std::clamp(h, 0.0, depth_);
+  if (radius_ > 0.0) {
+    // Circular segment of height h.
+    const double r = radius_;
+    return r * r * std::acos((r - h) / r) - (r - h) * std::sqrt(std::max(0.0, 2.0 * r * h - h * h));
+  }
+  // Polyline sections are piecewise linear in width: Simpson per slice is exact enough.
+  const int n = 64;
+  double a = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double z0 = h * k / n, z1 = h * (k + 1) / n, zm = 0.5 * (z0 + z1);
+    a += (z1 - z0) * (half_width(z0) + 4.0 * half_width(zm) + half_width(z1)) / 3.0;
+  }
+  return a;
+}
+
+double CrossSection::wall_height(double t) const {
+  if (radius_ > 0.0) {
+    const double tc = std::clamp(t, -radius_, radius_);
+    return radius_ - std::sqrt(radius_ * radius_ - tc * tc);
+  }
+  // The lowest wall point at this t among the polyline's segments.
+  double best = depth_;
+  for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {
+    const Point2 &a = poly_[k], &b = poly_[k + 1];
+    const double lo = std::min(a.t, b.t), hi = std::max(a.t, b.t);
+    if (t < lo || t > hi) continue;
+    best = std::min(best, hi > lo ? a.n + (b.n - a.n) * (t - a.t) / (b.t - a.t) : std::min(a.n, b.n));
+  }
+  return best;
+}
+
+bool CrossSection::contains(double t, double n, double r) const {
+  if (n < 0.0 || n > depth_ - r) return false;
+  if (std::fabs(t) > half_width(n)) return false;
+  return nearest(t, n).distance >= r;
+}
+
+SectionPoint CrossSection::nearest(double t, double n) const {
+  if (radius_ > 0.0) {
+    // Lower half of the circle of radius R about (0, R); above the centre the nearest point
+    // is a rim point.
+    const double dt = t, dn = n - radius_;
+    double rho = std::hypot(dt, dn);
+    double ct, cn;  // unit direction from the centre
+    if (dn > 0.0 || rho == 0.0) {
+      ct = t >= 0.0 ? 1.0 : -1.0;
+      cn = 0.0;
+    } else {
+      ct = dt / rho;
+      cn = dn / rho;
+    }
+    const Point2 q{radius_ * ct, radius_ + radius_ * cn};
+    return {q, {-cn, ct}, std::hypot(t - q.t, n - q.n)};
+  }
+  SectionPoint best;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {
+    const SectionPoint s = nearest_on_segment(poly_[k], poly_[k + 1], t, n);
+    if (s.distance < best.distance) best = s;
+  }
+  return best;
+}
+
+std::vector<Point2> CrossSection::outline(int arc_segments) const {
+  if (radius_ <= 0.0) return poly_;
+  std::vector<Point2> out;
+  for (int k = 0; k <= arc_segments; ++k) {
+    const double a = core::kPi * (1.0 + static_cast<double>(k) / arc_segments);  // pi .. 2 pi
+    out.push_back({radius_ * std::cos(a), radius_ + radius_ * std::sin(a)});
+  }
+  return out;
+}
+
+double CrossSection::perimeter() const {
+  if (radius_ > 0.0) return core::kPi * radius_;
+  double p = 0.0;
+  for (std::size_t k = 0; k + 1 < poly_.size(); ++k)
+    p += std::hypot(poly_[k + 1].t - poly_[k].t, poly_[k + 1].n - poly_[k].n);
+  return p;
+}
+
+Point2 CrossSection::at_arc_length(double u) const {
+  if (radius_ > 0.0) {
+    const double a = core::kPi + u / radius_;
+    return {radius_ * std::cos(a), radius_ + radius_ * std::sin(a)};
+  }
+  for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {
+    const double len = std::hypot(poly_[k + 1].t - poly_[k].t, poly_[k + 1].n - poly_[k].n);
+    if (u <= len || k + 2 == poly_.size()) {
+      const double f = std::clamp(u / len, 0.0, 1.0);
+      return {poly_[k].t + f * (poly_[k + 1].t - poly_[k].t),
+              poly_[k].n + f * (poly_[k + 1].n - poly_[k].n)};
+    }
+    u -= len;
+  }
+  return poly_.back();
+}
+
+}  // namespace talus::geometry

@@ -1,0 +1,57 @@
+#pragma once
+// The chute's cross-section: the wall's shape in the (t, n) plane (PHYSICS.md section 3),
+// with its lowest point at (0, 0) and its rim at height depth(). A semicircle is kept exact
+// (an arc, no facets); the other shapes are polylines from the left rim to the right rim.
+
+#include <string>
+#include <vector>
+
+namespace talus::geometry {
+
+struct Point2 {
+  double t = 0.0;
+  double n = 0.0;
+};
+
+// Nearest point of the section's wall to (t, n), with its unit tangent there.
+struct SectionPoint {
+  Point2 point;
+  Point2 tangent;
+  double distance = 0.0;
+};
+
+class CrossSection {
+ public:
+  static CrossSection semicircle(double radius);
+  static CrossSection rectangle(double width, double height);
+  static CrossSection vee(double half_angle_deg, double height);
+  static CrossSection trapezoid(double base_width, double half_angle_deg, double height);
+
+  const std::string& shape() const { return shape_; }
+  double depth() const { return depth_; }  // from the lowest point to the rim, m
+  // Half the width of the section at height h above its lowest point.
+  double half_width(double h) const;
+  // Area of the section below height h (the wetted area of a flow h deep), m^2.
+  double area_below(double h) const;
+  // Height of the wall above the lowest point at transverse position t (the local base).
+  double wall_height(double t) const;
+  // Whether a sphere of radius r at (t, n) is inside the section, clear of the wall by r.
+  bool contains(double t, double n, double r) const;
+
+  SectionPoint nearest(double t, double n) const;
+  // Points along the wall from rim to rim, for drawing.
+  std::vector<Point2> outline(int arc_segments = 48) const;
+  // Length of the wall from rim to rim, m.
+  double perimeter() const;
+  // The point at arc length u from the left rim (for placing roughness spheres).
+  Point2 at_arc_length(double u) const;
+
+ private:
+  explicit CrossSection(std::string shape) : shape_(std::move(shape)) {}
+  std::string shape_;
+  double radius_ = 0.0;       // semicircle only
+  std::vector<Point2> poly_;  // polyline shapes: vertices from left rim to right rim
+  double depth_ = 0.0;
+};
+
+}  // namespace talus::geometry

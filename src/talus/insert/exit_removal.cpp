@@ -1,0 +1,51 @@
+#include "talus/insert/exit_removal.hpp"
+
+#include <algorithm>
+
+#include "talus/sim/simulation.hpp"
+
+namespace talus::insert {
+
+void ExitRemoval::update(sim::Simulation& sim) {
+  const auto& p = sim.particles();
+  const double L = chute_.spec().length;
+  const double dt = sim.settings().time_step;
+  flag_.assign(p.size(), 0);
+  bool any = false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fixed(i)) continue;
+    const geometry::Place place = chute_.classify(p.x[i], p.radius[i]);
+    if (place == geometry::Place::kInside) continue;
+    if (place == geometry::Place::kPastExit) {
+      const bool seen = std::find(recorded_ids_.begin(), recorded_ids_.end(), p.id[i]) != recorded_ids_.end();
+      if (!seen) {
+        // Back to the moment the centre crossed s = L, within this step.
+        const double back = p.v[i].x > 0.0 ? std::min(dt, (p.x[i].x - L) / p.v[i].x) : 0.0;
+        ExitRecord r;
+        r.time = sim.time() - back - release_time_;
+        r.id = p.id[i];
+        r.species = p.species[i];
+        r.mass = p.mass[i];
+        r.radius = p.radius[i];
+        r.position = p.x[i] - p.v[i] * back;
+        r.velocity = p.v[i];
+        r.height = chute_.height_above_base({L, r.position.y, r.position.z});
+        records_.push_back(r);
+        recorded_ids_.push_back(p.id[i]);
+      }
+      // Clear of the lip: nothing there can touch it any more.
+      if (p.x[i].x > L + 4.0 * p.radius[i] || chute_.height_above_base({L, p.x[i].y, p.x[i].z}) < -4.0 * p.radius[i]) {
+        flag_[i] = 1;
+        any = true;
+        recorded_ids_.erase(std::find(recorded_ids_.begin(), recorded_ids_.end(), p.id[i]));
+      }
+      continue;
+    }
+    escapes_.push_back({sim.time() - release_time_, p.id[i], p.x[i], place});
+    flag_[i] = 1;
+    any = true;
+  }
+  if (any) sim.remove_particles(flag_);
+}
+
+}  // namespace talus::insert

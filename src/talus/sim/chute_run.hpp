@@ -1,0 +1,74 @@
+#pragma once
+// The paper's experiment end to end (PHYSICS.md sections 3 to 5): build the chute, fill the
+// reservoir behind the gate and let it settle (or feed an inflow), open the gate at t = 0,
+// record every particle that leaves, and stop when the chute is empty or at the end time.
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "talus/geometry/chute.hpp"
+#include "talus/insert/exit_removal.hpp"
+#include "talus/io/case_file.hpp"
+#include "talus/measure/collection.hpp"
+#include "talus/measure/section_monitor.hpp"
+#include "talus/sim/runner.hpp"
+#include "talus/sim/simulation.hpp"
+
+namespace talus::sim {
+
+struct FillReport {
+  std::optional<double> target_fraction;
+  double achieved_fraction = 0.0;
+  double mass = 0.0;  // kg
+  std::size_t count = 0;
+  int attempts = 0;
+  double settle_time = 0.0;  // s of settling before the release
+  bool settled = false;      // the rest criterion was met (or a fixed time was asked for)
+  double phi_bar = 0.0;      // the mixture's small-particle volume fraction as inserted
+};
+
+struct Accounting {
+  std::size_t inserted = 0;
+  std::size_t in_chute = 0;
+  std::size_t collected = 0;
+  std::size_t escaped = 0;
+  std::size_t escaped_through_wall = 0;
+  std::size_t escaped_over_rim = 0;
+  std::size_t escaped_behind_upper_end = 0;
+  std::size_t roughness_spheres = 0;
+  bool balanced() const { return inserted == in_chute + collected + escaped; }
+};
+
+struct ChuteResult {
+  RunResult settle;
+  RunResult flow;
+  double release_time = 0.0;  // simulation time of t = 0
+  double flow_time = 0.0;     // s from release to the end
+  bool emptied = false;       // ended because the chute emptied
+  FillReport fill;
+  double inflow_mass = 0.0;
+  std::vector<insert::ExitRecord> records;
+  std::vector<insert::Escape> escapes;
+  std::vector<measure::SectionMonitor> monitors;
+  measure::Collection layers;
+  measure::Collection ballistic;
+  Accounting particles;
+  double max_overlap_ratio = 0.0;
+  PhaseTimes phase_times;
+  std::size_t neighbor_builds = 0;
+};
+
+struct ChuteRunOptions {
+  std::span<Observer* const> observers;  // writers: see every step of both phases
+  bool progress = false;
+};
+
+// Throws InputError when the fill cannot be placed (it does not fit behind the gate).
+ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options);
+
+// The volume of a bed filled to fraction f at the gate with a level (horizontal) free
+// surface, held by the gate on the inclined base (m^3, bulk, not solid).
+double bed_volume(const geometry::Chute& chute, double fraction);
+
+}  // namespace talus::sim

@@ -1,0 +1,118 @@
+#!/usr/bin/python3
+"""Draw the figures of a chute run from the files in its output folder:
+bins.png (phi of the small particles and mass per bin, both bin methods), monitors.png
+(per monitor: mean streamwise and transverse velocity per species and phi against time) and
+discharge.png (mass out of the exit against time). Exits 3 when matplotlib is missing."""
+
+import csv
+import glob
+import json
+import os
+import sys
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    print("plot_chute.py: python3-matplotlib is not installed", file=sys.stderr)
+    sys.exit(3)
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def bins_figure(out, summary):
+    rows = read_csv(os.path.join(out, "bins.csv"))
+    phi_bar = summary["fill"]["phi_bar"]
+    fig, (ax_phi, ax_mass) = plt.subplots(1, 2, figsize=(10, 4.2))
+    methods = ["ballistic", "layers"]
+    width = 0.38
+    for m, method in enumerate(methods):
+        r = [x for x in rows if x["method"] == method]
+        idx = [int(x["bin"]) for x in r]
+        pos = [i + (m - 0.5) * width for i in idx]
+        s = summary["collection_methods"][method]["segregation_intensity"]
+        ax_phi.bar(pos, [float(x["phi"]) for x in r], width, label=f"{method} (S = {s:.3f})")
+        ax_mass.bar(pos, [1e3 * float(x["mass"]) for x in r], width, label=method)
+    ax_phi.axhline(phi_bar, color="k", ls="--", lw=1, label=f"mixture, phi_bar = {phi_bar:.3f}")
+    ax_phi.set_xlabel("bin (1 = bottom of the flow)")
+    ax_phi.set_ylabel("volume fraction of small particles, phi")
+    ax_phi.set_title("Small particles per bin")
+    ax_mass.set_xlabel("bin (1 = bottom of the flow)")
+    ax_mass.set_ylabel("mass / g")
+    ax_mass.set_title("Mass per bin")
+    for ax in (ax_phi, ax_mass):
+        ax.set_xticks(sorted({int(x["bin"]) for x in rows}))
+        ax.legend(fontsize=9)
+        ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "bins.png"), dpi=120)
+    plt.close(fig)
+
+
+def monitors_figure(out, summary):
+    files = sorted(glob.glob(os.path.join(out, "monitor_*.csv")))
+    if not files:
+        return
+    labels = [s["label"] for s in summary["species"]]
+    positions = [m["position"] for m in summary["case"].get("monitors", [])]
+    fig, axes = plt.subplots(len(files), 3, figsize=(13, 3.6 * len(files)), squeeze=False)
+    for row, path in enumerate(files):
+        data = read_csv(path)
+        t = [float(d["time"]) for d in data]
+        where = f"s = {positions[row]} m" if row < len(positions) else os.path.basename(path)
+        for col, (key, name) in enumerate([("vs", "streamwise velocity v_s / (m/s)"),
+                                           ("vt", "transverse velocity v_t / (m/s)")]):
+            ax = axes[row][col]
+            for lab in labels:
+                if f"count_{lab}" not in data[0] or all(int(d[f"count_{lab}"]) == 0 for d in data):
+                    continue
+                ax.plot(t, [float(d[f"{key}_{lab}"]) for d in data], label=lab.replace("_", " "))
+            ax.set_xlabel("time since release / s")
+            ax.set_ylabel(name)
+            ax.set_title(f"Monitor at {where}")
+            ax.legend(fontsize=9)
+            ax.grid(alpha=0.3)
+        ax = axes[row][2]
+        ax.plot(t, [float(d["phi"]) for d in data], color="C2")
+        ax.axhline(summary["fill"]["phi_bar"], color="k", ls="--", lw=1, label="mixture")
+        ax.set_xlabel("time since release / s")
+        ax.set_ylabel("volume fraction of small particles, phi")
+        ax.set_title(f"Composition at {where}")
+        ax.set_ylim(0, 1)
+        ax.legend(fontsize=9)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "monitors.png"), dpi=110)
+    plt.close(fig)
+
+
+def discharge_figure(out):
+    data = read_csv(os.path.join(out, "discharge.csv"))
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([float(d["time"]) for d in data], [1e3 * float(d["mass_out"]) for d in data])
+    ax.set_xlabel("time since release / s")
+    ax.set_ylabel("mass out of the exit / g")
+    ax.set_title("Discharge")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "discharge.png"), dpi=120)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_chute.py OUTPUT_FOLDER")
+    out = sys.argv[1]
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    bins_figure(out, summary)
+    monitors_figure(out, summary)
+    discharge_figure(out)
+
+
+if __name__ == "__main__":
+    main()

@@ -5,7 +5,8 @@ function(talus_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE talus_lib GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_options(${name} PRIVATE ${TALUS_WARNINGS})
+  # Tests compare counts with fractions freely: no -Wconversion there.
+  target_compile_options(${name} PRIVATE ${TALUS_WARNINGS} -Wno-conversion)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 endfunction()
@@ -16,6 +17,8 @@ talus_test(unit_tests
   unit/test_history.cpp
   unit/test_neighbor.cpp
   unit/test_case_file.cpp
+  unit/test_chute_geometry.cpp
+  unit/test_fill_and_bins.cpp
 )
 talus_test(physics_tests
   physics/test_normal_impact.cpp
@@ -36,8 +39,11 @@ add_test(NAME cli.examples_run
 add_test(NAME cli.bad_input_exit_codes
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_cli_errors.py ${TALUS_BIN}
           ${CMAKE_CURRENT_BINARY_DIR}/cli_errors)
+add_test(NAME cli.tiny_chute_end_to_end
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_chute_run.py ${TALUS_BIN}
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-chute.toml ${CMAKE_CURRENT_BINARY_DIR}/tiny_chute)
 add_test(NAME style.clang_format
   COMMAND make -s -C ${PROJECT_SOURCE_DIR} format-check)
 # ctest runs tests side by side: one OpenMP thread each keeps the cores from being oversubscribed.
-set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes
+set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes cli.tiny_chute_end_to_end
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

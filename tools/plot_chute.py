@@ -74,7 +74,8 @@ def monitors_figure(out, summary):
             ax.set_xlabel("time since release / s")
             ax.set_ylabel(name)
             ax.set_title(f"Monitor at {where}")
-            ax.legend(fontsize=9)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=9)
             ax.grid(alpha=0.3)
         ax = axes[row][2]
         ax.plot(t, [float(d["phi"]) for d in data], color="C2")

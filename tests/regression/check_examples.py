@@ -6,6 +6,7 @@ import json
 import os
 import subprocess
 import sys
+import tomllib
 
 
 def main():
@@ -16,14 +17,26 @@ def main():
         name = os.path.splitext(os.path.relpath(case, examples))[0].replace(os.sep, "_")
         subprocess.run([talus, "check", case], check=True, stdout=subprocess.DEVNULL)
         dest = os.path.join(out, name)
-        steps = 20
         dt = float(subprocess.run([talus, "check", case], check=True, capture_output=True,
                                   text=True).stdout.split("time step ")[1].split(" s")[0])
+        with open(case, "rb") as f:
+            spec = tomllib.load(f)
+        # An inflow needs a few hundred steps before its first whole particle is due.
+        steps = 300 if "inflow" in spec else 20
+        extra = []
+        if "fill" in spec:  # settle for a few steps only
+            extra = ["--set", f"fill.settle.time={5 * dt!r}"]
         subprocess.run([talus, "run", case, "--out", dest, "--quiet",
-                        "--set", f"simulation.end_time={steps * dt!r}"], check=True)
+                        "--set", f"simulation.end_time={steps * dt!r}", *extra], check=True)
         with open(os.path.join(dest, "summary.json")) as f:
             summary = json.load(f)
-        assert summary["steps"] == steps, (case, summary["steps"])
+        flow_steps = summary["flow"]["steps"] if "chute" in spec else summary["steps"]
+        assert flow_steps == steps, (case, flow_steps)
+        if "chute" in spec:
+            p = summary["particles"]
+            assert p["balanced"], (case, p)
+            for name in ["bins.csv", "exit.csv", "discharge.csv", "chute.vtp"]:
+                assert os.path.getsize(os.path.join(dest, name)) > 0, (case, name)
         assert summary["particle_steps_per_second"] > 0, case
         print(f"{case}: {steps} steps ok")
 

@@ -32,7 +32,8 @@ CrossSection CrossSection::semicircle(double radius) {
 
 CrossSection CrossSection::rectangle(double width, double height) {
   CrossSection c("rectangle");
-  c.poly_ = {{-0.5 * width, height}, {-0.5 * width, 0.0}, {0.5 * width, 0.0}, {0.5 * width, height}};
+  c.poly_ = {
+      {-0.5 * width, height}, {-0.5 * width, 0.0}, {0.5 * width, 0.0}, {0.5 * width, height}};
   c.depth_ = height;
   return c;
 }
@@ -55,7 +56,8 @@ CrossSection CrossSection::trapezoid(double base_width, double half_angle_deg, d
 
 double CrossSection::half_width(double h) const {
   h = std::clamp(h, 0.0, depth_);
-  if (radius_ > 0.0) return std::sqrt(std::max(0.0, radius_ * radius_ - (radius_ - h) * (radius_ - h)));
+  if (radius_ > 0.0)
+    return std::sqrt(std::max(0.0, radius_ * radius_ - (radius_ - h) * (radius_ - h)));
   // Right half of the polyline: vertices from the bottom-right to the rim.
   const Point2* prev = nullptr;
   for (std::size_t k = poly_.size() / 2; k < poly_.size(); ++k) {
@@ -95,7 +97,8 @@ double CrossSection::wall_height(double t) const {
     const Point2 &a = poly_[k], &b = poly_[k + 1];
     const double lo = std::min(a.t, b.t), hi = std::max(a.t, b.t);
     if (t < lo || t > hi) continue;
-    best = std::min(best, hi > lo ? a.n + (b.n - a.n) * (t - a.t) / (b.t - a.t) : std::min(a.n, b.n));
+    best =
+        std::min(best, hi > lo ? a.n + (b.n - a.n) * (t - a.t) / (b.t - a.t) : std::min(a.n, b.n));
   }
   return best;
 }

@@ -5,7 +5,8 @@
 // from the surface towards x. A plane is one-sided (a half-space: distance is signed, so a
 // sphere that has passed through it is still pushed back); the bounded shapes are thin
 // two-sided sheets, exact up to their edges, where the nearest point is on the edge.
-// ChuteSurface (chute_surface.hpp) is the swept chute wall. A triangle mesh fits the same interface, with the triangle index as the primitive.
+// ChuteSurface (chute_surface.hpp) is the swept chute wall. A triangle mesh fits the same
+// interface, with the triangle index as the primitive.
 
 #include <algorithm>
 #include <cstdint>

@@ -12,7 +12,8 @@ double volume_of(const MixSpecies& s) { return core::sphere_volume(0.5 * s.diame
 
 std::vector<std::size_t> counts_for_volume(const std::vector<MixSpecies>& mix, double volume) {
   std::vector<std::size_t> n;
-  for (const auto& s : mix) n.push_back(static_cast<std::size_t>(std::llround(s.fraction * volume / volume_of(s))));
+  for (const auto& s : mix)
+    n.push_back(static_cast<std::size_t>(std::llround(s.fraction * volume / volume_of(s))));
   return n;
 }
 
@@ -51,7 +52,8 @@ std::vector<std::size_t> counts_for_total(const std::vector<MixSpecies>& mix, st
 double volume_fraction(const std::vector<MixSpecies>& mix, const std::vector<std::size_t>& counts,
                        std::size_t k) {
   double all = 0.0;
-  for (std::size_t j = 0; j < mix.size(); ++j) all += static_cast<double>(counts[j]) * volume_of(mix[j]);
+  for (std::size_t j = 0; j < mix.size(); ++j)
+    all += static_cast<double>(counts[j]) * volume_of(mix[j]);
   return all > 0.0 ? static_cast<double>(counts[k]) * volume_of(mix[k]) / all : 0.0;
 }
 

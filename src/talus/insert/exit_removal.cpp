@@ -17,7 +17,8 @@ void ExitRemoval::update(sim::Simulation& sim) {
     const geometry::Place place = chute_.classify(p.x[i], p.radius[i]);
     if (place == geometry::Place::kInside) continue;
     if (place == geometry::Place::kPastExit) {
-      const bool seen = std::find(recorded_ids_.begin(), recorded_ids_.end(), p.id[i]) != recorded_ids_.end();
+      const bool seen =
+          std::find(recorded_ids_.begin(), recorded_ids_.end(), p.id[i]) != recorded_ids_.end();
       if (!seen) {
         // Back to the moment the centre crossed s = L, within this step.
         const double back = p.v[i].x > 0.0 ? std::min(dt, (p.x[i].x - L) / p.v[i].x) : 0.0;
@@ -34,7 +35,8 @@ void ExitRemoval::update(sim::Simulation& sim) {
         recorded_ids_.push_back(p.id[i]);
       }
       // Clear of the lip: nothing there can touch it any more.
-      if (p.x[i].x > L + 4.0 * p.radius[i] || chute_.height_above_base({L, p.x[i].y, p.x[i].z}) < -4.0 * p.radius[i]) {
+      if (p.x[i].x > L + 4.0 * p.radius[i] ||
+          chute_.height_above_base({L, p.x[i].y, p.x[i].z}) < -4.0 * p.radius[i]) {
         flag_[i] = 1;
         any = true;
         recorded_ids_.erase(std::find(recorded_ids_.begin(), recorded_ids_.end(), p.id[i]));

@@ -10,12 +10,17 @@
 namespace talus::insert {
 
 Inflow::Inflow(const geometry::Chute& chute, sim::InflowSpec spec, double batch_interval)
-    : chute_(chute), spec_(std::move(spec)), interval_(batch_interval), owed_(spec_.mix.size(), 0.0), rng_(spec_.seed),
+    : chute_(chute),
+      spec_(std::move(spec)),
+      interval_(batch_interval),
+      owed_(spec_.mix.size(), 0.0),
+      rng_(spec_.seed),
       inserted_counts_(spec_.mix.size(), 0) {}
 
 bool Inflow::backlog_empty() const {
   for (std::size_t k = 0; k < owed_.size(); ++k) {
-    if (owed_[k] >= core::sphere_mass(0.5 * spec_.mix[k].diameter, spec_.mix[k].density)) return false;
+    if (owed_[k] >= core::sphere_mass(0.5 * spec_.mix[k].diameter, spec_.mix[k].density))
+      return false;
   }
   return true;
 }

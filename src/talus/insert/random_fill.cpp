@@ -14,7 +14,8 @@ namespace {
 class OccupancyGrid {
  public:
   OccupancyGrid(const core::Vec3& lo, const core::Vec3& hi, double cell) : lo_(lo), cell_(cell) {
-    for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) / cell)));
+    for (int a = 0; a < 3; ++a)
+      dims_[a] = std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) / cell)));
     cells_.resize(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2]);
   }
 
@@ -30,7 +31,8 @@ class OccupancyGrid {
     for (int z = std::max(0, c[2] - 1); z <= std::min(dims_[2] - 1, c[2] + 1); ++z)
       for (int y = std::max(0, c[1] - 1); y <= std::min(dims_[1] - 1, c[1] + 1); ++y)
         for (int xx = std::max(0, c[0] - 1); xx <= std::min(dims_[0] - 1, c[0] + 1); ++xx)
-          for (std::size_t k : cells_[(static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + xx]) {
+          for (std::size_t k :
+               cells_[(static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + xx]) {
             const double cut = r + items_[k].r;
             if (core::norm2(items_[k].x - x) < cut * cut) return false;
           }
@@ -46,7 +48,8 @@ class OccupancyGrid {
     return std::clamp(static_cast<int>((x[a] - lo_[a]) / cell_), 0, dims_[a] - 1);
   }
   std::size_t index(const core::Vec3& x) const {
-    return (static_cast<std::size_t>(coord(x, 2)) * dims_[1] + coord(x, 1)) * dims_[0] + coord(x, 0);
+    return (static_cast<std::size_t>(coord(x, 2)) * dims_[1] + coord(x, 1)) * dims_[0] +
+           coord(x, 0);
   }
   core::Vec3 lo_;
   double cell_;
@@ -76,7 +79,8 @@ std::vector<state::ParticleInit> random_fill(const std::vector<MixSpecies>& mix,
   for (std::size_t i = 0; i < existing.size(); ++i) {
     bool near = true;
     for (int a = 0; a < 3; ++a)
-      near = near && existing.x[i][a] > region.lo[a] - 2.0 * r_max && existing.x[i][a] < region.hi[a] + 2.0 * r_max;
+      near = near && existing.x[i][a] > region.lo[a] - 2.0 * r_max &&
+             existing.x[i][a] < region.hi[a] + 2.0 * r_max;
     if (near) grid.add(existing.x[i], existing.radius[i]);
   }
 
@@ -86,7 +90,8 @@ std::vector<state::ParticleInit> random_fill(const std::vector<MixSpecies>& mix,
     const double r = 0.5 * mix[k].diameter;
     bool placed = false;
     for (int attempt = 0; attempt < max_tries && !placed; ++attempt) {
-      const core::Vec3 x{rng.uniform(region.lo.x, region.hi.x), rng.uniform(region.lo.y, region.hi.y),
+      const core::Vec3 x{rng.uniform(region.lo.x, region.hi.x),
+                         rng.uniform(region.lo.y, region.hi.y),
                          rng.uniform(region.lo.z, region.hi.z)};
       if (!region.contains(x, r) || !grid.free(x, r)) continue;
       grid.add(x, r);
@@ -99,9 +104,10 @@ std::vector<state::ParticleInit> random_fill(const std::vector<MixSpecies>& mix,
       placed = true;
     }
     if (!placed)
-      throw FillError(fmt::format("no free place for particle {} of {} after {} tries: the region "
-                                  "is too full for a random fill",
-                                  out.size() + 1, order.size(), max_tries));
+      throw FillError(
+          fmt::format("no free place for particle {} of {} after {} tries: the region "
+                      "is too full for a random fill",
+                      out.size() + 1, order.size(), max_tries));
   }
   return out;
 }

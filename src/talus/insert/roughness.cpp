@@ -30,28 +30,33 @@ std::vector<state::ParticleInit> roughness_spheres(const geometry::Chute& chute,
     // Square grid in (s, u) of spacing a: coverage = pi r^2 / a^2.
     const double a = std::sqrt(core::kPi * r * r / spec.coverage);
     if (a < spec.diameter)
-      throw FillError(fmt::format("roughness coverage {} needs spheres closer than a diameter "
-                                  "(regular grids reach at most {:.3f})",
-                                  spec.coverage, core::kPi / 4.0));
+      throw FillError(
+          fmt::format("roughness coverage {} needs spheres closer than a diameter "
+                      "(regular grids reach at most {:.3f})",
+                      spec.coverage, core::kPi / 4.0));
     for (double s = 0.5 * a; s < length; s += a)
       for (double u = 0.5 * a; u < perimeter; u += a) out.push_back(place(s, u));
     return out;
   }
   if (spec.coverage > 0.5)
-    throw FillError(fmt::format("random roughness coverage {} is above 0.5, near the jamming "
-                                "limit of random placement (0.547); use pattern = \"regular\"",
-                                spec.coverage));
-  const auto n = static_cast<std::size_t>(std::llround(spec.coverage * length * perimeter / (core::kPi * r * r)));
+    throw FillError(
+        fmt::format("random roughness coverage {} is above 0.5, near the jamming "
+                    "limit of random placement (0.547); use pattern = \"regular\"",
+                    spec.coverage));
+  const auto n = static_cast<std::size_t>(
+      std::llround(spec.coverage * length * perimeter / (core::kPi * r * r)));
   core::Rng rng(spec.seed);
   // Random sequential placement in the (s, u) plane, kept apart by a diameter there.
   const double cell = spec.diameter;
-  const int ns = static_cast<int>(std::ceil(length / cell)), nu = static_cast<int>(std::ceil(perimeter / cell));
+  const int ns = static_cast<int>(std::ceil(length / cell)),
+            nu = static_cast<int>(std::ceil(perimeter / cell));
   std::vector<std::vector<std::pair<double, double>>> grid(static_cast<std::size_t>(ns) * nu);
   for (std::size_t k = 0; k < n; ++k) {
     bool ok = false;
     for (int attempt = 0; attempt < 1000 && !ok; ++attempt) {
       const double s = rng.uniform(0.0, length), u = rng.uniform(0.0, perimeter);
-      const int cs = std::min(ns - 1, static_cast<int>(s / cell)), cu = std::min(nu - 1, static_cast<int>(u / cell));
+      const int cs = std::min(ns - 1, static_cast<int>(s / cell)),
+                cu = std::min(nu - 1, static_cast<int>(u / cell));
       ok = true;
       for (int i = std::max(0, cs - 1); i <= std::min(ns - 1, cs + 1) && ok; ++i)
         for (int j = std::max(0, cu - 1); j <= std::min(nu - 1, cu + 1) && ok; ++j)

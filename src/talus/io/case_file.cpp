@@ -188,7 +188,9 @@ Case parse_case(std::string_view text, const std::string& name,
   if (!(c.end_time > 0.0)) sim->fail("end_time", fmt::format("must be > 0 s, got {}", c.end_time));
   const bool chute = root.has("chute");
   if (chute && sim->has("gravity"))
-    sim->fail("gravity", "a chute case tilts gravity by chute.inclination_deg; set its size with chute.gravity");
+    sim->fail(
+        "gravity",
+        "a chute case tilts gravity by chute.inclination_deg; set its size with chute.gravity");
   c.settings.gravity = chute ? Vec3{} : sim->vec3_or("gravity", {0.0, 0.0, -9.81});
 
   std::vector<state::Material> materials;

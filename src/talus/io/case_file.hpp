@@ -66,7 +66,9 @@ struct SpeciesTiming {
 };
 
 struct TimingReport {
-  double typical_speed = 0.0;  // m/s: the larger of 1 m/s and the fastest initial particle
+  // m/s: the larger of 1 m/s and the fastest initial particle. Impacts (normal approach
+  // speeds) in a chute flow are far slower than its down-slope speed, so 1 m/s covers them.
+  double typical_speed = 0.0;
   std::vector<SpeciesTiming> species;
 };
 

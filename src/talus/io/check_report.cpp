@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include "talus/core/constants.hpp"
+#include "talus/sim/chute_run.hpp"
+
 namespace talus::io {
 
 std::string check_report(const Case& c) {
@@ -28,7 +31,43 @@ std::string check_report(const Case& c) {
         "of the sphere-sphere and sphere-wall contacts)\n",
         t.typical_speed);
   }
-  const double ps = steps * static_cast<double>(c.particles.size());
+  double particles = static_cast<double>(c.particles.size());
+  if (c.chute) {
+    const auto& cc = *c.chute;
+    const geometry::Chute chute(cc.chute);
+    out += fmt::format("\nchute: {} m at {} degrees, {} cross-section {} m deep, {} base{}\n",
+                       cc.chute.length, cc.chute.inclination_deg, cc.chute.section->shape(),
+                       cc.chute.section->depth(), cc.chute.base->kind(),
+                       cc.chute.gate > 0 ? fmt::format(", gate at s = {} m", cc.chute.gate) : "");
+    if (cc.fill) {
+      double per_particle = 0.0;  // mean solid volume per particle of the mixture
+      double sum = 0.0;
+      for (const auto& m : cc.fill->mix) sum += m.fraction / core::sphere_volume(0.5 * m.diameter);
+      per_particle = 1.0 / sum;
+      if (cc.fill->mode == sim::FillSpec::Mode::kFraction) {
+        const double volume = 0.6 * sim::bed_volume(chute, cc.fill->target);
+        particles = volume / per_particle;
+        out += fmt::format(
+            "fill: f = {} at the gate: about {:.0f} particles ({:.3g} kg), settled packing 0.6 "
+            "assumed\n",
+            cc.fill->target, particles, volume * cc.fill->mix.front().density);
+      } else if (cc.fill->mode == sim::FillSpec::Mode::kCount) {
+        particles = cc.fill->target;
+      } else {
+        double rho = 0.0;
+        for (const auto& m : cc.fill->mix) rho += m.fraction * m.density;
+        particles = cc.fill->target / rho / per_particle;
+      }
+    }
+    if (cc.inflow)
+      out += fmt::format("inflow: {} kg/s at s = {} m for {} s\n", cc.inflow->rate,
+                         cc.inflow->position, cc.inflow->duration);
+    if (cc.roughness)
+      out += fmt::format("roughness: spheres of {} m at coverage {} ({})\n", cc.roughness->diameter,
+                         cc.roughness->coverage, cc.roughness->regular ? "regular" : "random");
+  }
+  // Settling is not counted; the flow is counted as if every particle stayed to the end.
+  const double ps = steps * particles;
   out += fmt::format(
       "\nestimated cost: {:.3g} particle-steps, about {:.3g} s on one core at "
       "{:.2g} particle-steps/s\n",

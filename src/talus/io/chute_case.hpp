@@ -10,7 +10,6 @@ namespace talus::io {
 
 // Reads the chute tables into c.chute, adds their species, sets gravity from the
 // inclination and puts the chute's walls in c.walls (for the checks; the run builds them).
-void read_chute_case(TableReader& root, Case& c,
-                     const std::vector<state::Material>& materials);
+void read_chute_case(TableReader& root, Case& c, const std::vector<state::Material>& materials);
 
 }  // namespace talus::io

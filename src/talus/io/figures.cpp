@@ -20,7 +20,8 @@ std::string draw_chute_figures(const std::filesystem::path& out_dir) {
   const std::filesystem::path python = "/usr/bin/python3";
   const std::filesystem::path script = tools_dir() / "plot_chute.py";
   if (!std::filesystem::exists(python)) return "figures skipped: /usr/bin/python3 is not installed";
-  if (!std::filesystem::exists(script)) return fmt::format("figures skipped: {} not found", script.string());
+  if (!std::filesystem::exists(script))
+    return fmt::format("figures skipped: {} not found", script.string());
   std::vector<std::string> args = {python.string(), script.string(), out_dir.string()};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -30,9 +31,11 @@ std::string draw_chute_figures(const std::filesystem::path& out_dir) {
     return "figures skipped: could not start python3";
   int status = 0;
   waitpid(pid, &status, 0);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return fmt::format("figures in {}", out_dir.string());
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+    return fmt::format("figures in {}", out_dir.string());
   if (WIFEXITED(status) && WEXITSTATUS(status) == 3)
-    return "figures skipped: python3-matplotlib is not installed (apt-get install python3-matplotlib)";
+    return "figures skipped: python3-matplotlib is not installed (apt-get install "
+           "python3-matplotlib)";
   return "figures failed: see the message of tools/plot_chute.py above";
 }
 

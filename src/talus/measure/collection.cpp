@@ -13,7 +13,8 @@ std::vector<int> layer_bins(const std::vector<insert::ExitRecord>& records, int 
   const std::size_t n = records.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return records[a].time < records[b].time; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return records[a].time < records[b].time; });
   constexpr std::size_t kMinWindow = 30;
   std::vector<int> bin(n, 0);
   std::vector<double> tops;
@@ -28,7 +29,8 @@ std::vector<int> layer_bins(const std::vector<insert::ExitRecord>& records, int 
       half *= 2.0;
     }
     tops.clear();
-    for (std::size_t k = lo; k <= hi; ++k) tops.push_back(records[order[k]].height + records[order[k]].radius);
+    for (std::size_t k = lo; k <= hi; ++k)
+      tops.push_back(records[order[k]].height + records[order[k]].radius);
     const std::size_t q = static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1));
     std::nth_element(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(q), tops.end());
     const double depth = tops[q];
@@ -58,11 +60,13 @@ std::vector<double> landing_distances(const std::vector<insert::ExitRecord>& rec
   return out;
 }
 
-std::vector<int> ballistic_bins(const std::vector<double>& landing, const std::vector<double>& walls) {
+std::vector<int> ballistic_bins(const std::vector<double>& landing,
+                                const std::vector<double>& walls) {
   std::vector<int> bin;
   bin.reserve(landing.size());
   for (double x : landing)
-    bin.push_back(static_cast<int>(std::upper_bound(walls.begin(), walls.end(), x) - walls.begin()));
+    bin.push_back(
+        static_cast<int>(std::upper_bound(walls.begin(), walls.end(), x) - walls.begin()));
   return bin;
 }
 
@@ -70,7 +74,8 @@ std::vector<double> equal_mass_walls(const std::vector<insert::ExitRecord>& reco
                                      const std::vector<double>& landing, int partitions) {
   std::vector<std::size_t> order(records.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return landing[a] < landing[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return landing[a] < landing[b]; });
   double total = 0.0;
   for (const auto& r : records) total += r.mass;
   std::vector<double> walls;
@@ -78,14 +83,16 @@ std::vector<double> equal_mass_walls(const std::vector<insert::ExitRecord>& reco
   int next = 1;
   for (std::size_t k = 0; k < order.size() && next < partitions; ++k) {
     acc += records[order[k]].mass;
-    if (acc >= total * next / partitions) {
+    // (relative tolerance: equal masses summed in any order must split evenly)
+    if (acc >= total * next / partitions * (1.0 - 1e-12)) {
       const double here = landing[order[k]];
       const double after = k + 1 < order.size() ? landing[order[k + 1]] : here;
       walls.push_back(0.5 * (here + after));
       ++next;
     }
   }
-  while (static_cast<int>(walls.size()) < partitions - 1) walls.push_back(walls.empty() ? 0.0 : walls.back());
+  while (static_cast<int>(walls.size()) < partitions - 1)
+    walls.push_back(walls.empty() ? 0.0 : walls.back());
   return walls;
 }
 
@@ -94,7 +101,8 @@ Collection tally(std::string method, const std::vector<insert::ExitRecord>& reco
                  std::size_t small_species, double phi_bar) {
   Collection c;
   c.method = std::move(method);
-  c.bins.assign(static_cast<std::size_t>(partitions), Bin{0.0, std::vector<std::size_t>(species_count, 0), 0.0});
+  c.bins.assign(static_cast<std::size_t>(partitions),
+                Bin{0.0, std::vector<std::size_t>(species_count, 0), 0.0});
   std::vector<double> small(partitions, 0.0), all(partitions, 0.0);
   for (std::size_t k = 0; k < records.size(); ++k) {
     const auto b = static_cast<std::size_t>(bin_of[k]);
@@ -118,13 +126,14 @@ Collection collect(const std::vector<insert::ExitRecord>& records, const geometr
                    const sim::CollectionSpec& spec, sim::CollectionSpec::Method method,
                    std::size_t species_count, std::size_t small_species, double phi_bar) {
   if (method == sim::CollectionSpec::Method::kLayers)
-    return tally("layers", records, layer_bins(records, spec.partitions), spec.partitions, species_count,
-                 small_species, phi_bar);
+    return tally("layers", records, layer_bins(records, spec.partitions), spec.partitions,
+                 species_count, small_species, phi_bar);
   const std::vector<double> landing = landing_distances(records, chute, spec.drop);
   const bool split = spec.walls.empty();
-  const std::vector<double> walls = split ? equal_mass_walls(records, landing, spec.partitions) : spec.walls;
-  Collection c = tally("ballistic", records, ballistic_bins(landing, walls), spec.partitions, species_count,
-                       small_species, phi_bar);
+  const std::vector<double> walls =
+      split ? equal_mass_walls(records, landing, spec.partitions) : spec.walls;
+  Collection c = tally("ballistic", records, ballistic_bins(landing, walls), spec.partitions,
+                       species_count, small_species, phi_bar);
   c.walls = walls;
   c.walls_from_mass_split = split;
   return c;

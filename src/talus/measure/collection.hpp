@@ -41,7 +41,8 @@ std::vector<double> landing_distances(const std::vector<insert::ExitRecord>& rec
                                       const geometry::Chute& chute, double drop);
 
 // Bin index by landing distance: walls ascending, bin k between walls k-1 and k.
-std::vector<int> ballistic_bins(const std::vector<double>& landing, const std::vector<double>& walls);
+std::vector<int> ballistic_bins(const std::vector<double>& landing,
+                                const std::vector<double>& walls);
 
 // Walls that split the records' mass into equal parts by landing distance.
 std::vector<double> equal_mass_walls(const std::vector<insert::ExitRecord>& records,

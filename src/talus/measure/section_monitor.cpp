@@ -16,7 +16,8 @@ void SectionMonitor::observe(const sim::Simulation& sim) {
   m.count.assign(species_, 0);
   m.mean_velocity.assign(species_, {});
   double small = 0.0, all = 0.0;
-  const double lo = spec_.position - 0.5 * spec_.thickness, hi = spec_.position + 0.5 * spec_.thickness;
+  const double lo = spec_.position - 0.5 * spec_.thickness,
+               hi = spec_.position + 0.5 * spec_.thickness;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_fixed(i) || p.x[i].x < lo || p.x[i].x >= hi) continue;
     ++m.count[p.species[i]];

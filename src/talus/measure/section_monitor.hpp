@@ -13,8 +13,8 @@
 namespace talus::measure {
 
 struct MonitorSample {
-  double time = 0.0;  // s since release
-  std::vector<std::size_t> count;  // per species
+  double time = 0.0;                      // s since release
+  std::vector<std::size_t> count;         // per species
   std::vector<core::Vec3> mean_velocity;  // per species (s, t, n), zero when none
   double phi = 0.0;
 };

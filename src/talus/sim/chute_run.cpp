@@ -19,9 +19,12 @@ namespace talus::sim {
 namespace {
 
 // Random loose packing aimed at when placing the fill (it then collapses and settles), and
-// the settled packing assumed for the first estimate of the material needed.
+// the solid fraction of the level-surface bed volume assumed for the first estimate of the
+// material needed. A random close packing is about 0.6, but the settled surface is not quite
+// level: with 0.6 the paper's chute reached f = 0.423 for 0.4 (and a small chute the same),
+// and since the bed volume grows as h^2.5, 0.55 aims at the target.
 constexpr double kLooseFraction = 0.25;
-constexpr double kSettledFraction = 0.6;
+constexpr double kSettledFraction = 0.55;
 
 std::size_t mobile_count(const Simulation& s) {
   std::size_t n = 0;
@@ -55,7 +58,8 @@ Simulation empty_chute(const io::Case& c, const geometry::Chute& chute, std::siz
 
 double solid_volume(const std::vector<insert::MixSpecies>& mix, const std::vector<std::size_t>& n) {
   double v = 0.0;
-  for (std::size_t k = 0; k < mix.size(); ++k) v += static_cast<double>(n[k]) * core::sphere_volume(0.5 * mix[k].diameter);
+  for (std::size_t k = 0; k < mix.size(); ++k)
+    v += static_cast<double>(n[k]) * core::sphere_volume(0.5 * mix[k].diameter);
   return v;
 }
 
@@ -74,7 +78,8 @@ void place_fill(Simulation& s, const geometry::Chute& chute, const FillSpec& fil
   region.contains = [&](const core::Vec3& x, double r) {
     return x.x > r && c.contains(x.y, x.z - chute.spec().base->elevation(x.x), r);
   };
-  for (const auto& p : insert::random_fill(fill.mix, counts, region, s.particles(), rng)) s.add_particle(p);
+  for (const auto& p : insert::random_fill(fill.mix, counts, region, s.particles(), rng))
+    s.add_particle(p);
 }
 
 }  // namespace
@@ -116,24 +121,33 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
     }
     for (int attempt = 1;; ++attempt) {
       switch (fill.mode) {
-        case FillSpec::Mode::kFraction: counts = insert::counts_for_volume(fill.mix, volume); break;
-        case FillSpec::Mode::kMass: counts = insert::counts_for_mass(fill.mix, fill.target); break;
-        case FillSpec::Mode::kCount: counts = insert::counts_for_total(fill.mix, static_cast<std::size_t>(fill.target)); break;
+        case FillSpec::Mode::kFraction:
+          counts = insert::counts_for_volume(fill.mix, volume);
+          break;
+        case FillSpec::Mode::kMass:
+          counts = insert::counts_for_mass(fill.mix, fill.target);
+          break;
+        case FillSpec::Mode::kCount:
+          counts = insert::counts_for_total(fill.mix, static_cast<std::size_t>(fill.target));
+          break;
       }
       sim.emplace(empty_chute(c, chute, roughness));
       try {
         place_fill(*sim, chute, fill, counts, rng);
       } catch (const insert::FillError& e) {
-        throw core::InputError("fill", 0, fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}",
-                                                      c.file, chute.spec().gate, e.what()));
+        throw core::InputError(
+            "fill", 0,
+            fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}", c.file,
+                        chute.spec().gate, e.what()));
       }
       exit = std::make_unique<insert::ExitRemoval>(chute);
       Updater* updaters[] = {exit.get()};
       std::unique_ptr<io::ProgressLine> progress;
       std::vector<Observer*> settle_obs = observers;
       if (options.progress) {
-        progress = std::make_unique<io::ProgressLine>(fmt::format("settling (fill {})", attempt), 0.0,
-                                                      fill.settle_time > 0 ? fill.settle_time : fill.max_settle_time, stderr);
+        progress = std::make_unique<io::ProgressLine>(
+            fmt::format("settling (fill {})", attempt), 0.0,
+            fill.settle_time > 0 ? fill.settle_time : fill.max_settle_time, stderr);
         settle_obs.push_back(progress.get());
       }
       const double t_end = fill.settle_time > 0.0 ? fill.settle_time : fill.max_settle_time;
@@ -156,12 +170,14 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
           std::fabs(out.fill.achieved_fraction - fill.target) <= fill.tolerance)
         break;
       // The bed keeps its shape closely enough that scaling by the bed volume converges.
-      volume *= bed_volume(chute, fill.target) / std::max(1e-12, bed_volume(chute, out.fill.achieved_fraction));
+      volume *= bed_volume(chute, fill.target) /
+                std::max(1e-12, bed_volume(chute, out.fill.achieved_fraction));
     }
     out.fill.count = 0;
     for (std::size_t k = 0; k < fill.mix.size(); ++k) {
       out.fill.count += counts[k];
-      out.fill.mass += static_cast<double>(counts[k]) * core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
+      out.fill.mass += static_cast<double>(counts[k]) *
+                       core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
     }
     out.fill.phi_bar = insert::volume_fraction(fill.mix, counts, cc.small_mix);
     out.particles.inserted = out.fill.count;
@@ -174,7 +190,8 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
   // t = 0: the gate opens (or the inflow starts).
   out.release_time = sim->time();
   exit->set_release_time(out.release_time);
-  for (const MonitorSpec& m : cc.monitors) out.monitors.emplace_back(m, n_species, cc.small_species);
+  for (const MonitorSpec& m : cc.monitors)
+    out.monitors.emplace_back(m, n_species, cc.small_species);
   for (auto& m : out.monitors) m.set_release_time(out.release_time);
 
   std::unique_ptr<insert::Inflow> inflow;
@@ -188,7 +205,8 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
   for (auto& m : out.monitors) flow_obs.push_back(&m);
   std::unique_ptr<io::ProgressLine> progress;
   if (options.progress) {
-    progress = std::make_unique<io::ProgressLine>("flow", out.release_time, out.release_time + c.end_time, stderr);
+    progress = std::make_unique<io::ProgressLine>("flow", out.release_time,
+                                                  out.release_time + c.end_time, stderr);
     flow_obs.push_back(progress.get());
   }
   Loop loop{updaters, flow_obs, {}, true};
@@ -196,7 +214,8 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
     if (inflow && !inflow->finished(s.time() - out.release_time)) return false;
     const std::size_t inserted = inflow ? inflow->inserted() : out.particles.inserted;
     const std::size_t left = mobile_count(s) - exit->pending();
-    return static_cast<double>(left) <= cc.collection.empty_fraction * static_cast<double>(inserted);
+    return static_cast<double>(left) <=
+           cc.collection.empty_fraction * static_cast<double>(inserted);
   };
   out.flow = run_until(*sim, out.release_time + c.end_time, loop);
   out.flow_time = sim->time() - out.release_time;
@@ -224,10 +243,11 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
     phi_bar = insert::volume_fraction(cc.inflow->mix, inflow->inserted_counts(), cc.small_mix);
     out.fill.phi_bar = phi_bar;
   }
-  out.layers = measure::collect(out.records, chute, cc.collection, CollectionSpec::Method::kLayers, n_species,
-                                cc.small_species, phi_bar);
-  out.ballistic = measure::collect(out.records, chute, cc.collection, CollectionSpec::Method::kBallistic,
-                                   n_species, cc.small_species, phi_bar);
+  out.layers = measure::collect(out.records, chute, cc.collection, CollectionSpec::Method::kLayers,
+                                n_species, cc.small_species, phi_bar);
+  out.ballistic =
+      measure::collect(out.records, chute, cc.collection, CollectionSpec::Method::kBallistic,
+                       n_species, cc.small_species, phi_bar);
   out.max_overlap_ratio = sim->max_overlap_ratio();
   out.phase_times = sim->phase_times();
   out.neighbor_builds = sim->neighbor_builds();

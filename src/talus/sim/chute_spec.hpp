@@ -26,17 +26,17 @@ struct FillSpec {
   double target = 0.0;  // fill fraction, kg, or particles
   std::vector<insert::MixSpecies> mix;
   std::uint64_t seed = 1;
-  double settle_time = 0.0;     // s; > 0: settle exactly this long
-  double rest_speed = 0.005;    // m/s: settled when the RMS speed falls below this
+  double settle_time = 0.0;      // s; > 0: settle exactly this long
+  double rest_speed = 0.005;     // m/s: settled when the RMS speed falls below this
   double max_settle_time = 1.0;  // s
-  double tolerance = 0.03;      // |achieved - target| fill fraction accepted
+  double tolerance = 0.03;       // |achieved - target| fill fraction accepted
   int max_attempts = 3;
 };
 
 struct InflowSpec {
-  double position = 0.0;  // s of the inlet, m
-  double rate = 0.0;      // kg/s
-  double duration = 0.0;  // s (or from mass)
+  double position = 0.0;                // s of the inlet, m
+  double rate = 0.0;                    // kg/s
+  double duration = 0.0;                // s (or from mass)
   std::vector<insert::MixSpecies> mix;  // fraction = mass fraction
   std::uint64_t seed = 1;
 };
@@ -45,8 +45,8 @@ struct CollectionSpec {
   enum class Method { kBallistic, kLayers };
   Method method = Method::kBallistic;
   int partitions = 3;
-  double drop = 0.1;          // m below the exit lip, ballistic bin
-  std::vector<double> walls;  // m from the lip, ballistic; empty: split the mass equally
+  double drop = 0.1;              // m below the exit lip, ballistic bin
+  std::vector<double> walls;      // m from the lip, ballistic; empty: split the mass equally
   double empty_fraction = 0.005;  // the chute counts as empty below this share of the inserted
 };
 

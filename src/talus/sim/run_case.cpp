@@ -27,8 +27,8 @@ namespace {
 std::vector<std::unique_ptr<Observer>> writers(const io::Case& c, const RunOptions& options) {
   std::vector<std::unique_ptr<Observer>> w;
   if (c.trajectory.enabled)
-    w.push_back(std::make_unique<io::TrajectoryWriter>(options.out_dir / "trajectory.csv", c.trajectory.ids,
-                                                       c.trajectory.every));
+    w.push_back(std::make_unique<io::TrajectoryWriter>(options.out_dir / "trajectory.csv",
+                                                       c.trajectory.ids, c.trajectory.every));
   if (c.vtk.enabled) w.push_back(std::make_unique<io::VtkWriter>(options.out_dir, c.vtk.every));
   return w;
 }
@@ -52,12 +52,14 @@ CaseResult run_chute_case(const io::Case& c, const RunOptions& options, int thre
   out.run = f.run;
   out.summary = io::make_summary(c, f);
   for (auto&& [k, v] : io::chute_summary(c, r)) out.summary.insert_or_assign(k, v);
-  out.summary.insert("settle", toml::table{{"steps", static_cast<std::int64_t>(r.settle.steps)},
-                                           {"wall_time", r.settle.wall_time},
-                                           {"particle_steps_per_second", r.settle.particle_steps_per_second()}});
-  out.summary.insert("flow", toml::table{{"steps", static_cast<std::int64_t>(r.flow.steps)},
-                                         {"wall_time", r.flow.wall_time},
-                                         {"particle_steps_per_second", r.flow.particle_steps_per_second()}});
+  out.summary.insert(
+      "settle", toml::table{{"steps", static_cast<std::int64_t>(r.settle.steps)},
+                            {"wall_time", r.settle.wall_time},
+                            {"particle_steps_per_second", r.settle.particle_steps_per_second()}});
+  out.summary.insert(
+      "flow", toml::table{{"steps", static_cast<std::int64_t>(r.flow.steps)},
+                          {"wall_time", r.flow.wall_time},
+                          {"particle_steps_per_second", r.flow.particle_steps_per_second()}});
   io::write_chute_files(options.out_dir, c, r);
   io::write_file_atomically(options.out_dir / "summary.json", io::to_json(out.summary));
   if (options.figures) out.figures = io::draw_chute_figures(options.out_dir);
@@ -74,7 +76,8 @@ CaseResult run_case(const io::Case& c, const RunOptions& options) {
 
   Simulation sim = build_simulation(c);
   auto owned = writers(c, options);
-  if (options.progress) owned.push_back(std::make_unique<io::ProgressLine>("run", 0.0, c.end_time, stderr));
+  if (options.progress)
+    owned.push_back(std::make_unique<io::ProgressLine>("run", 0.0, c.end_time, stderr));
   std::vector<Observer*> view;
   for (auto& o : owned) view.push_back(o.get());
 

@@ -5,6 +5,7 @@ function(talus_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE talus_lib GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE TALUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Tests compare counts with fractions freely: no -Wconversion there.
   target_compile_options(${name} PRIVATE ${TALUS_WARNINGS} -Wno-conversion)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
@@ -19,6 +20,7 @@ talus_test(unit_tests
   unit/test_case_file.cpp
   unit/test_chute_geometry.cpp
   unit/test_fill_and_bins.cpp
+  unit/test_chute_case.cpp
 )
 talus_test(physics_tests
   physics/test_normal_impact.cpp

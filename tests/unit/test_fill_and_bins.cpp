@@ -127,6 +127,18 @@ TEST(Collection, LayersSplitTheLocalDepth) {
   for (int k = 0; k < 40; ++k) EXPECT_EQ(bins2[k], bins[k]) << k;
 }
 
+TEST(Collection, LayersAreSizeNeutralForGrainsOnTheWall) {
+  // A single layer of small and large grains, all lying on the wall: one layer, S = 0.
+  std::vector<insert::ExitRecord> recs;
+  for (int k = 0; k < 60; ++k)
+    recs.push_back(k % 2 ? record(0.1, 0, 0.001) : record(0.1, 1, 0.0015));
+  const auto bins = measure::layer_bins(recs, 3);
+  for (int b : bins) EXPECT_EQ(b, 0);
+  const auto c = measure::tally("layers", recs, bins, 3, 2, 0, 0.3);
+  EXPECT_EQ(c.segregation_intensity, std::fabs(c.bins[0].phi - 0.3));  // empty bins left out
+  EXPECT_EQ(c.bins[1].counts[0] + c.bins[1].counts[1], 0u);
+}
+
 TEST(Collection, BallisticLandingIsTheProjectile) {
   geometry::ChuteSpec spec;
   spec.length = 1.3;

@@ -114,7 +114,7 @@ std::vector<insert::MixSpecies> read_mix(TableReader& parent, std::string_view f
     mix.push_back(m);
   }
   if (std::fabs(sum - 1.0) > 1e-6)
-    parent.fail("species", fmt::format("the {}s add up to {}, not 1", fraction_key, sum));
+    parent.fail("species", fmt::format("the {}s add up to {:.6g}, not 1", fraction_key, sum));
   return mix;
 }
 

@@ -34,7 +34,10 @@ std::vector<int> layer_bins(const std::vector<insert::ExitRecord>& records, int 
     const std::size_t q = static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1));
     std::nth_element(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(q), tops.end());
     const double depth = tops[q];
-    const double frac = depth > 0.0 ? records[order[rank]].height / depth : 0.0;
+    // The grain's lowest point, not its centre: grains lying side by side on the wall share
+    // a layer whatever their size (centres would put small grains lower by their size alone).
+    const auto& r = records[order[rank]];
+    const double frac = depth > 0.0 ? std::max(0.0, r.height - r.radius) / depth : 0.0;
     bin[order[rank]] = std::clamp(static_cast<int>(frac * partitions), 0, partitions - 1);
   }
   return bin;
@@ -113,10 +116,11 @@ Collection tally(std::string method, const std::vector<insert::ExitRecord>& reco
     all[b] += v;
     if (r.species == small_species) small[b] += v;
   }
+  // S over the bins that hold anything: an empty bin has no composition.
   std::vector<double> phi;
   for (int b = 0; b < partitions; ++b) {
     c.bins[b].phi = small_fraction(small[b], all[b]);
-    phi.push_back(c.bins[b].phi);
+    if (all[b] > 0.0) phi.push_back(c.bins[b].phi);
   }
   c.segregation_intensity = segregation_intensity(phi, phi_bar);
   return c;

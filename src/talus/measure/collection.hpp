@@ -1,9 +1,9 @@
 #pragma once
 // The collection bin (PHYSICS.md section 5): the recorded exits assigned to n partitions,
 // bin 1 (index 0) the bottom of the flow, bin n the top, in two ways:
-// - layers: by the height above the wall at which the particle crossed the exit plane, in n
-//   equal layers of the local flow depth. The depth is the 90th percentile of the crossing
-//   heights of the grains' tops within a time window around the crossing, widened until it
+// - layers: by the height above the wall of the grain's lowest point as it crossed the exit
+//   plane, in n equal layers of the local flow depth. The depth is the 90th percentile of the
+//   crossing heights of the grains' tops within a time window around the crossing, widened until it
 //   holds at least 30 grains: one grain thrown high cannot move it, and a thin fast sheet
 //   of a few grains still gets a depth.
 // - ballistic: the particle flies on under gravity from its exit state and lands in a bin
@@ -49,7 +49,7 @@ std::vector<double> equal_mass_walls(const std::vector<insert::ExitRecord>& reco
                                      const std::vector<double>& landing, int partitions);
 
 // Tallies per bin, phi of the small species (volume of a species from its records' radii)
-// and S against phi_bar.
+// and S against phi_bar over the bins that are not empty (an empty bin reports phi = 0).
 Collection tally(std::string method, const std::vector<insert::ExitRecord>& records,
                  const std::vector<int>& bin_of, int partitions, std::size_t species_count,
                  std::size_t small_species, double phi_bar);

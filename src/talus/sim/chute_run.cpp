@@ -63,7 +63,8 @@ double solid_volume(const std::vector<insert::MixSpecies>& mix, const std::vecto
   return v;
 }
 
-// Places the fill loosely against the gate, over as much of the reservoir as it needs.
+// Places the fill loosely against the gate, over as much of the reservoir as it needs: a
+// stretch holding it at a loose packing, widened towards the upper end while it does not fit.
 void place_fill(Simulation& s, const geometry::Chute& chute, const FillSpec& fill,
                 const std::vector<std::size_t>& counts, core::Rng& rng) {
   const auto& c = *chute.spec().section;
@@ -71,15 +72,23 @@ void place_fill(Simulation& s, const geometry::Chute& chute, const FillSpec& fil
   double d_max = 0.0;
   for (const auto& m : fill.mix) d_max = std::max(d_max, m.diameter);
   const double volume = solid_volume(fill.mix, counts);
-  const double reach = std::min(gate - d_max, volume / (kLooseFraction * c.area_below(c.depth())));
-  insert::Region region;
-  region.lo = {gate - reach - 0.5 * d_max, -c.half_width(c.depth()), -0.2 * c.depth()};
-  region.hi = {gate - 0.5 * d_max, c.half_width(c.depth()), 1.5 * c.depth()};
-  region.contains = [&](const core::Vec3& x, double r) {
-    return x.x > r && c.contains(x.y, x.z - chute.spec().base->elevation(x.x), r);
-  };
-  for (const auto& p : insert::random_fill(fill.mix, counts, region, s.particles(), rng))
-    s.add_particle(p);
+  double reach = std::min(gate - d_max, volume / (kLooseFraction * c.area_below(c.depth())));
+  for (;;) {
+    insert::Region region;
+    region.lo = {gate - reach - 0.5 * d_max, -c.half_width(c.depth()), 0.0};
+    region.hi = {gate - 0.5 * d_max, c.half_width(c.depth()), c.depth()};
+    region.contains = [&](const core::Vec3& x, double r) {
+      return x.x > r && c.contains(x.y, x.z - chute.spec().base->elevation(x.x), r);
+    };
+    try {
+      for (const auto& p : insert::random_fill(fill.mix, counts, region, s.particles(), rng))
+        s.add_particle(p);
+      return;
+    } catch (const insert::FillError&) {
+      if (reach >= gate - d_max) throw;
+      reach = std::min(gate - d_max, 1.5 * reach);
+    }
+  }
 }
 
 }  // namespace

@@ -29,7 +29,7 @@ struct FillSpec {
   double settle_time = 0.0;      // s; > 0: settle exactly this long
   double rest_speed = 0.005;     // m/s: settled when the RMS speed falls below this
   double max_settle_time = 1.0;  // s
-  double tolerance = 0.03;       // |achieved - target| fill fraction accepted
+  double tolerance = 0.02;       // |achieved - target| fill fraction accepted, else refill
   int max_attempts = 3;
 };
 

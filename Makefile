@@ -6,7 +6,7 @@ PY := /usr/bin/python3
 TALUS := build/release/app/talus
 SOURCES := $(shell find src app tests bench -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
 
-.PHONY: all deps build demo test test-asan bench format format-check clean
+.PHONY: all deps build demo demo-drop test test-asan bench format format-check clean
 
 all: build
 
@@ -20,8 +20,12 @@ build: deps build/release/CMakeCache.txt
 	cmake --build --preset release -j $(JOBS)
 
 demo: build
-	$(TALUS) run examples/drop.toml --out out/demo
-	$(PY) tools/bounces.py out/demo/trajectory.csv --particle 0 --radius 0.0015 --restitution 0.9
+	$(TALUS) run examples/paper-chute.toml --out out/demo
+
+# Five beads dropped on a plane: the contact law at a glance (bounce heights and restitution).
+demo-drop: build
+	$(TALUS) run examples/drop.toml --out out/demo-drop
+	$(PY) tools/bounces.py out/demo-drop/trajectory.csv --particle 0 --radius 0.0015 --restitution 0.9
 
 test: build
 	ctest --preset release -j $(JOBS)

@@ -27,6 +27,7 @@ talus_test(physics_tests
   physics/test_oblique_impact.cpp
   physics/test_energy.cpp
   physics/test_rolling.cpp
+  physics/test_determinism.cpp
 )
 
 # The command line, the examples and the files a run writes, as a user meets them.

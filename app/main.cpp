@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
 
   std::string case_file, out;
   std::vector<std::string> sets;
-  int threads = 0;
+  int threads = 1;
   bool quiet = false;
 
   CLI::App* run_cmd = app.add_subcommand("run", "Run a case file and write its results");
@@ -60,13 +60,19 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", sets,
                       "Override a case value, e.g. --set simulation.end_time=0.01 or "
                       "--set materials.0.density=2600 (repeatable)");
-  run_cmd->add_option("--threads,-j", threads, "OpenMP threads (default: one per core)")
-      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--threads,-j", threads,
+                      "OpenMP threads (default 1; results are the same for any count; on this\n"
+                      "project's 2-core machines a second thread pays off only for large dense beds,\n"
+                      "see bench/README.md)")
+      ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--quiet,-q", quiet, "No progress line and no closing message");
   run_cmd->footer(
       "Writes summary.json (the resolved case, steps, wall time, particle-steps per second),\n"
       "trajectory.csv when [output.trajectory] is set, and VTK files (particles.pvd, vtk/)\n"
-      "when [output.vtk] is set. Exit status: 0 success, 2 invalid input, 3 run failed.");
+      "when [output.vtk] is set. A chute case ([chute]) also writes bins.csv, exit.csv,\n"
+      "discharge.csv, monitor_K.csv, chute.vtp and the figures bins.png, monitors.png and\n"
+      "discharge.png, and prints the bin table and the segregation intensity S.\n"
+      "Exit status: 0 success, 2 invalid input, 3 run failed.");
 
   CLI::App* check_cmd =
       app.add_subcommand("check", "Validate a case file and print its derived quantities");

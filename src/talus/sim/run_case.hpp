@@ -15,7 +15,7 @@ namespace talus::sim {
 
 struct RunOptions {
   std::filesystem::path out_dir;
-  int threads = 0;        // 0: OpenMP's default (one per core)
+  int threads = 1;        // OpenMP threads; 0: OpenMP's default (one per core)
   bool progress = false;  // show the progress line on stderr
   bool figures = true;    // draw the chute figures (PNG) after a chute run
 };

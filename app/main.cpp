@@ -60,10 +60,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", sets,
                       "Override a case value, e.g. --set simulation.end_time=0.01 or "
                       "--set materials.0.density=2600 (repeatable)");
-  run_cmd->add_option("--threads,-j", threads,
-                      "OpenMP threads (default 1; results are the same for any count; on this\n"
-                      "project's 2-core machines a second thread pays off only for large dense beds,\n"
-                      "see bench/README.md)")
+  run_cmd
+      ->add_option("--threads,-j", threads,
+                   "OpenMP threads (default 1; results are the same for any count; on this\n"
+                   "project's 2-core machines a second thread pays off only for large dense beds,\n"
+                   "see bench/README.md)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--quiet,-q", quiet, "No progress line and no closing message");
   run_cmd->footer(

@@ -15,7 +15,9 @@ find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # Warnings are errors in our own code only; third-party headers come in as SYSTEM.
-set(TALUS_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+# -Wno-restrict: GCC 12 reports false overlaps inside libstdc++'s string concatenation
+# (GCC bug 105651).
+set(TALUS_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
 
 add_subdirectory(src)
 add_subdirectory(app)

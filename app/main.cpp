@@ -13,6 +13,7 @@
 #include "talus/io/check_report.hpp"
 #include "talus/io/chute_output.hpp"
 #include "talus/sim/run_case.hpp"
+#include "talus/sweep/sweep.hpp"
 
 namespace {
 
@@ -21,7 +22,7 @@ constexpr const char* kDescription =
     "Case files are TOML in SI units; see README.md and examples/.";
 
 int run(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
-        int threads, bool quiet) {
+        int threads, bool quiet, bool figures) {
   const talus::io::Case c = talus::io::load_case(case_file, sets);
   for (const std::string& w : c.warnings) fmt::print(stderr, "warning: {}\n", w);
   talus::sim::RunOptions opt;
@@ -29,6 +30,7 @@ int run(const std::string& case_file, const std::string& out, const std::vector<
                             : std::filesystem::path(out);
   opt.threads = threads;
   opt.progress = !quiet && isatty(fileno(stderr));
+  opt.figures = figures;
   const talus::sim::CaseResult r = talus::sim::run_case(c, opt);
   if (!quiet) {
     if (c.chute) fmt::print("{}\n", talus::io::chute_report(r.summary));
@@ -53,6 +55,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   int threads = 1;
   bool quiet = false;
+  bool no_figures = false;
+  int jobs = 0;
 
   CLI::App* run_cmd = app.add_subcommand("run", "Run a case file and write its results");
   run_cmd->add_option("case", case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
@@ -67,6 +71,7 @@ int main(int argc, char** argv) {
                    "see bench/README.md)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--quiet,-q", quiet, "No progress line and no closing message");
+  run_cmd->add_flag("--no-figures", no_figures, "Do not draw the chute figures (PNG)");
   run_cmd->footer(
       "Writes summary.json (the resolved case, steps, wall time, particle-steps per second),\n"
       "trajectory.csv when [output.trajectory] is set, and VTK files (particles.pvd, vtk/)\n"
@@ -85,10 +90,48 @@ int main(int argc, char** argv) {
       "Prints the Rayleigh time per species, dt / T_R, the Hertz contact time at a typical\n"
       "speed and the steps per contact, the particle count and the estimated cost.");
 
+  CLI::App* sweep_cmd =
+      app.add_subcommand("sweep", "Run a parameter study: a base case over axes of values");
+  sweep_cmd->add_option("sweep", case_file, "Sweep file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--out,-o", out, "Output folder (default: out/<sweep name>)");
+  sweep_cmd->add_option("--jobs,-j", jobs, "Runs at a time (default: one per core)")
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->add_flag("--quiet,-q", quiet, "No progress line");
+  sweep_cmd->footer(
+      "A sweep file names a base case and axes:\n"
+      "  base = \"../paper-chute.toml\"   mode = \"grid\" | \"zip\"   replicates = 3   seed = 1\n"
+      "  [[axes]]  key = \"fill.fraction\"  values = [0.2, 0.4]  (or from, to, step; labels = "
+      "[...])\n"
+      "Every run is a separate `talus run` into DIR/runs/pNNN_rR; started again, a sweep skips\n"
+      "the runs that finished and redoes the others. Writes sweep.csv, sweep_points.csv (mean\n"
+      "and standard error per point), report.md and the figures (PNG and SVG).\n"
+      "Exit status: 0 all runs finished, 1 some failed, 2 invalid input.");
+
+  CLI::App* plot_cmd =
+      app.add_subcommand("plot", "Draw the figures of a sweep or chute run folder");
+  plot_cmd->add_option("dir", out, "A sweep's or a chute run's output folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (run_cmd->parsed()) return run(case_file, out, sets, threads, quiet);
+    if (run_cmd->parsed()) return run(case_file, out, sets, threads, quiet, !no_figures);
+    if (sweep_cmd->parsed()) {
+      talus::sweep::SweepOptions o;
+      o.out_dir = out;
+      o.jobs = jobs;
+      o.progress = !quiet && isatty(fileno(stderr));
+      o.talus = std::filesystem::read_symlink("/proc/self/exe");
+      return talus::sweep::sweep_command(case_file, o);
+    }
+    if (plot_cmd->parsed()) {
+      const std::string what = talus::sweep::plot_command(out);
+      fmt::print("{}\n", what);
+      return what.rfind("figures in", 0) == 0 ? 0 : 3;
+    }
     if (check_cmd->parsed()) {
       fmt::print("{}", talus::io::check_report(talus::io::load_case(case_file, sets)));
       return 0;

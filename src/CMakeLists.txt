@@ -14,6 +14,10 @@ add_library(talus_lib STATIC
   talus/measure/section_monitor.cpp
   talus/measure/fill_depth.cpp
   talus/sim/chute_run.cpp
+  talus/sweep/sweep_spec.cpp
+  talus/sweep/sweep_runner.cpp
+  talus/sweep/sweep_table.cpp
+  talus/sweep/sweep.cpp
   talus/neighbor/verlet_list.cpp
   talus/neighbor/wall_candidates.cpp
   talus/contact/force_loops.cpp

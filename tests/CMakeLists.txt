@@ -21,6 +21,7 @@ talus_test(unit_tests
   unit/test_chute_geometry.cpp
   unit/test_fill_and_bins.cpp
   unit/test_chute_case.cpp
+  unit/test_sweep.cpp
 )
 talus_test(physics_tests
   physics/test_normal_impact.cpp

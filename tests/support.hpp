@@ -29,4 +29,20 @@ inline geometry::Wall floor_wall(double z = 0.0) {
   return w;
 }
 
+// The six planes of the closed cube [0, side]^3, facing inwards.
+inline std::vector<geometry::Wall> closed_box(double side) {
+  std::vector<geometry::Wall> walls;
+  for (int a = 0; a < 3; ++a) {
+    for (double at : {0.0, side}) {
+      core::Vec3 pt{}, nrm{};
+      pt[a] = at;
+      nrm[a] = at == 0.0 ? 1.0 : -1.0;
+      geometry::Wall w;
+      w.shape = geometry::Plane{pt, nrm};
+      walls.push_back(w);
+    }
+  }
+  return walls;
+}
+
 }  // namespace talus::test

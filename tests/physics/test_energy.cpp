@@ -47,16 +47,7 @@ double elastic(const sim::Simulation& s) {
 
 TEST(Energy, ElasticFrictionlessDenseGasConservesEnergy) {
   const double L = 0.02;
-  std::vector<geometry::Wall> walls;
-  for (int a = 0; a < 3; ++a)
-    for (double side : {0.0, 1.0}) {
-      Vec3 pt{}, nrm{};
-      pt[a] = side * L;
-      nrm[a] = side == 0.0 ? 1.0 : -1.0;
-      geometry::Wall w;
-      w.shape = geometry::Plane{pt, nrm};
-      walls.push_back(w);
-    }
+  const std::vector<geometry::Wall> walls = test::closed_box(L);
   auto s = test::make_sim(test::glass_table(1.0, 0.0), walls, 1e-5, {}, 3e-4);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> vel(-0.5, 0.5);

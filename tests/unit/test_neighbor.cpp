@@ -82,18 +82,7 @@ namespace {
 
 // A dense, agitated mixture of 2 mm and 3 mm beads in a closed box under gravity.
 sim::Simulation agitated_box(int n_side, std::uint32_t seed) {
-  std::vector<geometry::Wall> walls;
-  const double L = 0.004 * n_side;
-  for (int a = 0; a < 3; ++a) {
-    for (double side : {0.0, 1.0}) {
-      Vec3 pt{}, nrm{};
-      pt[a] = side * L;
-      nrm[a] = side == 0.0 ? 1.0 : -1.0;
-      geometry::Wall w;
-      w.shape = geometry::Plane{pt, nrm};
-      walls.push_back(w);
-    }
-  }
+  const std::vector<geometry::Wall> walls = test::closed_box(0.004 * n_side);
   auto s = test::make_sim(test::glass_table(0.9, 0.3), walls, 1e-5, {0.0, 0.0, -9.81}, 3e-4);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jit(-0.0002, 0.0002), vel(-0.5, 0.5);

@@ -16,9 +16,9 @@ std::filesystem::path tools_dir() {
   return TALUS_TOOLS_DIR;
 }
 
-std::string draw_chute_figures(const std::filesystem::path& out_dir) {
+std::string draw_figures(const std::string& script_name, const std::filesystem::path& out_dir) {
   const std::filesystem::path python = "/usr/bin/python3";
-  const std::filesystem::path script = tools_dir() / "plot_chute.py";
+  const std::filesystem::path script = tools_dir() / script_name;
   if (!std::filesystem::exists(python)) return "figures skipped: /usr/bin/python3 is not installed";
   if (!std::filesystem::exists(script))
     return fmt::format("figures skipped: {} not found", script.string());
@@ -36,7 +36,7 @@ std::string draw_chute_figures(const std::filesystem::path& out_dir) {
   if (WIFEXITED(status) && WEXITSTATUS(status) == 3)
     return "figures skipped: python3-matplotlib is not installed (apt-get install "
            "python3-matplotlib)";
-  return "figures failed: see the message of tools/plot_chute.py above";
+  return fmt::format("figures failed: see the message of tools/{} above", script_name);
 }
 
 }  // namespace talus::io

@@ -8,8 +8,13 @@
 
 namespace talus::io {
 
-// Returns a one-line account: the figures written, or why there are none.
-std::string draw_chute_figures(const std::filesystem::path& out_dir);
+// Runs tools/<script> on a folder with /usr/bin/python3 and returns a one-line account: the
+// figures written, or why there are none (the script exits 3 when matplotlib is missing).
+std::string draw_figures(const std::string& script, const std::filesystem::path& dir);
+
+inline std::string draw_chute_figures(const std::filesystem::path& out_dir) {
+  return draw_figures("plot_chute.py", out_dir);
+}
 
 // The folder holding the plotting scripts: $TALUS_TOOLS_DIR, else the source tree's tools/.
 std::filesystem::path tools_dir();

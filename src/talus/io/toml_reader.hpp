@@ -39,6 +39,8 @@ class TableReader {
   std::vector<TableReader> tables(std::string_view key);
 
   bool has(std::string_view key);
+  // The node itself, for values of any type; a missing one is an error (naming a misspelling).
+  const toml::node& node(std::string_view key) { return require(key); }
 
   // Throws an InputError naming the key (its line when present, else the table's line).
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;

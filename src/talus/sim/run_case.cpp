@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <memory>
+#include <sstream>
 #include <vector>
 
 #include "talus/io/atomic_file.hpp"
@@ -33,6 +34,15 @@ std::vector<std::unique_ptr<Observer>> writers(const io::Case& c, const RunOptio
   return w;
 }
 
+// summary.json for people and tools, summary.toml for Talus to read back (sweeps); the JSON
+// is written last, so its presence means the run's files are complete.
+void write_summaries(const std::filesystem::path& dir, const toml::table& summary) {
+  std::ostringstream t;
+  t << summary << "\n";
+  io::write_file_atomically(dir / "summary.toml", t.str());
+  io::write_file_atomically(dir / "summary.json", io::to_json(summary));
+}
+
 CaseResult run_chute_case(const io::Case& c, const RunOptions& options, int threads) {
   auto owned = writers(c, options);
   std::vector<Observer*> view;
@@ -61,7 +71,7 @@ CaseResult run_chute_case(const io::Case& c, const RunOptions& options, int thre
                           {"wall_time", r.flow.wall_time},
                           {"particle_steps_per_second", r.flow.particle_steps_per_second()}});
   io::write_chute_files(options.out_dir, c, r);
-  io::write_file_atomically(options.out_dir / "summary.json", io::to_json(out.summary));
+  write_summaries(options.out_dir, out.summary);
   if (options.figures) out.figures = io::draw_chute_figures(options.out_dir);
   return out;
 }
@@ -93,7 +103,7 @@ CaseResult run_case(const io::Case& c, const RunOptions& options) {
   f.neighbor_builds = sim.neighbor_builds();
   f.phase_times = sim.phase_times();
   r.summary = io::make_summary(c, f);
-  io::write_file_atomically(options.out_dir / "summary.json", io::to_json(r.summary));
+  write_summaries(options.out_dir, r.summary);
   return r;
 }
 

@@ -1,0 +1,43 @@
+#include "talus/sweep/sweep.hpp"
+
+#include <fmt/format.h>
+
+#include "talus/core/error.hpp"
+#include "talus/io/figures.hpp"
+#include "talus/sweep/sweep_table.hpp"
+
+namespace talus::sweep {
+
+int sweep_command(const std::filesystem::path& file, SweepOptions options) {
+  const SweepSpec spec = load_sweep(file);
+  const std::vector<RunSpec> runs = expand(spec);
+  if (options.out_dir.empty()) options.out_dir = std::filesystem::path("out") / file.stem();
+  std::filesystem::create_directories(options.out_dir);
+  const SweepResult res = run_sweep(spec, runs, options);
+  write_sweep_tables(spec, runs, res, options.out_dir);
+  fmt::print(
+      "{}: {} runs over {} points ({} run now, {} finished before, {} failed) in {:.1f} s, {} at a "
+      "time "
+      "with {} thread(s) each\n",
+      file.string(), runs.size(), point_count(spec), res.ran, res.skipped, res.failed,
+      res.wall_time, res.jobs, res.threads_per_run);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (res.outcomes[k].status == RunOutcome::Status::kFailed)
+      fmt::print("failed: {} (exit {}): {}\n", runs[k].name, res.outcomes[k].exit_code,
+                 res.outcomes[k].error);
+  }
+  fmt::print("{}\nresults in {} (sweep.csv, sweep_points.csv, report.md)\n",
+             plot_command(options.out_dir), options.out_dir.string());
+  return res.failed ? 1 : 0;
+}
+
+std::string plot_command(const std::filesystem::path& dir) {
+  if (std::filesystem::exists(dir / "sweep.csv")) return io::draw_figures("plot_sweep.py", dir);
+  if (std::filesystem::exists(dir / "bins.csv")) return io::draw_chute_figures(dir);
+  throw core::InputError(
+      "", 0,
+      fmt::format("{}: neither a sweep folder (sweep.csv) nor a chute run (bins.csv)",
+                  dir.string()));
+}
+
+}  // namespace talus::sweep

@@ -1,0 +1,18 @@
+#pragma once
+// `talus sweep` and `talus plot` as library calls: the command line only parses arguments.
+
+#include <filesystem>
+#include <string>
+
+#include "talus/sweep/sweep_runner.hpp"
+
+namespace talus::sweep {
+
+// Runs (or resumes) a sweep, writes its tables and figures, prints an account to stdout.
+// Returns the exit status: 0 when every run finished, 1 when any failed.
+int sweep_command(const std::filesystem::path& file, SweepOptions options);
+
+// Draws the figures of a sweep folder (sweep.csv) or of a chute run folder (bins.csv).
+std::string plot_command(const std::filesystem::path& dir);
+
+}  // namespace talus::sweep

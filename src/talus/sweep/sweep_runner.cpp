@@ -1,0 +1,153 @@
+#include "talus/sweep/sweep_runner.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "talus/io/atomic_file.hpp"
+
+namespace talus::sweep {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string last_line(const std::filesystem::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// Starts `talus run` for one run; its output goes to the run's log.txt. The child dies with
+// the sweep (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind writing its files.
+pid_t start(const SweepSpec& spec, const RunSpec& run, const SweepOptions& o, int threads) {
+  const std::filesystem::path dir = run_dir(o.out_dir, run);
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> args = {o.talus.string(), "run",        spec.base.string(),
+                                   "--out",          dir.string(), "--quiet",
+                                   "--no-figures",   "--threads",  std::to_string(threads)};
+  for (const std::string& s : run.overrides) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  const std::string log = (dir / "log.txt").string();
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+
+SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
+                      const SweepOptions& o) {
+  const auto t0 = Clock::now();
+  SweepResult res;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  res.jobs = o.jobs > 0 ? o.jobs : cores;
+  // Threads per run so that jobs x threads does not oversubscribe the cores.
+  res.threads_per_run = std::max(1, cores / res.jobs);
+  res.outcomes.resize(runs.size());
+
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    res.outcomes[k].name = runs[k].name;
+    const auto dir = run_dir(o.out_dir, runs[k]);
+    if (std::filesystem::exists(dir / ".done")) {
+      res.outcomes[k].status = RunOutcome::Status::kSkipped;
+      ++res.skipped;
+    } else {
+      std::filesystem::remove_all(dir);  // a run cut off earlier starts again from scratch
+      todo.push_back(k);
+    }
+  }
+
+  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
+  std::size_t next = 0, finished = 0;
+  auto last_print = Clock::now() - std::chrono::seconds(10);
+  bool printed = false;
+  auto show = [&](bool force) {
+    if (!o.progress) return;
+    const auto now = Clock::now();
+    if (!force && now - last_print < std::chrono::milliseconds(500)) return;
+    last_print = now;
+    const double elapsed = std::chrono::duration<double>(now - t0).count();
+    const std::size_t left = todo.size() - finished;
+    const double eta =
+        finished ? elapsed / static_cast<double>(finished) * static_cast<double>(left) : 0.0;
+    const auto secs = static_cast<long>(eta);
+    fmt::print(stderr,
+               "\rsweep: {} of {} runs done ({} from before), {} running, {} failed, "
+               "{}{:02d}:{:02d}:{:02d} left ",
+               res.skipped + finished - res.failed, runs.size(), res.skipped, running.size(),
+               res.failed, finished ? "" : "~", secs / 3600, (secs / 60) % 60, secs % 60);
+    std::fflush(stderr);
+    printed = true;
+  };
+
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < res.jobs) {
+      const std::size_t k = todo[next++];
+      running[start(spec, runs[k], o, res.threads_per_run)] = {k, Clock::now()};
+    }
+    show(false);
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid <= 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const auto [k, began] = it->second;
+    running.erase(it);
+    ++finished;
+    RunOutcome& out = res.outcomes[k];
+    out.wall_time = std::chrono::duration<double>(Clock::now() - began).count();
+    const auto dir = run_dir(o.out_dir, runs[k]);
+    const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (clean && std::filesystem::exists(dir / "summary.toml") &&
+        std::filesystem::exists(dir / "summary.json")) {
+      out.status = RunOutcome::Status::kDone;
+      io::write_file_atomically(dir / ".done", fmt::format("{:.3f}\n", out.wall_time));
+      ++res.ran;
+    } else {
+      out.status = RunOutcome::Status::kFailed;
+      out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      out.error = last_line(dir / "log.txt");
+      if (out.error.empty()) out.error = fmt::format("exit status {}", out.exit_code);
+      ++res.failed;
+    }
+  }
+  show(true);
+  if (printed) fmt::print(stderr, "\n");
+  res.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace talus::sweep

@@ -1,0 +1,46 @@
+#pragma once
+// Runs a sweep: every run as a separate `talus run` process, N at a time, each into its own
+// folder exactly as `talus run` writes it. A run counts as finished only when its process
+// exited cleanly and its files are complete; then a `.done` marker is written. Started again,
+// a sweep skips the finished runs and redoes the others from scratch. A failed run is
+// reported with its error and does not stop the others.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "talus/sweep/sweep_spec.hpp"
+
+namespace talus::sweep {
+
+struct SweepOptions {
+  std::filesystem::path out_dir;
+  int jobs = 0;  // 0: one per core
+  bool progress = false;
+  std::filesystem::path talus;  // the talus executable to run
+};
+
+struct RunOutcome {
+  enum class Status { kDone, kFailed, kSkipped };  // skipped: finished in an earlier sweep
+  std::string name;
+  Status status = Status::kFailed;
+  int exit_code = 0;
+  std::string error;  // the last line the run printed, for a failed run
+  double wall_time = 0.0;
+};
+
+struct SweepResult {
+  std::vector<RunOutcome> outcomes;  // in the order of the runs
+  std::size_t ran = 0, skipped = 0, failed = 0;
+  int jobs = 1, threads_per_run = 1;
+  double wall_time = 0.0;
+};
+
+inline std::filesystem::path run_dir(const std::filesystem::path& out, const RunSpec& r) {
+  return out / "runs" / r.name;
+}
+
+SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
+                      const SweepOptions& options);
+
+}  // namespace talus::sweep

@@ -1,0 +1,196 @@
+#include "talus/sweep/sweep_table.hpp"
+
+#include <fmt/format.h>
+
+#include <toml++/toml.h>
+#include <cmath>
+#include <optional>
+
+#include "talus/io/atomic_file.hpp"
+
+namespace talus::sweep {
+
+namespace {
+
+struct RunRow {
+  bool ok = false;
+  double fill = 0.0, s = 0.0, s_ballistic = 0.0, s_layers = 0.0, wall = 0.0;
+  std::vector<double> phi, mass;
+  std::int64_t inserted = 0, in_chute = 0, collected = 0, escaped = 0;
+};
+
+RunRow read_row(const std::filesystem::path& dir) {
+  RunRow r;
+  toml::table t;
+  try {
+    t = toml::parse_file((dir / "summary.toml").string());
+  } catch (const std::exception&) {
+    return r;
+  }
+  r.ok = true;
+  r.fill = t["fill"]["achieved_fraction"].value_or(0.0);
+  r.s = t["segregation_intensity"].value_or(0.0);
+  r.s_ballistic = t["collection_methods"]["ballistic"]["segregation_intensity"].value_or(0.0);
+  r.s_layers = t["collection_methods"]["layers"]["segregation_intensity"].value_or(0.0);
+  r.wall = t["wall_time"].value_or(0.0);
+  if (const toml::array* bins = t["bins"].as_array()) {
+    for (const auto& b : *bins) {
+      r.phi.push_back(b.as_table()->at_path("phi").value_or(0.0));
+      r.mass.push_back(b.as_table()->at_path("mass").value_or(0.0));
+    }
+  }
+  r.inserted = t["particles"]["inserted"].value_or<std::int64_t>(0);
+  r.in_chute = t["particles"]["in_chute"].value_or<std::int64_t>(0);
+  r.collected = t["particles"]["collected"].value_or<std::int64_t>(0);
+  r.escaped = t["particles"]["escaped"].value_or<std::int64_t>(0);
+  return r;
+}
+
+struct Stat {
+  double mean = 0.0, sem = 0.0;
+};
+
+Stat stat(const std::vector<double>& v) {
+  Stat s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= static_cast<double>(v.size());
+  if (v.size() > 1) {
+    double var = 0.0;
+    for (double x : v) var += (x - s.mean) * (x - s.mean);
+    var /= static_cast<double>(v.size() - 1);
+    s.sem = std::sqrt(var / static_cast<double>(v.size()));
+  }
+  return s;
+}
+
+std::string num(double x) { return fmt::format("{:.6g}", x); }
+
+}  // namespace
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+void write_sweep_tables(const SweepSpec& spec, const std::vector<RunSpec>& runs,
+                        const SweepResult& result, const std::filesystem::path& out_dir) {
+  std::vector<RunRow> rows;
+  std::size_t bins = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const bool finished = result.outcomes[k].status != RunOutcome::Status::kFailed;
+    rows.push_back(finished ? read_row(run_dir(out_dir, runs[k])) : RunRow{});
+    bins = std::max(bins, rows.back().phi.size());
+  }
+
+  std::string head = "run,point,replicate,seed";
+  for (const Axis& a : spec.axes) head += "," + csv_field(a.key);
+  head += ",status,error,achieved_fill,S,S_ballistic,S_layers";
+  for (std::size_t b = 1; b <= bins; ++b) head += fmt::format(",phi_{}", b);
+  for (std::size_t b = 1; b <= bins; ++b) head += fmt::format(",mass_{}", b);
+  head += ",inserted,in_chute,collected,escaped,wall_time\n";
+  std::string csv = head;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const RunSpec& r = runs[k];
+    const RunOutcome& o = result.outcomes[k];
+    const RunRow& row = rows[k];
+    csv += fmt::format("{},{},{},{}", r.name, r.point, r.replicate, r.seed);
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      csv += "," + csv_field(spec.axes[a].labels[r.value_index[a]]);
+    csv += fmt::format(",{},{}", row.ok ? "done" : "failed", csv_field(o.error));
+    if (row.ok) {
+      csv += "," + num(row.fill) + "," + num(row.s) + "," + num(row.s_ballistic) + "," +
+             num(row.s_layers);
+      for (std::size_t b = 0; b < bins; ++b)
+        csv += "," + (b < row.phi.size() ? num(row.phi[b]) : "");
+      for (std::size_t b = 0; b < bins; ++b)
+        csv += "," + (b < row.mass.size() ? num(row.mass[b]) : "");
+      csv += fmt::format(",{},{},{},{},{}\n", row.inserted, row.in_chute, row.collected,
+                         row.escaped, num(row.wall));
+    } else {
+      csv += std::string(4 + 2 * bins + 5, ',') + "\n";
+    }
+  }
+  io::write_file_atomically(out_dir / "sweep.csv", csv);
+
+  // Per point: mean and standard error over the replicates that finished.
+  std::string pts = "point";
+  for (const Axis& a : spec.axes) pts += "," + csv_field(a.key);
+  for (const Axis& a : spec.axes) pts += "," + csv_field(a.key + " (value)");
+  pts += ",runs,achieved_fill,S,S_sem,S_ballistic,S_ballistic_sem,S_layers,S_layers_sem";
+  for (std::size_t b = 1; b <= bins; ++b) pts += fmt::format(",phi_{0},phi_{0}_sem", b);
+  for (std::size_t b = 1; b <= bins; ++b) pts += fmt::format(",mass_{0},mass_{0}_sem", b);
+  pts += "\n";
+  std::string md_table = "| point |";
+  for (const Axis& a : spec.axes) md_table += " " + a.key + " |";
+  md_table += " runs | achieved fill | S (mean +- s.e.) |\n|---|";
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) md_table += "---|";
+  md_table += "---|---|---|\n";
+  for (std::size_t p = 0; p < point_count(spec); ++p) {
+    std::vector<double> fill, s, sb, sl;
+    std::vector<std::vector<double>> phi(bins), mass(bins);
+    const RunSpec* first = nullptr;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].point != p) continue;
+      if (!first) first = &runs[k];
+      if (!rows[k].ok) continue;
+      fill.push_back(rows[k].fill);
+      s.push_back(rows[k].s);
+      sb.push_back(rows[k].s_ballistic);
+      sl.push_back(rows[k].s_layers);
+      for (std::size_t b = 0; b < rows[k].phi.size(); ++b) {
+        phi[b].push_back(rows[k].phi[b]);
+        mass[b].push_back(rows[k].mass[b]);
+      }
+    }
+    pts += fmt::format("{}", p);
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      pts += "," + csv_field(spec.axes[a].labels[first->value_index[a]]);
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      pts += "," + csv_field(spec.axes[a].values[first->value_index[a]]);
+    const Stat S = stat(s), SB = stat(sb), SL = stat(sl);
+    pts += fmt::format(",{},{},{},{},{},{},{},{}", s.size(), num(stat(fill).mean), num(S.mean),
+                       num(S.sem), num(SB.mean), num(SB.sem), num(SL.mean), num(SL.sem));
+    for (std::size_t b = 0; b < bins; ++b)
+      pts += "," + num(stat(phi[b]).mean) + "," + num(stat(phi[b]).sem);
+    for (std::size_t b = 0; b < bins; ++b)
+      pts += "," + num(stat(mass[b]).mean) + "," + num(stat(mass[b]).sem);
+    pts += "\n";
+    md_table += fmt::format("| {} |", p);
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      md_table += " " + spec.axes[a].labels[first->value_index[a]] + " |";
+    md_table += fmt::format(" {} | {:.3f} | {:.4f} +- {:.4f} |\n", s.size(), stat(fill).mean,
+                            S.mean, S.sem);
+  }
+  io::write_file_atomically(out_dir / "sweep_points.csv", pts);
+
+  std::string md = fmt::format(
+      "# Sweep {}\n\nBase case `{}`, {} over {}, {} replicate(s) per point: {} runs "
+      "({} run now, {} from before, {} failed) in {:.0f} s with {} at a time.\n\n",
+      spec.file.filename().string(), spec.base.string(), spec.zip ? "zipped" : "a grid",
+      [&] {
+        std::string k;
+        for (const Axis& a : spec.axes) k += (k.empty() ? "" : ", ") + a.key;
+        return k;
+      }(),
+      spec.replicates, runs.size(), result.ran, result.skipped, result.failed, result.wall_time,
+      result.jobs);
+  md += "## Figures\n\n";
+  for (const char* f :
+       {"phi_per_bin", "segregation_intensity", "bin_masses", "monitor_streamwise_velocity",
+        "monitor_transverse_velocity", "monitor_phi"})
+    md += fmt::format("- `{0}.png`, `{0}.svg`\n", f);
+  md += "\n## Points\n\n" + md_table +
+        "\nEvery run: `sweep.csv`; per point: `sweep_points.csv`; each run's own files: `runs/`.\n";
+  if (result.failed) {
+    md += "\n## Failed runs\n\n";
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      if (result.outcomes[k].status == RunOutcome::Status::kFailed)
+        md += fmt::format("- `{}`: {}\n", runs[k].name, result.outcomes[k].error);
+  }
+  io::write_file_atomically(out_dir / "report.md", md);
+}
+
+}  // namespace talus::sweep

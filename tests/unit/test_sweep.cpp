@@ -1,0 +1,106 @@
+// Sweep files: grid and zip expansion, ranges, replicates and their seeds, and bad input.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "talus/core/error.hpp"
+#include "talus/sweep/sweep_spec.hpp"
+#include "talus/sweep/sweep_table.hpp"
+
+using namespace talus;
+
+namespace {
+
+std::filesystem::path write_sweep(const std::string& name, const std::string& body) {
+  const auto dir = std::filesystem::temp_directory_path() / "talus_sweep_tests";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / name;
+  std::ofstream(file) << "base = \"" << TALUS_SOURCE_DIR << "/tests/data/tiny-chute.toml\"\n"
+                      << body;
+  return file;
+}
+
+}  // namespace
+
+TEST(Sweep, GridIsTheFullProductWithReplicatesInnermost) {
+  const auto spec = sweep::load_sweep(write_sweep("grid.toml", R"(replicates = 2
+seed = 10
+[[axes]]
+key = "fill.fraction"
+values = [0.2, 0.3]
+[[axes]]
+key = "chute.inclination_deg"
+values = [25.0, 30.0, 35.0]
+)"));
+  EXPECT_EQ(spec.seed_key, "fill.seed");
+  const auto runs = sweep::expand(spec);
+  ASSERT_EQ(runs.size(), 12u);
+  EXPECT_EQ(sweep::point_count(spec), 6u);
+  EXPECT_EQ(runs[0].name, "p000_r0");
+  EXPECT_EQ(runs[1].name, "p000_r1");
+  EXPECT_EQ(runs[0].seed, 10);
+  EXPECT_EQ(runs[1].seed, 11);
+  EXPECT_EQ(runs[0].overrides,
+            (std::vector<std::string>{"fill.fraction=0.2", "chute.inclination_deg=25.0",
+                                      "fill.seed=10"}));
+  // The last axis varies fastest.
+  EXPECT_EQ(runs[2].overrides[1], "chute.inclination_deg=30.0");
+  EXPECT_EQ(runs[6].overrides[0], "fill.fraction=0.3");
+  EXPECT_EQ(runs[11].overrides,
+            (std::vector<std::string>{"fill.fraction=0.3", "chute.inclination_deg=35.0",
+                                      "fill.seed=11"}));
+}
+
+TEST(Sweep, ZipPairsTheAxesAndRangesStep) {
+  const auto spec = sweep::load_sweep(write_sweep("zip.toml", R"(mode = "zip"
+[[axes]]
+key = "fill.fraction"
+from = 0.2
+to = 0.6
+step = 0.1
+[[axes]]
+key = "chute.cross_section"
+values = [{ shape = "semicircle", radius = 0.04 }, { shape = "v", half_angle_deg = 45.0, height = 0.04 },
+          { shape = "rectangle", width = 0.06, height = 0.04 }, { shape = "semicircle", radius = 0.05 },
+          { shape = "semicircle", radius = 0.06 }]
+labels = ["half pipe", "V", "rectangle", "pipe 50", "pipe 60"]
+)"));
+  const auto runs = sweep::expand(spec);
+  ASSERT_EQ(runs.size(), 5u);
+  EXPECT_EQ(spec.axes[0].values, (std::vector<std::string>{"0.2", "0.3", "0.4", "0.5", "0.6"}));
+  EXPECT_EQ(spec.axes[0].numeric.size(), 5u);
+  EXPECT_EQ(runs[1].overrides[0], "fill.fraction=0.3");
+  EXPECT_EQ(runs[1].overrides[1],
+            "chute.cross_section={ half_angle_deg = 45.0, height = 0.04, shape = 'v' }");
+  EXPECT_EQ(spec.axes[1].labels[2], "rectangle");
+  EXPECT_TRUE(spec.axes[1].numeric.empty());
+}
+
+TEST(Sweep, BadSweepFilesNameTheKey) {
+  auto fails = [](const std::string& body, const std::string& part) {
+    try {
+      sweep::load_sweep(write_sweep("bad.toml", body));
+      ADD_FAILURE() << "no error for " << part;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  fails(
+      "mode = \"zip\"\n[[axes]]\nkey = \"a\"\nvalues = [1, 2]\n[[axes]]\nkey = \"b\"\nvalues = "
+      "[1]\n",
+      "equal length");
+  fails("[[axes]]\nkey = \"a\"\nvalues = [1]\nfrom = 0.0\n", "either values");
+  fails("[[axes]]\nkey = \"a\"\nfrom = 1.0\nto = 0.0\nstep = 0.1\n", "step > 0 and to >= from");
+  fails("replicates = 0\n[[axes]]\nkey = \"a\"\nvalues = [1]\n", "replicates");
+  fails("", "at least one [[axes]]");
+  fails("[[axes]]\nkey = \"a\"\nvalues = [1]\nlabels = [\"x\", \"y\"]\n", "one label per value");
+  fails("[[axes]]\nkey = \"a\"\nvalue = [1]\n", "did you mean 'values'");
+}
+
+TEST(Sweep, CsvFieldsAreQuotedWhenNeeded) {
+  EXPECT_EQ(sweep::csv_field("plain"), "plain");
+  EXPECT_EQ(sweep::csv_field("a, b"), "\"a, b\"");
+  EXPECT_EQ(sweep::csv_field("say \"x\""), "\"say \"\"x\"\"\"");
+}

@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""Draw the figures of a sweep folder (written by `talus sweep`), as PNG and SVG:
+phi_per_bin (the paper's Figure 2), segregation_intensity (Figure 3, error bars: standard
+error over replicates), bin_masses, and the midpoint monitor series of the small particles'
+streamwise and transverse velocity and of phi, one curve per factor value (Figures 4-6).
+The first axis of the sweep is the horizontal axis; further axes become separate series.
+Exits 3 when matplotlib is missing."""
+
+import csv
+import json
+import os
+import sys
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    print("plot_sweep.py: python3-matplotlib is not installed", file=sys.stderr)
+    sys.exit(3)
+
+plt.rcParams.update({"font.size": 11, "axes.grid": True, "grid.alpha": 0.3})
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def as_float(s):
+    try:
+        return float(s)
+    except ValueError:
+        return None
+
+
+def save(fig, out, name):
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=120)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_sweep.py SWEEP_FOLDER")
+    out = sys.argv[1]
+    points = read_csv(os.path.join(out, "sweep_points.csv"))
+    runs = read_csv(os.path.join(out, "sweep.csv"))
+    cols = list(points[0].keys())
+    n_axes = (cols.index("runs") - 1) // 2
+    keys = cols[1:1 + n_axes]
+    value_cols = cols[1 + n_axes:1 + 2 * n_axes]
+    factor = keys[0]
+    numeric = all(as_float(p[value_cols[0]]) is not None for p in points)
+    labels = [p[factor] for p in points]
+
+    def x_of(p):
+        return as_float(p[value_cols[0]]) if numeric else labels.index(p[factor])
+
+    def series_key(p):
+        return ", ".join(f"{k} = {p[k]}" for k in keys[1:])
+
+    series = {}
+    for p in points:
+        if int(p["runs"]) > 0:
+            series.setdefault(series_key(p), []).append(p)
+    bins = sorted({int(c.split("_")[1]) for c in cols if c.startswith("phi_") and not c.endswith("_sem")})
+
+    done = [r for r in runs if r["status"] == "done"]
+    summary = {}
+    if done:
+        with open(os.path.join(out, "runs", done[0]["run"], "summary.json")) as f:
+            summary = json.load(f)
+    phi_bar = summary.get("fill", {}).get("phi_bar")
+    small = summary.get("small_species", "")
+    method = summary.get("method", "")
+
+    def axis(ax):
+        ax.set_xlabel(factor)
+        if not numeric:
+            uniq = list(dict.fromkeys(labels))
+            ax.set_xticks(range(len(uniq)), uniq)
+
+    # Figure 2: phi per bin against the factor.
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for name, pts in series.items():
+        for b in bins:
+            ax.errorbar([x_of(p) for p in pts], [float(p[f"phi_{b}"]) for p in pts],
+                        yerr=[float(p[f"phi_{b}_sem"]) for p in pts], marker="o", capsize=3,
+                        label=f"bin {b}" + (f" ({name})" if name else ""))
+    if phi_bar is not None:
+        ax.axhline(phi_bar, color="k", ls="--", lw=1, label=f"mixture ({phi_bar:.2f})")
+    axis(ax)
+    ax.set_ylabel("volume fraction of small particles, phi")
+    ax.set_title(f"Small particles per bin ({method} bins; bin 1 = bottom)")
+    ax.legend(fontsize=9)
+    save(fig, out, "phi_per_bin")
+
+    # Figure 3: S against the factor, the case's method and both methods.
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for name, pts in series.items():
+        for col, lab in (("S_ballistic", "ballistic bins"), ("S_layers", "layer bins")):
+            ax.errorbar([x_of(p) for p in pts], [float(p[col]) for p in pts], yerr=[float(p[f"{col}_sem"]) for p in pts],
+                        marker="o", capsize=3, label=lab + (f" ({name})" if name else ""))
+    axis(ax)
+    ax.set_ylabel("segregation intensity S")
+    ax.set_title("Segregation intensity (mean +- standard error)")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=9)
+    save(fig, out, "segregation_intensity")
+
+    # Bin masses: unequal masses can mislead (the paper's warning).
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for name, pts in series.items():
+        for b in bins:
+            ax.errorbar([x_of(p) for p in pts], [1e3 * float(p[f"mass_{b}"]) for p in pts],
+                        yerr=[1e3 * float(p[f"mass_{b}_sem"]) for p in pts], marker="s", capsize=3,
+                        label=f"bin {b}" + (f" ({name})" if name else ""))
+    axis(ax)
+    ax.set_ylabel("mass in bin / g")
+    ax.set_title(f"Mass per bin ({method} bins)")
+    ax.legend(fontsize=9)
+    save(fig, out, "bin_masses")
+
+    # Figures 4-6: the first monitor's series of the first replicate of each point.
+    first = {}
+    for r in done:
+        first.setdefault(r["point"], r)
+    for col, name, ylabel in (("vs", "monitor_streamwise_velocity", "mean streamwise velocity v_s / (m/s)"),
+                              ("vt", "monitor_transverse_velocity", "mean transverse velocity v_t / (m/s)"),
+                              ("phi", "monitor_phi", "volume fraction of small particles, phi")):
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for p in points:
+            r = first.get(p["point"])
+            path = os.path.join(out, "runs", r["run"], "monitor_1.csv") if r else ""
+            if not r or not os.path.exists(path):
+                continue
+            data = read_csv(path)
+            key = "phi" if col == "phi" else f"{col}_{small}"
+            count = f"count_{small}"
+            t = [float(d["time"]) for d in data if col == "phi" or int(d[count]) > 0]
+            y = [float(d[key]) for d in data if col == "phi" or int(d[count]) > 0]
+            ax.plot(t, y, label=f"{factor} = {p[factor]}" + (f", {series_key(p)}" if n_axes > 1 else ""))
+        if col == "phi" and phi_bar is not None:
+            ax.axhline(phi_bar, color="k", ls="--", lw=1, label="mixture")
+            ax.set_ylim(0, 1)
+        ax.set_xlabel("time since release / s")
+        ax.set_ylabel(ylabel)
+        who = "" if col == "phi" else f" of the small particles ({small})"
+        ax.set_title(f"Monitor 1{who}")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=9)
+        save(fig, out, name)
+
+
+if __name__ == "__main__":
+    main()

@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--jobs,-j", jobs, "Runs at a time (default: one per core)")
       ->check(CLI::PositiveNumber);
   sweep_cmd->add_flag("--quiet,-q", quiet, "No progress line");
+  bool dry = false;
+  sweep_cmd->add_flag("--dry-run", dry, "Check every run's case and list the runs; run none");
   sweep_cmd->footer(
       "A sweep file names a base case and axes:\n"
       "  base = \"../paper-chute.toml\"   mode = \"grid\" | \"zip\"   replicates = 3   seed = 1\n"
@@ -120,6 +122,7 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) return run(case_file, out, sets, threads, quiet, !no_figures);
     if (sweep_cmd->parsed()) {
+      if (dry) return talus::sweep::dry_run(case_file);
       talus::sweep::SweepOptions o;
       o.out_dir = out;
       o.jobs = jobs;

@@ -46,8 +46,14 @@ add_test(NAME cli.bad_input_exit_codes
 add_test(NAME cli.tiny_chute_end_to_end
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_chute_run.py ${TALUS_BIN}
           ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-chute.toml ${CMAKE_CURRENT_BINARY_DIR}/tiny_chute)
+add_test(NAME cli.sweep_resume_and_failure
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep.py ${TALUS_BIN} ${CMAKE_CURRENT_BINARY_DIR}/sweep)
+add_test(NAME cli.plot_synthetic_sweep
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep_plot.py ${TALUS_BIN}
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_plot)
 add_test(NAME style.clang_format
   COMMAND make -s -C ${PROJECT_SOURCE_DIR} format-check)
 # ctest runs tests side by side: one OpenMP thread each keeps the cores from being oversubscribed.
 set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes cli.tiny_chute_end_to_end
+  cli.sweep_resume_and_failure cli.plot_synthetic_sweep
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

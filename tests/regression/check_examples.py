@@ -13,6 +13,12 @@ def main():
     talus, examples, out = sys.argv[1:4]
     cases = sorted(glob.glob(os.path.join(examples, "**", "*.toml"), recursive=True))
     assert cases, f"no examples in {examples}"
+    sweeps = [c for c in cases if os.sep + "sweeps" + os.sep in c]
+    cases = [c for c in cases if c not in sweeps]
+    for sweep in sweeps:
+        r = subprocess.run([talus, "sweep", "--dry-run", sweep], capture_output=True, text=True)
+        assert r.returncode == 0, (sweep, r.stdout, r.stderr)
+        print(f"{sweep}: {r.stdout.strip().splitlines()[-1]}")
     for case in cases:
         name = os.path.splitext(os.path.relpath(case, examples))[0].replace(os.sep, "_")
         subprocess.run([talus, "check", case], check=True, stdout=subprocess.DEVNULL)

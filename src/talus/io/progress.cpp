@@ -7,7 +7,7 @@
 namespace talus::io {
 
 void ProgressLine::observe(const sim::Simulation& sim) {
-  particle_steps_ += static_cast<double>(sim.particles().size());
+  particle_steps_ += static_cast<double>(sim.particles().mobile_count());
   if (sim.step_count() % 64 != 0) return;
   const auto now = Clock::now();
   if (now - last_ < std::chrono::milliseconds(500)) return;

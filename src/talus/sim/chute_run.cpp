@@ -26,12 +26,6 @@ namespace {
 constexpr double kLooseFraction = 0.25;
 constexpr double kSettledFraction = 0.55;
 
-std::size_t mobile_count(const Simulation& s) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < s.particles().size(); ++i) n += !s.particles().is_fixed(i);
-  return n;
-}
-
 double rms_speed(const Simulation& s) {
   const auto& p = s.particles();
   double sum = 0.0;
@@ -222,7 +216,7 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
   loop.done = [&](const Simulation& s) {
     if (inflow && !inflow->finished(s.time() - out.release_time)) return false;
     const std::size_t inserted = inflow ? inflow->inserted() : out.particles.inserted;
-    const std::size_t left = mobile_count(s) - exit->pending();
+    const std::size_t left = s.particles().mobile_count() - exit->pending();
     return static_cast<double>(left) <=
            cc.collection.empty_fraction * static_cast<double>(inserted);
   };
@@ -236,7 +230,7 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
     out.inflow_mass = inflow->inserted_mass();
   }
   out.particles.roughness_spheres = roughness;
-  out.particles.in_chute = mobile_count(*sim) - exit->pending();
+  out.particles.in_chute = sim->particles().mobile_count() - exit->pending();
   out.particles.collected = out.records.size();
   out.particles.escaped = out.escapes.size();
   for (const auto& e : out.escapes) {

@@ -15,7 +15,7 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
   // Stop at the step nearest end_time (half a step of tolerance against rounding).
   const double dt = sim.settings().time_step;
   while (sim.time() < end_time - 0.5 * dt) {
-    r.particle_steps += static_cast<double>(sim.particles().size());
+    r.particle_steps += static_cast<double>(sim.particles().mobile_count());
     sim.step();
     ++r.steps;
     {

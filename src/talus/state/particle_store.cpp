@@ -6,6 +6,7 @@ namespace talus::state {
 
 std::uint32_t ParticleStore::add(const ParticleInit& p, double density) {
   const double m = core::sphere_mass(p.radius, density);
+  fixed_count_ += p.fixed;
   id.push_back(next_id_);
   species.push_back(p.species);
   material.push_back(p.material);
@@ -33,6 +34,7 @@ void compact(std::vector<T>& a, const std::vector<char>& flag) {
 }  // namespace
 
 void ParticleStore::remove_flagged(const std::vector<char>& flag) {
+  for (std::size_t i = 0; i < flag.size(); ++i) fixed_count_ -= flag[i] && is_fixed(i);
   compact(id, flag);
   compact(species, flag);
   compact(material, flag);

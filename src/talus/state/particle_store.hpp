@@ -38,6 +38,8 @@ struct ParticleStore {
 
   std::size_t size() const { return id.size(); }
   bool is_fixed(std::size_t i) const { return inv_mass[i] == 0.0; }
+  // Particles that move (all but the fixed ones): what a particle-step counts.
+  std::size_t mobile_count() const { return size() - fixed_count_; }
 
   // Appends a particle of the given density and returns its id (ids are never reused).
   std::uint32_t add(const ParticleInit& p, double density);
@@ -49,6 +51,7 @@ struct ParticleStore {
 
  private:
   std::uint32_t next_id_ = 0;
+  std::size_t fixed_count_ = 0;
 };
 
 }  // namespace talus::state

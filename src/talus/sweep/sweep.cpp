@@ -1,8 +1,10 @@
 #include "talus/sweep/sweep.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "talus/core/error.hpp"
+#include "talus/io/case_file.hpp"
 #include "talus/io/figures.hpp"
 #include "talus/sweep/sweep_table.hpp"
 
@@ -29,6 +31,23 @@ int sweep_command(const std::filesystem::path& file, SweepOptions options) {
   fmt::print("{}\nresults in {} (sweep.csv, sweep_points.csv, report.md)\n",
              plot_command(options.out_dir), options.out_dir.string());
   return res.failed ? 1 : 0;
+}
+
+int dry_run(const std::filesystem::path& file) {
+  const SweepSpec spec = load_sweep(file);
+  int bad = 0;
+  for (const RunSpec& r : expand(spec)) {
+    try {
+      io::load_case(spec.base.string(), r.overrides);
+      fmt::print("{}: {}\n", r.name, fmt::join(r.overrides, " "));
+    } catch (const core::InputError& e) {
+      fmt::print("{}: {}\n  invalid: {}\n", r.name, fmt::join(r.overrides, " "), e.what());
+      ++bad;
+    }
+  }
+  fmt::print("{}: {} runs over {} points, {} invalid\n", file.string(), expand(spec).size(),
+             point_count(spec), bad);
+  return bad ? 2 : 0;
 }
 
 std::string plot_command(const std::filesystem::path& dir) {

@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""talus sweep as a user meets it, on the tiny chute: a sweep killed mid-way and started
+again redoes nothing that finished and leaves nothing missing; a run with a bad value fails
+alone, reported with its error, and the sweep exits non-zero; sweep.csv has its columns."""
+
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+TINY = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "tiny-chute.toml")
+
+
+def write(path, text):
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def talus_children(marker):
+    """Processes whose command line mentions `marker` (the sweep's output folder)."""
+    found = []
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                cmd = f.read().decode(errors="replace")
+        except OSError:
+            continue
+        if marker in cmd and " run " in cmd.replace("\0", " "):
+            found.append(int(pid))
+    return found
+
+
+def main():
+    talus, work = sys.argv[1:3]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    sweep = os.path.join(work, "resume.toml")
+    write(sweep, f'base = "{TINY}"\n[[axes]]\nkey = "fill.fraction"\nvalues = [0.2, 0.25, 0.3]\n')
+    out = os.path.join(work, "resume_out")
+
+    # Interrupted: kill the sweep once its first run has finished.
+    p = subprocess.Popen([talus, "sweep", sweep, "--out", out, "--jobs", "1", "--quiet"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first_done = os.path.join(out, "runs", "p000_r0", ".done")
+    deadline = time.time() + 120
+    while not os.path.exists(first_done) and time.time() < deadline and p.poll() is None:
+        time.sleep(0.02)
+    assert os.path.exists(first_done), "the first run did not finish"
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    time.sleep(0.5)
+    assert not talus_children(out), "a run outlived the killed sweep"
+    finished = {r: os.stat(os.path.join(out, "runs", r, ".done")).st_mtime_ns
+                for r in ("p000_r0", "p001_r0", "p002_r0") if os.path.exists(os.path.join(out, "runs", r, ".done"))}
+    assert 1 <= len(finished) < 3, finished
+    assert not os.path.exists(os.path.join(out, "sweep.csv")), "tables are written when the sweep ends"
+
+    # Started again: the finished runs are kept, the others run.
+    r = subprocess.run([talus, "sweep", sweep, "--out", out, "--jobs", "2", "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    assert f"{len(finished)} finished before" in r.stdout, r.stdout
+    for run, mtime in finished.items():
+        assert os.stat(os.path.join(out, "runs", run, ".done")).st_mtime_ns == mtime, f"{run} was redone"
+    table = rows(os.path.join(out, "sweep.csv"))
+    assert [t["run"] for t in table] == ["p000_r0", "p001_r0", "p002_r0"], table
+    assert all(t["status"] == "done" for t in table), table
+    expected = ["run", "point", "replicate", "seed", "fill.fraction", "status", "error", "achieved_fill", "S",
+                "S_ballistic", "S_layers", "phi_1", "phi_2", "phi_3", "mass_1", "mass_2", "mass_3", "inserted",
+                "in_chute", "collected", "escaped", "wall_time"]
+    assert list(table[0].keys()) == expected, list(table[0].keys())
+    for t in table:
+        assert int(t["inserted"]) == int(t["in_chute"]) + int(t["collected"]) + int(t["escaped"]), t
+    points = rows(os.path.join(out, "sweep_points.csv"))
+    assert len(points) == 3 and points[0]["runs"] == "1", points
+    for fig in ("phi_per_bin", "segregation_intensity", "bin_masses", "monitor_phi"):
+        for ext in ("png", "svg"):
+            assert os.path.getsize(os.path.join(out, f"{fig}.{ext}")) > 1000, (fig, ext)
+    assert "fill.fraction" in open(os.path.join(out, "report.md")).read()
+
+    # A bad value fails its run only.
+    bad = os.path.join(work, "bad.toml")
+    write(bad, f'base = "{TINY}"\n[[axes]]\nkey = "fill.fraction"\nvalues = [0.2, 1.5]\n')
+    out2 = os.path.join(work, "bad_out")
+    r = subprocess.run([talus, "sweep", bad, "--out", out2, "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 1, (r.returncode, r.stdout, r.stderr)
+    assert "failed: p001_r0" in r.stdout and "fill.fraction" in r.stdout, r.stdout
+    table = rows(os.path.join(out2, "sweep.csv"))
+    assert table[0]["status"] == "done" and table[1]["status"] == "failed", table
+    assert "(0, 1]" in table[1]["error"], table[1]
+    assert "p001_r0" in open(os.path.join(out2, "report.md")).read()
+    print("sweep: resume, failure and tables ok")
+
+
+if __name__ == "__main__":
+    main()

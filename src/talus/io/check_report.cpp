@@ -59,9 +59,14 @@ std::string check_report(const Case& c) {
         particles = cc.fill->target / rho / per_particle;
       }
     }
-    if (cc.inflow)
-      out += fmt::format("inflow: {} kg/s at s = {} m for {} s\n", cc.inflow->rate,
-                         cc.inflow->position, cc.inflow->duration);
+    if (cc.inflow) {
+      double per_kg = 0.0;  // particles per kg of the fed mixture: sum of w_k / m_k
+      for (const auto& m : cc.inflow->mix)
+        per_kg += m.fraction / core::sphere_mass(0.5 * m.diameter, m.density);
+      particles = cc.inflow->rate * cc.inflow->duration * per_kg;
+      out += fmt::format("inflow: {} kg/s at s = {} m for {} s: about {:.0f} particles\n",
+                         cc.inflow->rate, cc.inflow->position, cc.inflow->duration, particles);
+    }
     if (cc.roughness)
       out += fmt::format("roughness: spheres of {} m at coverage {} ({})\n", cc.roughness->diameter,
                          cc.roughness->coverage, cc.roughness->regular ? "regular" : "random");

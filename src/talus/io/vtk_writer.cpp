@@ -71,6 +71,8 @@ VtkWriter::VtkWriter(std::filesystem::path dir, std::int64_t every)
 }
 
 void VtkWriter::observe(const sim::Simulation& sim) {
+  // Step 0 again: a new simulation (a chute refilled) starts the series afresh.
+  if (sim.step_count() == 0) snapshots_.clear();
   if (sim.step_count() % every_ == 0) write_snapshot(sim);
 }
 

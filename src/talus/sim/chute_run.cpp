@@ -169,12 +169,17 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
       out.fill.settled = fill.settle_time > 0.0 || rms_speed(*sim) < fill.rest_speed;
       out.fill.achieved_fraction = measure::fill_fraction_at_gate(sim->particles(), chute);
       out.fill.attempts = attempt;
-      if (fill.mode != FillSpec::Mode::kFraction || attempt >= fill.max_attempts ||
+      // Refill only from a bed judged at rest: a fixed settling time may end before the bed
+      // has collapsed, and its depth then says nothing about the material needed.
+      const bool at_rest = fill.settle_time <= 0.0 && out.fill.settled;
+      if (fill.mode != FillSpec::Mode::kFraction || attempt >= fill.max_attempts || !at_rest ||
           std::fabs(out.fill.achieved_fraction - fill.target) <= fill.tolerance)
         break;
-      // The bed keeps its shape closely enough that scaling by the bed volume converges.
-      volume *= bed_volume(chute, fill.target) /
-                std::max(1e-12, bed_volume(chute, out.fill.achieved_fraction));
+      // The bed keeps its shape closely enough that scaling by the bed volume converges; the
+      // step is bounded so that one odd measurement cannot run away.
+      volume *= std::clamp(bed_volume(chute, fill.target) /
+                               std::max(1e-12, bed_volume(chute, out.fill.achieved_fraction)),
+                           0.5, 2.0);
     }
     out.fill.count = 0;
     for (std::size_t k = 0; k < fill.mix.size(); ++k) {

@@ -62,15 +62,18 @@ def monitors_figure(out, summary):
     fig, axes = plt.subplots(len(files), 3, figsize=(13, 3.6 * len(files)), squeeze=False)
     for row, path in enumerate(files):
         data = read_csv(path)
-        t = [float(d["time"]) for d in data]
         where = f"s = {positions[row]} m" if row < len(positions) else os.path.basename(path)
         for col, (key, name) in enumerate([("vs", "streamwise velocity v_s / (m/s)"),
                                            ("vt", "transverse velocity v_t / (m/s)")]):
             ax = axes[row][col]
             for lab in labels:
-                if f"count_{lab}" not in data[0] or all(int(d[f"count_{lab}"]) == 0 for d in data):
+                if f"count_{lab}" not in data[0]:
                     continue
-                ax.plot(t, [float(d[f"{key}_{lab}"]) for d in data], label=lab.replace("_", " "))
+                # Mean velocities of species absent from the slab are left out.
+                kept = [d for d in data if int(d[f"count_{lab}"]) > 0]
+                if kept:
+                    ax.plot([float(d["time"]) for d in kept], [float(d[f"{key}_{lab}"]) for d in kept],
+                            label=lab.replace("_", " "))
             ax.set_xlabel("time since release / s")
             ax.set_ylabel(name)
             ax.set_title(f"Monitor at {where}")
@@ -78,7 +81,9 @@ def monitors_figure(out, summary):
                 ax.legend(fontsize=9)
             ax.grid(alpha=0.3)
         ax = axes[row][2]
-        ax.plot(t, [float(d["phi"]) for d in data], color="C2")
+        counts = [c for c in data[0] if c.startswith("count_")]
+        kept = [d for d in data if sum(int(d[c]) for c in counts) > 0]  # an empty slab has no phi
+        ax.plot([float(d["time"]) for d in kept], [float(d["phi"]) for d in kept], color="C2")
         ax.axhline(summary["fill"]["phi_bar"], color="k", ls="--", lw=1, label="mixture")
         ax.set_xlabel("time since release / s")
         ax.set_ylabel("volume fraction of small particles, phi")

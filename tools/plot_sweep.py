@@ -138,9 +138,11 @@ def main():
                 continue
             data = read_csv(path)
             key = "phi" if col == "phi" else f"{col}_{small}"
-            count = f"count_{small}"
-            t = [float(d["time"]) for d in data if col == "phi" or int(d[count]) > 0]
-            y = [float(d[key]) for d in data if col == "phi" or int(d[count]) > 0]
+            # Samples of an empty slab have no composition or mean velocity: left out.
+            counts = [c for c in data[0] if c.startswith("count_")] if col == "phi" else [f"count_{small}"]
+            kept = [d for d in data if sum(int(d[c]) for c in counts) > 0]
+            t = [float(d["time"]) for d in kept]
+            y = [float(d[key]) for d in kept]
             ax.plot(t, y, label=f"{factor} = {p[factor]}" + (f", {series_key(p)}" if n_axes > 1 else ""))
         if col == "phi" and phi_bar is not None:
             ax.axhline(phi_bar, color="k", ls="--", lw=1, label="mixture")

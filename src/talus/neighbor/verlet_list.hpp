@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "talus/neighbor/cell_grid.hpp"
 #include "talus/state/particle_store.hpp"
 
 namespace talus::neighbor {
@@ -32,9 +33,7 @@ class VerletList {
  private:
   double skin_ = 0.0;
   std::vector<state::Vec3> x_at_build_;
-  std::vector<std::uint32_t> cell_start_;
-  std::vector<std::uint32_t> cell_items_;
-  std::vector<std::uint32_t> cell_of_;
+  CellGrid grid_;
   std::size_t builds_ = 0;
 };
 

@@ -1,0 +1,48 @@
+#include "talus/neighbor/cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace talus::neighbor {
+
+void CellGrid::build(const state::ParticleStore& p, double min_cell) {
+  const std::size_t n = p.size();
+  core::Vec3 hi;
+  for (int a = 0; a < 3; ++a) {
+    lo_[a] = std::numeric_limits<double>::max();
+    hi[a] = -std::numeric_limits<double>::max();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      lo_[a] = std::min(lo_[a], p.x[i][a]);
+      hi[a] = std::max(hi[a], p.x[i][a]);
+    }
+  }
+  if (n == 0) lo_ = hi = {};
+  cell_ = min_cell > 0.0 ? min_cell : 1.0;
+  const double max_cells = std::max(1000.0, 4.0 * static_cast<double>(n));
+  for (;;) {
+    double total = 1.0;
+    for (int a = 0; a < 3; ++a) {
+      dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo_[a]) / cell_)) + 1);
+      total *= dims_[a];
+    }
+    if (total <= max_cells) break;
+    cell_ *= 1.5;
+  }
+  const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+  cell_of_.resize(n);
+  start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_of_[i] =
+        static_cast<std::uint32_t>(index(coord(p.x[i], 0), coord(p.x[i], 1), coord(p.x[i], 2)));
+    ++start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  items_.resize(n);
+  fill_.assign(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+}  // namespace talus::neighbor

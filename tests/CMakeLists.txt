@@ -29,6 +29,7 @@ talus_test(physics_tests
   physics/test_energy.cpp
   physics/test_rolling.cpp
   physics/test_determinism.cpp
+  physics/test_run_checks.cpp
 )
 
 # The command line, the examples and the files a run writes, as a user meets them.

@@ -130,6 +130,12 @@ TEST(CaseFile, PhysicallyInvalidValues) {
   expect_error(replace(kValid, "diameter = 0.002", "diameter = 0"), {"particles[0].diameter"});
   expect_error(replace(kValid, "normal = [0.0, 0.0, 1.0]", "normal = [0.0, 0.0, 0.0]"),
                {"walls[0].normal", "non-zero"});
+  expect_error(replace(kValid, "velocity = [0.5, 0.0, 0.0]", "velocity = [nan, 0.0, 0.0]"),
+               {"particles[0].velocity", "finite"});
+  expect_error(replace(kValid, "density = 2500.0", "density = inf"),
+               {"materials[0].density", "finite"});
+  expect_error(replace(kValid, "end_time = 0.002", "end_time = 0.002\nmax_overlap = 1.5"),
+               {"simulation.max_overlap", "(0, 1)"});
   expect_error(replace(kValid, "type = \"plane\"", "type = \"sphere\""),
                {"walls[0].type", "half_cylinder"});
 }

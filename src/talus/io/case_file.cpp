@@ -271,6 +271,10 @@ Case parse_case(std::string_view text, const std::string& name,
 
   const double default_skin = d_max > 0.0 ? 0.2 * d_max : 0.0;
   c.settings.skin = sim->number_or("neighbor_skin", default_skin);
+  c.settings.max_overlap = sim->number_or("max_overlap", c.settings.max_overlap);
+  if (!(c.settings.max_overlap > 0.0 && c.settings.max_overlap < 1.0))
+    sim->fail("max_overlap", fmt::format("must be in (0, 1) (of the smaller diameter), got {}",
+                                         c.settings.max_overlap));
   if (!(c.settings.skin >= 0.0))
     sim->fail("neighbor_skin", fmt::format("must be >= 0 m, got {}", c.settings.skin));
   sim->finish();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -80,7 +81,9 @@ const toml::node& TableReader::require(std::string_view key) {
 double TableReader::number(std::string_view key) {
   const toml::node& n = require(key);
   if (!n.is_number()) fail(key, fmt::format("must be a number, got a {}", type_name(n)));
-  return *n.value<double>();
+  const double v = *n.value<double>();
+  if (!std::isfinite(v)) fail(key, "must be a finite number (not nan or inf)");
+  return v;
 }
 
 double TableReader::number_or(std::string_view key, double fallback) {
@@ -127,7 +130,9 @@ core::Vec3 TableReader::vec3(std::string_view key) {
       !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); })) {
     fail(key, "must be an array of three numbers, such as [0.0, 0.0, 1.0]");
   }
-  return {*(*a)[0].value<double>(), *(*a)[1].value<double>(), *(*a)[2].value<double>()};
+  const core::Vec3 v{*(*a)[0].value<double>(), *(*a)[1].value<double>(), *(*a)[2].value<double>()};
+  if (!std::isfinite(v.x + v.y + v.z)) fail(key, "must hold finite numbers (not nan or inf)");
+  return v;
 }
 
 core::Vec3 TableReader::vec3_or(std::string_view key, const core::Vec3& fallback) {

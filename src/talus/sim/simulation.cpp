@@ -1,6 +1,12 @@
 #include "talus/sim/simulation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "talus/core/error.hpp"
 
 #include "talus/integrate/velocity_verlet.hpp"
 
@@ -71,8 +77,56 @@ void Simulation::compute_forces(double spring_dt) {
     wall = contact::wall_forces(particles_, wall_cand_, walls_, table_, wall_xi_, spring_dt);
   }
   contacts_ = pair.contacts + wall.contacts;
-  max_overlap_ratio_ =
-      std::max({max_overlap_ratio_, pair.max_overlap_ratio, wall.max_overlap_ratio});
+  const double step_overlap = std::max(pair.max_overlap_ratio, wall.max_overlap_ratio);
+  max_overlap_ratio_ = std::max(max_overlap_ratio_, step_overlap);
+  check_state(step_overlap);
+}
+
+void Simulation::check_state(double step_overlap) const {
+  const auto& p = particles_;
+  const double t = static_cast<double>(step_ + 1) * settings_.time_step;
+  auto where = [](const Vec3& x) {
+    return fmt::format("({:.6g}, {:.6g}, {:.6g}) m", x.x, x.y, x.z);
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    // One sum is finite exactly when all its terms are (barring overflow, also caught).
+    const double sum = p.x[i].x + p.x[i].y + p.x[i].z + p.v[i].x + p.v[i].y + p.v[i].z + p.f[i].x +
+                       p.f[i].y + p.f[i].z;
+    if (!std::isfinite(sum))
+      throw core::SimulationError(fmt::format(
+          "t = {:.9g} s: particle {} has a non-finite position, velocity or force (at {}, velocity "
+          "({:.3g}, {:.3g}, {:.3g}) m/s)",
+          t, p.id[i], where(p.x[i]), p.v[i].x, p.v[i].y, p.v[i].z));
+  }
+  if (step_overlap <= settings_.max_overlap) return;
+  // Find the deepest contact to name it.
+  double worst = 0.0;
+  std::string who;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
+      const std::uint32_t j = list_.second[k];
+      const double r = (p.radius[i] + p.radius[j] - core::norm(p.x[j] - p.x[i])) /
+                       (2.0 * std::min(p.radius[i], p.radius[j]));
+      if (r > worst) {
+        worst = r;
+        who = fmt::format("particles {} and {} at {}", p.id[i], p.id[j], where(p.x[i]));
+      }
+    }
+  }
+  for (std::size_t e = 0; e < wall_cand_.size(); ++e) {
+    const std::uint32_t i = wall_cand_.particle[e];
+    const geometry::Wall& w = walls_[wall_cand_.wall[e]];
+    const double r =
+        (p.radius[i] - geometry::nearest(w.shape, p.x[i]).distance) / (2.0 * p.radius[i]);
+    if (r > worst) {
+      worst = r;
+      who = fmt::format("particle {} and wall '{}' at {}", p.id[i], w.name, where(p.x[i]));
+    }
+  }
+  throw core::SimulationError(fmt::format(
+      "t = {:.9g} s: {} overlap by {:.1f} % of the smaller diameter, beyond the limit "
+      "simulation.max_overlap = {}: the contacts are too fast for this material and time step",
+      t, who, 100.0 * worst, settings_.max_overlap));
 }
 
 void Simulation::prepare() {

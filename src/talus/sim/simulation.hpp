@@ -29,6 +29,9 @@ struct Settings {
   double time_step = 0.0;  // s
   Vec3 gravity;            // m/s^2
   double skin = 0.0;       // neighbour skin, m
+  // The run stops when an overlap exceeds this fraction of the smaller diameter: the contact
+  // law no longer describes such a state (a time step too large, contacts too fast).
+  double max_overlap = 0.2;
 };
 
 class Simulation {
@@ -72,6 +75,9 @@ class Simulation {
 
  private:
   void compute_forces(double spring_dt);
+  // Throws SimulationError, naming the particle(s), position and time, on a non-finite
+  // position, velocity or force, or on an overlap beyond settings_.max_overlap.
+  void check_state(double step_overlap) const;
 
   state::PairTable table_;
   std::vector<geometry::Wall> walls_;

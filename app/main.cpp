@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "talus/core/error.hpp"
+#include "talus/core/stop_signal.hpp"
 #include "talus/core/version.hpp"
 #include "talus/io/case_file.hpp"
 #include "talus/io/check_report.hpp"
@@ -40,6 +41,13 @@ int run(const std::string& case_file, const std::string& out, const std::vector<
         "({} threads)\nresults in {}\n",
         case_file, r.run.steps, r.summary["simulated_time"].value_or(0.0), r.run.wall_time,
         r.run.particle_steps_per_second(), r.summary["threads"].value_or(0), opt.out_dir.string());
+  }
+  if (r.interrupted) {
+    fmt::print(
+        stderr,
+        "stopped by signal {}: partial results in {} (summary.json status \"interrupted\")\n",
+        talus::core::stop_signal().load(), opt.out_dir.string());
+    return talus::core::kExitInterrupted;
   }
   return 0;
 }
@@ -78,7 +86,9 @@ int main(int argc, char** argv) {
       "when [output.vtk] is set. A chute case ([chute]) also writes bins.csv, exit.csv,\n"
       "discharge.csv, monitor_K.csv, chute.vtp and the figures bins.png, monitors.png and\n"
       "discharge.png, and prints the bin table and the segregation intensity S.\n"
-      "Exit status: 0 success, 2 invalid input, 3 run failed.");
+      "SIGINT or SIGTERM stops the run cleanly after the current step, with partial results\n"
+      "(summary.json status \"interrupted\").\n"
+      "Exit status: 0 success, 2 invalid input, 3 run failed, 4 stopped by a signal.");
 
   CLI::App* check_cmd =
       app.add_subcommand("check", "Validate a case file and print its derived quantities");
@@ -109,7 +119,8 @@ int main(int argc, char** argv) {
       "Every run is a separate `talus run` into DIR/runs/pNNN_rR; started again, a sweep skips\n"
       "the runs that finished and redoes the others. Writes sweep.csv, sweep_points.csv (mean\n"
       "and standard error per point), report.md and the figures (PNG and SVG).\n"
-      "Exit status: 0 all runs finished, 1 some failed, 2 invalid input.");
+      "SIGINT or SIGTERM stops it cleanly (running runs stop too and are redone on resume).\n"
+      "Exit status: 0 all runs finished, 1 some failed, 2 invalid input, 4 stopped by a signal.");
 
   CLI::App* plot_cmd =
       app.add_subcommand("plot", "Draw the figures of a sweep or chute run folder");
@@ -118,6 +129,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
 
   CLI11_PARSE(app, argc, argv);
+  talus::core::install_stop_handlers();
 
   try {
     if (run_cmd->parsed()) return run(case_file, out, sets, threads, quiet, !no_figures);

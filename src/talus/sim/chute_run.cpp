@@ -169,6 +169,7 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
       out.fill.settled = fill.settle_time > 0.0 || rms_speed(*sim) < fill.rest_speed;
       out.fill.achieved_fraction = measure::fill_fraction_at_gate(sim->particles(), chute);
       out.fill.attempts = attempt;
+      if (out.settle.interrupted) break;
       // Refill only from a bed judged at rest: a fixed settling time may end before the bed
       // has collapsed, and its depth then says nothing about the material needed.
       const bool at_rest = fill.settle_time <= 0.0 && out.fill.settled;
@@ -225,7 +226,9 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
     return static_cast<double>(left) <=
            cc.collection.empty_fraction * static_cast<double>(inserted);
   };
-  out.flow = run_until(*sim, out.release_time + c.end_time, loop);
+  // Stopped while settling: no flow; the files say what there is.
+  if (!out.settle.interrupted) out.flow = run_until(*sim, out.release_time + c.end_time, loop);
+  out.interrupted = out.settle.interrupted || out.flow.interrupted;
   out.flow_time = sim->time() - out.release_time;
 
   out.records = exit->records();

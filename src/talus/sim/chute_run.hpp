@@ -46,6 +46,7 @@ struct ChuteResult {
   double release_time = 0.0;  // simulation time of t = 0
   double flow_time = 0.0;     // s from release to the end
   bool emptied = false;       // ended because the chute emptied
+  bool interrupted = false;   // stopped by SIGINT or SIGTERM: partial results
   FillReport fill;
   double inflow_mass = 0.0;
   std::vector<insert::ExitRecord> records;

@@ -62,6 +62,8 @@ CaseResult run_chute_case(const io::Case& c, const RunOptions& options, int thre
   out.run = f.run;
   out.summary = io::make_summary(c, f);
   for (auto&& [k, v] : io::chute_summary(c, r)) out.summary.insert_or_assign(k, v);
+  out.interrupted = r.interrupted;
+  out.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
   out.summary.insert(
       "settle", toml::table{{"steps", static_cast<std::int64_t>(r.settle.steps)},
                             {"wall_time", r.settle.wall_time},
@@ -103,6 +105,8 @@ CaseResult run_case(const io::Case& c, const RunOptions& options) {
   f.neighbor_builds = sim.neighbor_builds();
   f.phase_times = sim.phase_times();
   r.summary = io::make_summary(c, f);
+  r.interrupted = r.run.interrupted;
+  r.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
   write_summaries(options.out_dir, r.summary);
   return r;
 }

@@ -23,7 +23,8 @@ struct RunOptions {
 struct CaseResult {
   RunResult run;
   toml::table summary;
-  std::string figures;  // what drawing the figures said (empty when none were asked for)
+  std::string figures;       // what drawing the figures said (empty when none were asked for)
+  bool interrupted = false;  // stopped by SIGINT or SIGTERM; the files hold partial results
 };
 
 // Builds the simulation of a case (particles added, not yet stepped).

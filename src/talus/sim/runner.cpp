@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "talus/core/stop_signal.hpp"
+
 namespace talus::sim {
 
 RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
@@ -24,6 +26,10 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
     }
     notify();
     if (loop.done && loop.done(sim)) break;
+    if (core::stop_requested()) {
+      r.interrupted = true;
+      break;
+    }
   }
   if (loop.finish_observers) {
     ScopedPhase timer(sim.phase_times(), Phase::kObservers);

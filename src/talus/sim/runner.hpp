@@ -15,6 +15,7 @@ struct RunResult {
   std::uint64_t steps = 0;
   double wall_time = 0.0;       // s
   double particle_steps = 0.0;  // particles summed over steps
+  bool interrupted = false;     // stopped early by SIGINT or SIGTERM
   double particle_steps_per_second() const {
     return wall_time > 0.0 ? particle_steps / wall_time : 0.0;
   }
@@ -22,6 +23,7 @@ struct RunResult {
     steps += o.steps;
     wall_time += o.wall_time;
     particle_steps += o.particle_steps;
+    interrupted = interrupted || o.interrupted;
     return *this;
   }
 };

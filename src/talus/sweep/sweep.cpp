@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include "talus/core/error.hpp"
+#include "talus/core/stop_signal.hpp"
 #include "talus/io/case_file.hpp"
 #include "talus/io/figures.hpp"
 #include "talus/sweep/sweep_table.hpp"
@@ -30,6 +31,10 @@ int sweep_command(const std::filesystem::path& file, SweepOptions options) {
   }
   fmt::print("{}\nresults in {} (sweep.csv, sweep_points.csv, report.md)\n",
              plot_command(options.out_dir), options.out_dir.string());
+  if (res.interrupted) {
+    fmt::print("stopped by a signal: run the same command again to resume\n");
+    return core::kExitInterrupted;
+  }
   return res.failed ? 1 : 0;
 }
 

@@ -12,6 +12,7 @@
 #include <map>
 #include <thread>
 
+#include "talus/core/stop_signal.hpp"
 #include "talus/io/atomic_file.hpp"
 
 namespace talus::sweep {
@@ -110,8 +111,15 @@ SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
     printed = true;
   };
 
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < res.jobs) {
+  bool stopping = false;
+  while ((next < todo.size() && !stopping) || !running.empty()) {
+    if (core::stop_requested() && !stopping) {
+      // Stop cleanly: no new runs; the running ones finish their step and write partial files.
+      stopping = true;
+      res.interrupted = true;
+      for (const auto& [pid, run] : running) kill(pid, SIGTERM);
+    }
+    while (!stopping && next < todo.size() && static_cast<int>(running.size()) < res.jobs) {
       const std::size_t k = todo[next++];
       running[start(spec, runs[k], o, res.threads_per_run)] = {k, Clock::now()};
     }

@@ -33,6 +33,7 @@ struct SweepResult {
   std::vector<RunOutcome> outcomes;  // in the order of the runs
   std::size_t ran = 0, skipped = 0, failed = 0;
   int jobs = 1, threads_per_run = 1;
+  bool interrupted = false;  // stopped by SIGINT or SIGTERM before all runs were started
   double wall_time = 0.0;
 };
 

@@ -1,0 +1,66 @@
+#!/usr/bin/python3
+"""SIGINT and SIGTERM stop a run and a sweep cleanly: exit status 4, partial results written
+and marked, and a stopped sweep resumes to completion."""
+
+import csv
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TINY = os.path.join(HERE, "..", "data", "tiny-chute.toml")
+
+
+def wait_for(path, proc, limit=120):
+    deadline = time.time() + limit
+    while not os.path.exists(path) and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.02)
+    assert os.path.exists(path), path
+
+
+def main():
+    talus, work = sys.argv[1:3]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+
+    # A run stopped by SIGINT while it settles.
+    out = os.path.join(work, "run")
+    p = subprocess.Popen([talus, "run", TINY, "--out", out, "--quiet"], stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 4, (p.returncode, err)
+    assert "stopped by signal 2" in err, err
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    assert s["status"] == "interrupted", s["status"]
+    assert s["particles"]["balanced"], s["particles"]
+
+    # A sweep stopped by SIGTERM, then resumed.
+    sweep = os.path.join(work, "s.toml")
+    with open(sweep, "w") as f:
+        f.write(f'base = "{TINY}"\n[[axes]]\nkey = "fill.fraction"\nvalues = [0.2, 0.25, 0.3]\n')
+    out = os.path.join(work, "sweep")
+    p = subprocess.Popen([talus, "sweep", sweep, "--out", out, "--jobs", "1", "--quiet"],
+                         stdout=subprocess.PIPE, text=True)
+    wait_for(os.path.join(out, "runs", "p000_r0", ".done"), p)
+    p.send_signal(signal.SIGTERM)
+    stdout, _ = p.communicate(timeout=60)
+    assert p.returncode == 4, (p.returncode, stdout)
+    assert "resume" in stdout, stdout
+    with open(os.path.join(out, "sweep.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert rows[0]["status"] == "done", rows
+    r = subprocess.run([talus, "sweep", sweep, "--out", out, "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    with open(os.path.join(out, "sweep.csv"), newline="") as f:
+        assert all(row["status"] == "done" for row in csv.DictReader(f))
+    print("signals: run and sweep stop cleanly and resume")
+
+
+if __name__ == "__main__":
+    main()

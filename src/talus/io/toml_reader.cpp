@@ -143,34 +143,30 @@ core::Vec3 TableReader::vec3_or(std::string_view key, const core::Vec3& fallback
   return vec3(key);
 }
 
-std::vector<std::int64_t> TableReader::integer_list(std::string_view key) {
-  const toml::node& n = require(key);
-  const toml::array* a = n.as_array();
-  if (!a || !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_integer(); }))
-    fail(key, "must be an array of integers");
-  std::vector<std::int64_t> out;
-  for (const toml::node& e : *a) out.push_back(*e.value<std::int64_t>());
+template <class T>
+std::vector<T> TableReader::list_of(std::string_view key, bool (toml::node::*is)() const noexcept,
+                                    const char* what) {
+  const toml::array* a = require(key).as_array();
+  if (!a || !std::all_of(a->begin(), a->end(), [&](const toml::node& e) { return (e.*is)(); }))
+    fail(key, fmt::format("must be an array of {}", what));
+  std::vector<T> out;
+  for (const toml::node& e : *a) out.push_back(*e.value<T>());
   return out;
+}
+
+std::vector<std::int64_t> TableReader::integer_list(std::string_view key) {
+  return list_of<std::int64_t>(key, &toml::node::is_integer, "integers");
 }
 
 std::vector<std::string> TableReader::string_list(std::string_view key) {
-  const toml::node& n = require(key);
-  const toml::array* a = n.as_array();
-  if (!a || !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_string(); }))
-    fail(key, "must be an array of strings");
-  std::vector<std::string> out;
-  for (const toml::node& e : *a) out.push_back(*e.value<std::string>());
-  return out;
+  return list_of<std::string>(key, &toml::node::is_string, "strings");
 }
 
 std::vector<double> TableReader::number_list(std::string_view key) {
-  const toml::node& n = require(key);
-  const toml::array* a = n.as_array();
-  if (!a || !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
-    fail(key, "must be an array of numbers");
-  std::vector<double> out;
-  for (const toml::node& e : *a) out.push_back(*e.value<double>());
-  return out;
+  std::vector<double> v = list_of<double>(key, &toml::node::is_number, "numbers");
+  if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }))
+    fail(key, "must hold finite numbers (not nan or inf)");
+  return v;
 }
 
 std::vector<std::pair<double, double>> TableReader::pair_list(std::string_view key) {

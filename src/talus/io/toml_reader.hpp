@@ -54,6 +54,9 @@ class TableReader {
   std::string location(int line) const;
 
  private:
+  template <class T>
+  std::vector<T> list_of(std::string_view key, bool (toml::node::*is)() const noexcept,
+                         const char* what);
   const toml::node* get(std::string_view key);
   const toml::node& require(std::string_view key);
 

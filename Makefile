@@ -38,9 +38,7 @@ test-asan: deps build/asan-ubsan/CMakeCache.txt
 	ctest --preset asan-ubsan -j $(JOBS)
 
 bench: build
-	build/release/bench/talus_dense_bench 2000 1
-	build/release/bench/talus_dense_bench 2000 2
-	build/release/bench/talus_micro_bench --benchmark_min_time=0.2
+	bench/run_bench.sh
 
 format:
 	@clang-format -i $(SOURCES)

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdlib>
 
@@ -28,5 +30,8 @@ int main(int argc, char** argv) {
     fmt::print("  {:<12} {:8.3f} s  {:5.1f} %\n", talus::sim::kPhaseNames[k], sec,
                100.0 * sec / wall);
   }
+  rusage use{};
+  getrusage(RUSAGE_SELF, &use);
+  fmt::print("peak memory {} kB\n", use.ru_maxrss);
   return 0;
 }

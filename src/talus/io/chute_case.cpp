@@ -263,6 +263,7 @@ void read_chute_case(TableReader& root, Case& c, const std::vector<state::Materi
     cc.collection.empty_fraction = col->number_or("empty_fraction", cc.collection.empty_fraction);
     if (!(cc.collection.empty_fraction >= 0.0 && cc.collection.empty_fraction < 1.0))
       col->fail("empty_fraction", "must be in [0, 1)");
+    cc.collection.stop_when_empty = col->boolean_or("stop_when_empty", true);
     col->finish();
   }
   for (TableReader& m : root.tables("monitors")) {

@@ -1,11 +1,21 @@
 #include "talus/io/summary.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <sstream>
 
 #include "talus/core/version.hpp"
 
 namespace talus::io {
+
+namespace {
+std::int64_t peak_memory_kb() {
+  rusage use{};
+  getrusage(RUSAGE_SELF, &use);
+  return use.ru_maxrss;  // kilobytes on Linux
+}
+}  // namespace
 
 toml::table make_summary(const Case& c, const RunFacts& f) {
   toml::table phases;
@@ -36,6 +46,7 @@ toml::table make_summary(const Case& c, const RunFacts& f) {
       {"max_overlap_ratio", f.max_overlap_ratio},
       {"dt_over_rayleigh_time", dt_over_rayleigh},
       {"neighbor_builds", static_cast<std::int64_t>(f.neighbor_builds)},
+      {"peak_memory_kb", peak_memory_kb()},
       {"phase_seconds", phases},
       {"warnings", warnings},
   };

@@ -109,6 +109,16 @@ std::int64_t TableReader::integer_or(std::string_view key, std::int64_t fallback
   return *n.value<std::int64_t>();
 }
 
+bool TableReader::boolean_or(std::string_view key, bool fallback) {
+  if (!has(key)) {
+    table_->insert_or_assign(key, fallback);
+    return fallback;
+  }
+  const toml::node& n = require(key);
+  if (!n.is_boolean()) fail(key, fmt::format("must be true or false, got a {}", type_name(n)));
+  return *n.value<bool>();
+}
+
 std::string TableReader::string(std::string_view key) {
   const toml::node& n = require(key);
   if (!n.is_string()) fail(key, fmt::format("must be a string, got a {}", type_name(n)));

@@ -24,6 +24,7 @@ class TableReader {
   double number_or(std::string_view key, double fallback);
   std::optional<double> optional_number(std::string_view key);
   std::int64_t integer_or(std::string_view key, std::int64_t fallback);
+  bool boolean_or(std::string_view key, bool fallback);
   std::string string(std::string_view key);
   std::string string_or(std::string_view key, std::string_view fallback);
   core::Vec3 vec3(std::string_view key);

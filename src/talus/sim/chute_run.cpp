@@ -219,13 +219,14 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
     flow_obs.push_back(progress.get());
   }
   Loop loop{updaters, flow_obs, {}, true};
-  loop.done = [&](const Simulation& s) {
+  auto empty = [&](const Simulation& s) {
     if (inflow && !inflow->finished(s.time() - out.release_time)) return false;
     const std::size_t inserted = inflow ? inflow->inserted() : out.particles.inserted;
     const std::size_t left = s.particles().mobile_count() - exit->pending();
     return static_cast<double>(left) <=
            cc.collection.empty_fraction * static_cast<double>(inserted);
   };
+  if (cc.collection.stop_when_empty) loop.done = empty;
   // Stopped while settling: no flow; the files say what there is.
   if (!out.settle.interrupted) out.flow = run_until(*sim, out.release_time + c.end_time, loop);
   out.interrupted = out.settle.interrupted || out.flow.interrupted;
@@ -246,7 +247,7 @@ ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
     out.particles.escaped_over_rim += e.place == geometry::Place::kOverRim;
     out.particles.escaped_behind_upper_end += e.place == geometry::Place::kBehindUpperEnd;
   }
-  out.emptied = loop.done(*sim);
+  out.emptied = empty(*sim);
 
   double phi_bar = out.fill.phi_bar;
   if (inflow) {

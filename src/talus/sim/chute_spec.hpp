@@ -48,6 +48,7 @@ struct CollectionSpec {
   double drop = 0.1;              // m below the exit lip, ballistic bin
   std::vector<double> walls;      // m from the lip, ballistic; empty: split the mass equally
   double empty_fraction = 0.005;  // the chute counts as empty below this share of the inserted
+  bool stop_when_empty = true;    // false: run to end_time whatever (fixed-step benchmarks)
 };
 
 struct MonitorSpec {

@@ -13,6 +13,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(ZLIB REQUIRED)
 
 # Warnings are errors in our own code only; third-party headers come in as SYSTEM.
 # -Wno-restrict: GCC 12 reports false overlaps inside libstdc++'s string concatenation

@@ -28,6 +28,7 @@ add_library(talus_lib STATIC
   talus/io/toml_reader.cpp
   talus/io/case_file.cpp
   talus/io/chute_case.cpp
+  talus/io/lammps_dump.cpp
   talus/io/chute_output.cpp
   talus/io/figures.cpp
   talus/io/check_report.cpp
@@ -40,5 +41,5 @@ add_library(talus_lib STATIC
 target_include_directories(talus_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(talus_lib PUBLIC TALUS_VERSION="${PROJECT_VERSION}"
   PRIVATE TALUS_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
-target_link_libraries(talus_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(talus_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX ZLIB::ZLIB)
 target_compile_options(talus_lib PRIVATE ${TALUS_WARNINGS})

@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <map>
 
 #include "talus/contact/mixing.hpp"
 #include "talus/core/error.hpp"
 #include "talus/io/case_readers.hpp"
 #include "talus/io/chute_case.hpp"
+#include "talus/io/lammps_dump.hpp"
 #include "talus/io/toml_reader.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 
@@ -40,6 +43,54 @@ std::uint16_t species_index(std::vector<Species>& species, std::uint16_t materia
 }
 
 namespace {
+
+void read_initial_state(TableReader& r, Case& c, const std::vector<state::Material>& materials,
+                        double& d_max) {
+  const std::string format = r.string("format");
+  if (format != "lammps-dump")
+    r.fail("format", fmt::format("unknown format '{}'; allowed: lammps-dump", format));
+  std::filesystem::path file = r.string("file");
+  if (file.is_relative()) file = std::filesystem::path(c.file).parent_path() / file;
+  struct TypeMap {
+    std::uint16_t material;
+    bool fixed;
+  };
+  std::map<int, TypeMap> types;
+  for (TableReader& t : r.tables("types")) {
+    const std::int64_t type = t.integer_or("type", -1);
+    if (type < 0) t.fail("type", "required: the dump's type number");
+    types[static_cast<int>(type)] = {material_index(t, "material", materials),
+                                     t.boolean_or("fixed", false)};
+    t.finish();
+  }
+  r.finish();
+  const Dump dump = read_lammps_dump(file.string());
+  for (const DumpAtom& a : dump.atoms) {
+    const auto it = types.find(a.type);
+    if (it == types.end())
+      r.fail(
+          "types",
+          fmt::format("{} has atoms of type {}, which no [[initial_state.types]] entry maps to a "
+                      "material",
+                      file.string(), a.type));
+    state::ParticleInit p;
+    p.material = it->second.material;
+    p.fixed = it->second.fixed;
+    p.radius = a.radius;
+    p.position = a.x;
+    p.velocity = a.v;
+    p.angular_velocity = a.w;
+    p.species = species_index(c.species, p.material, 2.0 * a.radius);
+    d_max = std::max(d_max, 2.0 * a.radius);
+    c.particles.push_back(p);
+  }
+  if (dump.periodic[0] || dump.periodic[1] || dump.periodic[2])
+    c.warnings.push_back(
+        fmt::format("{}: the dump's box is periodic along {}{}{}; Talus has no periodic "
+                    "boundaries yet, so particles leave the box there",
+                    file.string(), dump.periodic[0] ? "x" : "", dump.periodic[1] ? "y" : "",
+                    dump.periodic[2] ? "z" : ""));
+}
 
 state::Material read_material(TableReader& r) {
   state::Material m;
@@ -109,7 +160,8 @@ geometry::Wall read_wall(TableReader& r, const std::vector<state::Material>& mat
 
 void check_particles(const Case& c, std::vector<TableReader>& entries) {
   state::ParticleStore store;
-  for (const auto& p : c.particles) store.add(p, 1.0);
+  // The explicit [[particles]] only: a state read from a dump is mid-run and may overlap.
+  for (std::size_t i = 0; i < entries.size(); ++i) store.add(c.particles[i], 1.0);
   neighbor::VerletList list;
   list.build(store, 0.0);
   for (std::size_t i = 0; i < store.size(); ++i) {
@@ -247,6 +299,7 @@ Case parse_case(std::string_view text, const std::string& name,
     c.particles.push_back(p);
   }
 
+  if (auto init = root.table("initial_state")) read_initial_state(*init, c, materials, d_max);
   for (TableReader& e : root.tables("walls")) c.walls.push_back(read_wall(e, materials));
   if (chute) {
     if (!c.walls.empty()) root.fail("walls", "a chute case builds its own walls from [chute]");

@@ -25,7 +25,12 @@ inline sim::Simulation dense_bed(int per_side = 16, int layers = 40, int settle_
   add_plane({side, 0, 0}, {-1, 0, 0});
   add_plane({0, 0, 0}, {0, 1, 0});
   add_plane({0, side, 0}, {0, -1, 0});
-  sim::Simulation s(std::move(table), std::move(walls), {1e-5, {0, 0, -9.81}, 0.0006});
+  sim::Simulation s(std::move(table), std::move(walls),
+                    sim::Settings{.time_step = 1e-5,
+                                  .gravity = {0, 0, -9.81},
+                                  .skin = 0.0006,
+                                  .max_overlap = 0.2,
+                                  .box = {}});
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int k = 0; k < layers; ++k)

@@ -18,9 +18,17 @@ inline state::PairTable glass_table(double restitution, double friction,
   return t;
 }
 
+inline sim::Settings settings(double dt, core::Vec3 gravity, double skin) {
+  sim::Settings s;
+  s.time_step = dt;
+  s.gravity = gravity;
+  s.skin = skin;
+  return s;
+}
+
 inline sim::Simulation make_sim(state::PairTable table, std::vector<geometry::Wall> walls,
                                 double dt, core::Vec3 gravity = {}, double skin = 2e-4) {
-  return sim::Simulation(std::move(table), std::move(walls), sim::Settings{dt, gravity, skin});
+  return sim::Simulation(std::move(table), std::move(walls), settings(dt, gravity, skin));
 }
 
 inline geometry::Wall floor_wall(double z = 0.0) {

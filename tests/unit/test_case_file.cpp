@@ -174,6 +174,24 @@ TEST(CaseFile, TimeStepTooLargeIsAnErrorAndLargeIsAWarning) {
   EXPECT_TRUE(io::parse_case(kValid, "case.toml").warnings.empty());
 }
 
+TEST(CaseFile, PeriodicBox) {
+  const std::string per =
+      "end_time = 0.002\nperiodic = { axes = [\"x\", \"y\"], lo = [-0.05, -0.05, 0.0], hi = [0.05, "
+      "0.05, 0.1] }";
+  const io::Case c = io::parse_case(replace(kValid, "end_time = 0.002", per), "case.toml");
+  EXPECT_TRUE(c.settings.box.periodic[0] && c.settings.box.periodic[1] &&
+              !c.settings.box.periodic[2]);
+  EXPECT_EQ(c.settings.box.length(0), 0.1);
+  expect_error(replace(kValid, "end_time = 0.002",
+                       "end_time = 0.002\nperiodic = { axes = [\"w\"], lo = [0.0, 0.0, 0.0], hi = "
+                       "[1.0, 1.0, 1.0] }"),
+               {"simulation.periodic.axes", "not an axis"});
+  expect_error(replace(kValid, "end_time = 0.002",
+                       "end_time = 0.002\nperiodic = { axes = [\"x\"], lo = [0.0, 0.0, 0.0], hi = "
+                       "[0.005, 1.0, 1.0] }"),
+               {"simulation.periodic", "less than 3 cut-offs"});
+}
+
 TEST(CaseFile, BadTrajectoryIdAndEvery) {
   expect_error(replace(kValid, "particles = [0, 1]", "particles = [0, 5]"),
                {"output.trajectory.particles", "no particle with id 5"});

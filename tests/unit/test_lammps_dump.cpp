@@ -99,8 +99,11 @@ TEST(LammpsDump, InitialStateMapsTypesToMaterials) {
   EXPECT_EQ(c.particles[1].velocity.x, 0.5);
   EXPECT_EQ(c.particles[1].radius, 0.001);
   EXPECT_EQ(c.species.size(), 2u);  // glass 3 mm (types 2 and 3) and glass 2 mm
-  ASSERT_FALSE(c.warnings.empty());
-  EXPECT_NE(c.warnings[0].find("periodic along xy"), std::string::npos) << c.warnings[0];
+  // The dump's "pp pp ff" box becomes the periodic box.
+  EXPECT_TRUE(c.settings.box.periodic[0] && c.settings.box.periodic[1] &&
+              !c.settings.box.periodic[2]);
+  EXPECT_EQ(c.settings.box.hi.x, 0.099);
+  EXPECT_EQ(c.settings.box.lo.z, -0.002);
 }
 
 TEST(LammpsDump, BadDumpsNameTheLine) {

@@ -10,6 +10,7 @@
 
 #include "support.hpp"
 #include "talus/contact/history.hpp"
+#include "talus/neighbor/periodic_box.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 
 using namespace talus;
@@ -192,4 +193,87 @@ TEST(ContactHistory, DroppedWhenTheContactOpens) {
     }
   }
   EXPECT_TRUE(loaded);
+}
+
+namespace {
+
+// Pairs within the cut-off under the minimum image of a periodic box.
+PairSet brute_force_periodic(const state::ParticleStore& p, double skin,
+                             const neighbor::PeriodicBox& box) {
+  PairSet s;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      Vec3 d = p.x[j] - p.x[i];
+      for (int a = 0; a < 3; ++a) {
+        if (box.periodic[a]) d[a] -= box.length(a) * std::round(d[a] / box.length(a));
+      }
+      const double cut = p.radius[i] + p.radius[j] + skin;
+      if (core::norm2(d) < cut * cut)
+        s.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(VerletList, PeriodicBoxMatchesMinimumImageBruteForce) {
+  std::mt19937 rng(8);
+  neighbor::PeriodicBox box;
+  box.periodic = {true, true, false};
+  box.lo = {0.0, 0.0, 0.0};
+  box.hi = {0.02, 0.03, 0.02};
+  for (int trial = 0; trial < 3; ++trial) {
+    state::ParticleStore p;
+    std::uniform_real_distribution<double> ux(0.0, 0.02), uy(0.0, 0.03), rad(0.0005, 0.0015);
+    for (int i = 0; i < 1200; ++i)
+      p.add({0, 0, rad(rng), {ux(rng), uy(rng), ux(rng)}, {}, {}}, 2500.0);
+    neighbor::VerletList l;
+    l.build(p, 0.0003 * trial, box);
+    const PairSet bf = brute_force_periodic(p, 0.0003 * trial, box);
+    EXPECT_EQ(listed(p, l), bf) << "trial " << trial;
+    EXPECT_EQ(l.pair_count(), bf.size()) << "each pair once";
+    std::size_t across = 0;
+    for (auto code : l.image) across += code != neighbor::kNoShift;
+    EXPECT_GT(across, 50u) << "pairs across the periodic boundaries";
+  }
+}
+
+TEST(PeriodicBox, AGasConservesMomentumAcrossTheBoundaries) {
+  sim::Settings st = test::settings(1e-5, {}, 3e-4);
+  st.box.periodic = {true, true, true};
+  st.box.lo = {0.0, 0.0, 0.0};
+  st.box.hi = {0.02, 0.02, 0.02};
+  sim::Simulation s(test::glass_table(1.0, 0.3), {}, st);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> vel(-0.5, 0.5);
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 8; ++k)
+        s.add_particle({0,
+                        0,
+                        (i + j + k) % 2 ? 0.0009 : 0.0012,
+                        {0.0025 * i + 0.00125, 0.0025 * j + 0.00125, 0.0025 * k + 0.00125},
+                        {vel(rng), vel(rng), vel(rng)},
+                        {}});
+  auto momentum = [&] {
+    Vec3 m;
+    for (std::size_t i = 0; i < s.particles().size(); ++i)
+      m += s.particles().v[i] * s.particles().mass[i];
+    return m;
+  };
+  const Vec3 p0 = momentum();
+  double scale = 0.0;
+  for (std::size_t i = 0; i < s.particles().size(); ++i)
+    scale += s.particles().mass[i] * core::norm(s.particles().v[i]);
+  for (int n = 0; n < 20000; ++n) s.step();
+  const Vec3 p1 = momentum();
+  EXPECT_LT(core::norm(p1 - p0), 1e-12 * scale);
+  // Every bead is still inside the box after the last rebuild's wrap (to a skin's drift).
+  for (const Vec3& x : s.particles().x)
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GT(x[a], -3e-4);
+      EXPECT_LT(x[a], 0.02 + 3e-4);
+    }
+  EXPECT_GT(s.contact_count() + s.neighbor_builds(), 100u);
 }

@@ -8,9 +8,14 @@
 
 namespace talus::contact {
 
-ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
-                         const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
-                         double dt) {
+namespace {
+
+// The pair loop, compiled once with and once without periodic image shifts, chosen once per
+// call (never per contact).
+template <bool kPeriodic>
+ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list,
+                       const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
+                       double dt, const std::array<Vec3, 27>* shifts) {
   const std::size_t n = p.size();
   buf.resize(list.pair_count());
   std::size_t contacts = 0;
@@ -23,7 +28,8 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
     const double ri = p.radius[i];
     for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
       const std::uint32_t j = list.second[k];
-      const Vec3 d = p.x[j] - xi_pos;
+      Vec3 d = p.x[j] - xi_pos;
+      if constexpr (kPeriodic) d += (*shifts)[list.image[k]];
       const double cut = ri + p.radius[j];
       const double dist2 = core::norm2(d);
       if (dist2 >= cut * cut) {
@@ -69,6 +75,15 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
     p.t[i] += t;
   }
   return {contacts, max_ratio};
+}
+
+}  // namespace
+
+ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
+                         const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
+                         double dt, const std::array<Vec3, 27>* shifts) {
+  return shifts ? pair_loop<true>(p, list, table, xi, buf, dt, shifts)
+                : pair_loop<false>(p, list, table, xi, buf, dt, nullptr);
 }
 
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,

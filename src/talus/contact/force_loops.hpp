@@ -2,6 +2,7 @@
 // The loops that apply the contact law to every listed contact and sum the forces and
 // torques into the particles.
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -37,10 +38,11 @@ struct ContactStats {
 };
 
 // Forces between particles. xi is the pair history, parallel to the list's pairs; a pair
-// that is not touching has its spring reset to zero (the contact opened).
+// that is not touching has its spring reset to zero (the contact opened). `shifts` are the
+// periodic image shifts by image code (all zero without periodic axes).
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
-                         double dt);
+                         double dt, const std::array<Vec3, 27>* shifts = nullptr);
 
 // Forces between particles and walls; xi parallel to the candidates.
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,

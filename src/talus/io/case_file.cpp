@@ -84,12 +84,12 @@ void read_initial_state(TableReader& r, Case& c, const std::vector<state::Materi
     d_max = std::max(d_max, 2.0 * a.radius);
     c.particles.push_back(p);
   }
-  if (dump.periodic[0] || dump.periodic[1] || dump.periodic[2])
-    c.warnings.push_back(
-        fmt::format("{}: the dump's box is periodic along {}{}{}; Talus has no periodic "
-                    "boundaries yet, so particles leave the box there",
-                    file.string(), dump.periodic[0] ? "x" : "", dump.periodic[1] ? "y" : "",
-                    dump.periodic[2] ? "z" : ""));
+  // The dump's periodic axes ("pp") and box, unless [simulation.periodic] gave them.
+  if (!c.settings.box.any()) {
+    c.settings.box.periodic = dump.periodic;
+    c.settings.box.lo = dump.box_lo;
+    c.settings.box.hi = dump.box_hi;
+  }
 }
 
 state::Material read_material(TableReader& r) {
@@ -299,6 +299,21 @@ Case parse_case(std::string_view text, const std::string& name,
     c.particles.push_back(p);
   }
 
+  if (auto per = sim->table("periodic")) {
+    const std::vector<std::string> axes = per->string_list("axes");
+    for (const std::string& a : axes) {
+      if (a != "x" && a != "y" && a != "z")
+        per->fail("axes", fmt::format("'{}' is not an axis: x, y or z", a));
+      c.settings.box.periodic[a[0] - 'x'] = true;
+    }
+    c.settings.box.lo = per->vec3("lo");
+    c.settings.box.hi = per->vec3("hi");
+    for (int a = 0; a < 3; ++a) {
+      if (c.settings.box.periodic[a] && !(c.settings.box.hi[a] > c.settings.box.lo[a]))
+        per->fail("hi", "must exceed lo along every periodic axis");
+    }
+    per->finish();
+  }
   if (auto init = root.table("initial_state")) read_initial_state(*init, c, materials, d_max);
   for (TableReader& e : root.tables("walls")) c.walls.push_back(read_wall(e, materials));
   if (chute) {
@@ -325,6 +340,15 @@ Case parse_case(std::string_view text, const std::string& name,
   const double default_skin = d_max > 0.0 ? 0.2 * d_max : 0.0;
   c.settings.skin = sim->number_or("neighbor_skin", default_skin);
   c.settings.max_overlap = sim->number_or("max_overlap", c.settings.max_overlap);
+  if (c.settings.box.any()) {
+    for (int a = 0; a < 3; ++a) {
+      if (c.settings.box.periodic[a] && c.settings.box.length(a) < 3.0 * (d_max + c.settings.skin))
+        sim->fail("periodic",
+                  fmt::format("the periodic box is {:.4g} m along {}, less than 3 cut-offs of "
+                              "{:.4g} m (largest diameter plus skin)",
+                              c.settings.box.length(a), "xyz"[a], d_max + c.settings.skin));
+    }
+  }
   if (!(c.settings.max_overlap > 0.0 && c.settings.max_overlap < 1.0))
     sim->fail("max_overlap", fmt::format("must be in (0, 1) (of the smaller diameter), got {}",
                                          c.settings.max_overlap));

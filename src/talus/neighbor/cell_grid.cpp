@@ -6,7 +6,7 @@
 
 namespace talus::neighbor {
 
-void CellGrid::build(const state::ParticleStore& p, double min_cell) {
+void CellGrid::build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box) {
   const std::size_t n = p.size();
   core::Vec3 hi;
   for (int a = 0; a < 3; ++a) {
@@ -20,16 +20,24 @@ void CellGrid::build(const state::ParticleStore& p, double min_cell) {
     }
   }
   if (n == 0) lo_ = hi = {};
-  cell_ = min_cell > 0.0 ? min_cell : 1.0;
+  double cell = min_cell > 0.0 ? min_cell : 1.0;
   const double max_cells = std::max(1000.0, 4.0 * static_cast<double>(n));
   for (;;) {
     double total = 1.0;
     for (int a = 0; a < 3; ++a) {
-      dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo_[a]) / cell_)) + 1);
+      if (box.periodic[a]) {
+        // Whole cells across the period, each at least `cell` wide.
+        lo_[a] = box.lo[a];
+        dims_[a] = std::max(1, static_cast<int>(std::floor(box.length(a) / cell)));
+        cell_[a] = box.length(a) / dims_[a];
+      } else {
+        dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo_[a]) / cell)) + 1);
+        cell_[a] = cell;
+      }
       total *= dims_[a];
     }
     if (total <= max_cells) break;
-    cell_ *= 1.5;
+    cell *= 1.5;
   }
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   cell_of_.resize(n);

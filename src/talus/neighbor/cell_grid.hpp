@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "talus/neighbor/periodic_box.hpp"
 #include "talus/state/particle_store.hpp"
 
 namespace talus::neighbor {
@@ -14,10 +15,12 @@ class CellGrid {
  public:
   // Cells at least min_cell wide; widened when the cloud is so sparse that there would be
   // more than four cells per particle (wider cells stay correct for the search).
-  void build(const state::ParticleStore& p, double min_cell);
+  // Along a periodic axis of `box` the grid covers the box exactly (positions wrapped into
+  // it), with cells of at least min_cell; elsewhere the particles' bounding box.
+  void build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box = {});
 
   int coord(const core::Vec3& x, int a) const {
-    const int c = static_cast<int>((x[a] - lo_[a]) / cell_);
+    const int c = static_cast<int>((x[a] - lo_[a]) / cell_[a]);
     return c < 0 ? 0 : (c >= dims_[a] ? dims_[a] - 1 : c);
   }
   std::size_t index(int cx, int cy, int cz) const {
@@ -30,7 +33,7 @@ class CellGrid {
 
  private:
   core::Vec3 lo_;
-  double cell_ = 1.0;
+  core::Vec3 cell_{1.0, 1.0, 1.0};
   int dims_[3] = {1, 1, 1};
   std::vector<std::uint32_t> cell_of_;
   std::vector<std::uint32_t> start_;

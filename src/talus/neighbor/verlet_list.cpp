@@ -1,53 +1,91 @@
 #include "talus/neighbor/verlet_list.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+
 #include <limits>
+
+#include "talus/core/error.hpp"
 
 namespace talus::neighbor {
 
 using core::Vec3;
 
-void VerletList::build(const state::ParticleStore& p, double skin) {
+void VerletList::build(const state::ParticleStore& p, double skin, const PeriodicBox& box) {
   const std::size_t n = p.size();
   skin_ = skin;
   ++builds_;
   x_at_build_ = p.x;
   first.assign(n + 1, 0);
   second.clear();
+  image.clear();
   if (n == 0) {
     rev_first.assign(1, 0);
     rev_pair.clear();
     return;
   }
 
-  // The grid covers only the particles' bounding box; a cell is at least one cut-off wide.
+  // The grid covers only the particles' bounding box (the box along periodic axes); a cell is
+  // at least one cut-off wide.
   double r_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, p.radius[i]);
-  grid_.build(p, 2.0 * r_max + skin);
+  grid_.build(p, 2.0 * r_max + skin, box);
+  for (int a = 0; a < 3; ++a) {
+    // With fewer than 3 cells a neighbour cell would be visited twice through the period.
+    if (box.periodic[a] && grid_.dim(a) < 3)
+      throw core::SimulationError(
+          fmt::format("the periodic box is {:.4g} m along axis {}, less than 3 cut-offs "
+                      "({:.4g} m each)",
+                      box.length(a), "xyz"[a], 2.0 * r_max + skin));
+  }
+  const auto shifts = box.shifts();
   const auto& start = grid_.start();
   const auto& items = grid_.items();
+  std::vector<std::uint64_t> found;  // (j << 8) | image, for sorting by j
 
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = p.x[i];
-    const int cx = grid_.coord(xi, 0), cy = grid_.coord(xi, 1), cz = grid_.coord(xi, 2);
-    for (int z = std::max(0, cz - 1); z <= std::min(grid_.dim(2) - 1, cz + 1); ++z) {
-      for (int y = std::max(0, cy - 1); y <= std::min(grid_.dim(1) - 1, cy + 1); ++y) {
-        for (int x = std::max(0, cx - 1); x <= std::min(grid_.dim(0) - 1, cx + 1); ++x) {
-          const std::size_t c = grid_.index(x, y, z);
-          for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
+    const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
+    found.clear();
+    // The 27 cells around, wrapped through the period where the axis is periodic.
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int d[3] = {dx, dy, dz};
+          int cell[3], shift[3];
+          bool inside = true;
+          for (int a = 0; a < 3; ++a) {
+            cell[a] = c[a] + d[a];
+            shift[a] = 0;
+            if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
+              if (!box.periodic[a]) inside = false;
+              shift[a] = cell[a] < 0 ? -1 : 1;
+              cell[a] -= shift[a] * grid_.dim(a);
+            }
+          }
+          if (!inside) continue;
+          const std::uint8_t code = PeriodicBox::image_code(shift[0], shift[1], shift[2]);
+          const Vec3 offset = shifts[code];
+          const std::size_t cc = grid_.index(cell[0], cell[1], cell[2]);
+          for (std::uint32_t k = start[cc]; k < start[cc + 1]; ++k) {
             const std::uint32_t j = items[k];
             if (j <= i) continue;
             if (p.inv_mass[i] == 0.0 && p.inv_mass[j] == 0.0) continue;  // two fixed spheres
             const double cut = p.radius[i] + p.radius[j] + skin;
-            if (core::norm2(p.x[j] - xi) < cut * cut) second.push_back(j);
+            if (core::norm2(p.x[j] + offset - xi) < cut * cut)
+              found.push_back((static_cast<std::uint64_t>(j) << 8) | code);
           }
         }
       }
     }
     // Partners in ascending order: the list, and so the force sums, do not depend on the
     // grid's layout.
-    std::sort(second.begin() + first[i], second.end());
+    std::sort(found.begin(), found.end());
+    for (std::uint64_t f : found) {
+      second.push_back(static_cast<std::uint32_t>(f >> 8));
+      image.push_back(static_cast<std::uint8_t>(f & 0xff));
+    }
     first[i + 1] = static_cast<std::uint32_t>(second.size());
   }
 

@@ -18,13 +18,14 @@ namespace talus::neighbor {
 
 class VerletList {
  public:
-  void build(const state::ParticleStore& p, double skin);
+  void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {});
   bool needs_rebuild(const state::ParticleStore& p) const;
 
   std::size_t pair_count() const { return second.size(); }
 
   std::vector<std::uint32_t> first;      // size N + 1
   std::vector<std::uint32_t> second;     // partner j of each pair
+  std::vector<std::uint8_t> image;       // per pair: the image shift of j (PeriodicBox code)
   std::vector<std::uint32_t> rev_first;  // size N + 1: pairs naming j as second
   std::vector<std::uint32_t> rev_pair;   // pair indices, grouped by j
 

@@ -16,7 +16,8 @@ Simulation::Simulation(state::PairTable table, std::vector<geometry::Wall> walls
     : table_(std::move(table)),
       walls_(std::move(walls)),
       wall_active_(walls_.size(), 1),
-      settings_(settings) {}
+      settings_(settings),
+      shifts_(settings.box.shifts()) {}
 
 std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
   topology_changed_ = true;
@@ -40,7 +41,10 @@ void Simulation::rebuild_neighbors() {
   saved_pairs_.save(pair_keys_, pair_xi_, pair_orientation_);
   saved_walls_.save(wall_cand_.key, wall_xi_, wall_orientation_);
 
-  list_.build(particles_, settings_.skin);
+  if (settings_.box.any()) {
+    for (Vec3& x : particles_.x) x = settings_.box.wrap(x);
+  }
+  list_.build(particles_, settings_.skin, settings_.box);
   const std::size_t np = list_.pair_count();
   pair_keys_.resize(np);
   pair_orientation_.resize(np);
@@ -70,7 +74,8 @@ void Simulation::compute_forces(double spring_dt) {
   contact::ContactStats pair, wall;
   {
     ScopedPhase timer(times_, Phase::kPairForces);
-    pair = contact::pair_forces(particles_, list_, table_, pair_xi_, pair_buffer_, spring_dt);
+    pair = contact::pair_forces(particles_, list_, table_, pair_xi_, pair_buffer_, spring_dt,
+                                settings_.box.any() ? &shifts_ : nullptr);
   }
   {
     ScopedPhase timer(times_, Phase::kWallForces);
@@ -105,8 +110,9 @@ void Simulation::check_state(double step_overlap) const {
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
       const std::uint32_t j = list_.second[k];
-      const double r = (p.radius[i] + p.radius[j] - core::norm(p.x[j] - p.x[i])) /
-                       (2.0 * std::min(p.radius[i], p.radius[j]));
+      const double r =
+          (p.radius[i] + p.radius[j] - core::norm(p.x[j] + shifts_[list_.image[k]] - p.x[i])) /
+          (2.0 * std::min(p.radius[i], p.radius[j]));
       if (r > worst) {
         worst = r;
         who = fmt::format("particles {} and {} at {}", p.id[i], p.id[j], where(p.x[i]));

@@ -9,6 +9,7 @@
 #include "talus/contact/force_loops.hpp"
 #include "talus/contact/history.hpp"
 #include "talus/geometry/wall.hpp"
+#include "talus/neighbor/periodic_box.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 #include "talus/neighbor/wall_candidates.hpp"
 #include "talus/sim/phase_timer.hpp"
@@ -32,6 +33,7 @@ struct Settings {
   // The run stops when an overlap exceeds this fraction of the smaller diameter: the contact
   // law no longer describes such a state (a time step too large, contacts too fast).
   double max_overlap = 0.2;
+  neighbor::PeriodicBox box;  // periodic axes (none by default)
 };
 
 class Simulation {
@@ -86,6 +88,7 @@ class Simulation {
   state::ParticleStore particles_;
 
   neighbor::VerletList list_;
+  std::array<Vec3, 27> shifts_{};
   std::vector<std::uint64_t> pair_keys_;
   std::vector<double> pair_orientation_;
   std::vector<Vec3> pair_xi_;

@@ -40,6 +40,27 @@ with open(results, "a") as f:
     f.write(f"{now},{rev},{name},1,{total:.3f},{s['particle_steps_per_second']:.4g},{s['peak_memory_kb']}\n")
 PY
 }
+case_run() {  # name, case, threads: a plain case (no chute)
+  "$talus" run "$2" --out "out/bench/$1" --quiet --threads "$3"
+  /usr/bin/python3 - "$1" "out/bench/$1/summary.json" "$now" "$rev" "$results" "$3" <<'PY'
+import json, sys
+name, path, now, rev, results, threads = sys.argv[1:7]
+s = json.load(open(path))
+total = s["wall_time"]
+print(f"{name} ({threads} thread(s)): {total:.1f} s wall, {s['particle_steps_per_second']:.3g} particle-steps/s "
+      f"of the moving particles, peak memory {s['peak_memory_kb'] / 1024:.0f} MB")
+print("  phases: " + ", ".join(f"{k} {v:.1f} s ({100 * v / total:.0f} %)" for k, v in s["phase_seconds"].items()))
+with open(results, "a") as f:
+    f.write(f"{now},{rev},{name},{threads},{total:.3f},{s['particle_steps_per_second']:.4g},{s['peak_memory_kb']}\n")
+PY
+}
+if [ -f ../shared/bench/dense-periodic-initial.dump.gz ]; then
+  case_run dense-periodic bench/dense-periodic.toml 1
+  case_run dense-periodic bench/dense-periodic.toml 2
+else
+  echo "dense-periodic skipped: ../shared/bench/dense-periodic-initial.dump.gz not found"
+fi
+
 chute paper-chute-fixed bench/paper-chute-fixed.toml
 chute paper-chute-talus-rules bench/paper-chute-fixed.toml \
   --set 'fill.settle={ rest_speed = 0.005, max_time = 1.0 }' --set collection.stop_when_empty=true

@@ -22,8 +22,14 @@ constexpr const char* kDescription =
     "Talus: discrete-element (DEM) simulation of granular flow with Hertz-Mindlin contacts.\n"
     "Case files are TOML in SI units; see README.md and examples/.";
 
-int run(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
-        int threads, bool quiet, bool figures) {
+int run(const std::string& case_file, std::string out, const std::string& resume,
+        const std::vector<std::string>& sets, int threads, bool quiet, bool figures) {
+  if (!resume.empty()) {
+    if (!out.empty() && std::filesystem::path(out) != std::filesystem::path(resume))
+      throw talus::core::InputError(
+          "--resume", 0, "--resume DIR writes into DIR: leave --out out or give the same");
+    out = resume;
+  }
   const talus::io::Case c = talus::io::load_case(case_file, sets);
   for (const std::string& w : c.warnings) fmt::print(stderr, "warning: {}\n", w);
   talus::sim::RunOptions opt;
@@ -32,6 +38,7 @@ int run(const std::string& case_file, const std::string& out, const std::vector<
   opt.threads = threads;
   opt.progress = !quiet && isatty(fileno(stderr));
   opt.figures = figures;
+  opt.resume = !resume.empty();
   const talus::sim::CaseResult r = talus::sim::run_case(c, opt);
   if (!quiet) {
     if (c.chute) fmt::print("{}\n", talus::io::chute_report(r.summary));
@@ -42,11 +49,13 @@ int run(const std::string& case_file, const std::string& out, const std::vector<
         case_file, r.run.steps, r.summary["simulated_time"].value_or(0.0), r.run.wall_time,
         r.run.particle_steps_per_second(), r.summary["threads"].value_or(0), opt.out_dir.string());
   }
+  if (!r.resumed_from.empty() && !quiet) fmt::print("resumed from {}\n", r.resumed_from);
   if (r.interrupted) {
-    fmt::print(
-        stderr,
-        "stopped by signal {}: partial results in {} (summary.json status \"interrupted\")\n",
-        talus::core::stop_signal().load(), opt.out_dir.string());
+    fmt::print(stderr,
+               "stopped by signal {}: partial results in {} (summary.json status \"interrupted\"); "
+               "go on with: talus run {} --resume {}\n",
+               talus::core::stop_signal().load(), opt.out_dir.string(), case_file,
+               opt.out_dir.string());
     return talus::core::kExitInterrupted;
   }
   return 0;
@@ -59,7 +68,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(talus::core::kVersion));
   app.require_subcommand(1);
 
-  std::string case_file, out;
+  std::string case_file, out, resume;
   std::vector<std::string> sets;
   int threads = 1;
   bool quiet = false;
@@ -78,6 +87,11 @@ int main(int argc, char** argv) {
                    "project's 2-core machines a second thread pays off only for large dense beds,\n"
                    "see bench/README.md)")
       ->check(CLI::PositiveNumber);
+  run_cmd
+      ->add_option("--resume", resume,
+                   "Go on from the newest usable checkpoint of an earlier run of this case\n"
+                   "into DIR (stopped by a signal, killed, or crashed); writes into DIR")
+      ->check(CLI::ExistingDirectory);
   run_cmd->add_flag("--quiet,-q", quiet, "No progress line and no closing message");
   run_cmd->add_flag("--no-figures", no_figures, "Do not draw the chute figures (PNG)");
   run_cmd->footer(
@@ -86,8 +100,14 @@ int main(int argc, char** argv) {
       "when [output.vtk] is set. A chute case ([chute]) also writes bins.csv, exit.csv,\n"
       "discharge.csv, monitor_K.csv, chute.vtp and the figures bins.png, monitors.png and\n"
       "discharge.png, and prints the bin table and the segregation intensity S.\n"
-      "SIGINT or SIGTERM stops the run cleanly after the current step, with partial results\n"
-      "(summary.json status \"interrupted\").\n"
+      "Checkpoints of the whole state go to OUT/checkpoint/ every [checkpoint] every_wall\n"
+      "seconds of wall time (default 600) or every simulated seconds, and when a signal stops\n"
+      "the run; the newest `keep` (default 2) are kept. --resume OUT continues a stopped or\n"
+      "killed run and gives the same results, bit for bit, as a run never stopped.\n"
+      "SIGINT or SIGTERM stops the run cleanly after the current step, with a checkpoint and\n"
+      "partial results (summary.json status \"interrupted\").\n"
+      "A step that fails (non-finite values, an overlap beyond simulation.max_overlap) writes\n"
+      "its state to OUT/checkpoint/failed.tck and failed.vtp (for ParaView).\n"
       "Exit status: 0 success, 2 invalid input, 3 run failed, 4 stopped by a signal.");
 
   CLI::App* check_cmd =
@@ -132,7 +152,7 @@ int main(int argc, char** argv) {
   talus::core::install_stop_handlers();
 
   try {
-    if (run_cmd->parsed()) return run(case_file, out, sets, threads, quiet, !no_figures);
+    if (run_cmd->parsed()) return run(case_file, out, resume, sets, threads, quiet, !no_figures);
     if (sweep_cmd->parsed()) {
       if (dry) return talus::sweep::dry_run(case_file);
       talus::sweep::SweepOptions o;

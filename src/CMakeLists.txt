@@ -24,6 +24,7 @@ add_library(talus_lib STATIC
   talus/contact/force_loops.cpp
   talus/sim/simulation.cpp
   talus/sim/runner.cpp
+  talus/sim/checkpointer.cpp
   talus/sim/run_case.cpp
   talus/io/toml_reader.cpp
   talus/io/case_file.cpp
@@ -33,6 +34,7 @@ add_library(talus_lib STATIC
   talus/io/figures.cpp
   talus/io/check_report.cpp
   talus/io/atomic_file.cpp
+  talus/io/checkpoint_file.cpp
   talus/io/trajectory_writer.cpp
   talus/io/vtk_writer.cpp
   talus/io/progress.cpp

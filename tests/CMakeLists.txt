@@ -55,9 +55,11 @@ add_test(NAME cli.plot_synthetic_sweep
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_plot)
 add_test(NAME cli.signals_stop_cleanly
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_signals.py ${TALUS_BIN} ${CMAKE_CURRENT_BINARY_DIR}/signals)
+add_test(NAME cli.checkpoint_resume
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_resume.py ${TALUS_BIN} ${CMAKE_CURRENT_BINARY_DIR}/resume)
 add_test(NAME style.clang_format
   COMMAND make -s -C ${PROJECT_SOURCE_DIR} format-check)
 # ctest runs tests side by side: one OpenMP thread each keeps the cores from being oversubscribed.
 set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes cli.tiny_chute_end_to_end
   cli.sweep_resume_and_failure cli.plot_synthetic_sweep cli.signals_stop_cleanly
-  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  cli.checkpoint_resume PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

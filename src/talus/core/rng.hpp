@@ -23,6 +23,8 @@ class Rng {
   std::uint64_t below(std::uint64_t n) { return next() % n; }
 
   std::uint64_t state() const { return counter_; }
+  // The stream from a saved state() on: the numbers the saved stream would have drawn next.
+  static Rng from_state(std::uint64_t state) { return Rng(state); }
 
  private:
   std::uint64_t counter_;

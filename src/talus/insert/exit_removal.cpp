@@ -50,4 +50,20 @@ void ExitRemoval::update(sim::Simulation& sim) {
   if (any) sim.remove_particles(flag_);
 }
 
+void ExitRemoval::save(core::ArchiveWriter& out) const {
+  out.section("exit");
+  out.put(release_time_);
+  out.put_vector(records_);
+  out.put_vector(escapes_);
+  out.put_vector(recorded_ids_);
+}
+
+void ExitRemoval::restore(core::ArchiveReader& in) {
+  in.expect_section("exit");
+  in.get(release_time_);
+  in.get_vector(records_);
+  in.get_vector(escapes_);
+  in.get_vector(recorded_ids_);
+}
+
 }  // namespace talus::insert

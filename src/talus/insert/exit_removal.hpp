@@ -36,6 +36,8 @@ class ExitRemoval : public sim::Updater {
   explicit ExitRemoval(const geometry::Chute& chute) : chute_(chute) {}
   void set_release_time(double t) { release_time_ = t; }
   void update(sim::Simulation& sim) override;
+  void save(core::ArchiveWriter& out) const override;
+  void restore(core::ArchiveReader& in) override;
 
   const std::vector<ExitRecord>& records() const { return records_; }
   const std::vector<Escape>& escapes() const { return escapes_; }

@@ -71,4 +71,31 @@ void Inflow::update(sim::Simulation& sim) {
   }
 }
 
+void Inflow::save(core::ArchiveWriter& out) const {
+  out.section("inflow");
+  out.put(next_batch_);
+  out.put(last_batch_);
+  out.put_vector(owed_);
+  out.put(rng_.state());
+  out.put(inserted_mass_);
+  out.put(static_cast<std::uint64_t>(inserted_));
+  std::vector<std::uint64_t> counts(inserted_counts_.begin(), inserted_counts_.end());
+  out.put_vector(counts);
+}
+
+void Inflow::restore(core::ArchiveReader& in) {
+  in.expect_section("inflow");
+  in.get(next_batch_);
+  in.get(last_batch_);
+  const std::size_t species = owed_.size();
+  in.get_vector(owed_);
+  rng_ = core::Rng::from_state(in.get<std::uint64_t>());
+  in.get(inserted_mass_);
+  inserted_ = in.get<std::uint64_t>();
+  const auto counts = in.get_vector<std::uint64_t>();
+  if (owed_.size() != species || counts.size() != species)
+    throw core::ArchiveError("inflow saved for a different mixture");
+  inserted_counts_.assign(counts.begin(), counts.end());
+}
+
 }  // namespace talus::insert

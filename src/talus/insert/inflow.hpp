@@ -18,6 +18,8 @@ class Inflow : public sim::Updater {
  public:
   Inflow(const geometry::Chute& chute, sim::InflowSpec spec, double batch_interval = 0.002);
   void update(sim::Simulation& sim) override;
+  void save(core::ArchiveWriter& out) const override;
+  void restore(core::ArchiveReader& in) override;
 
   bool finished(double time) const { return time >= spec_.duration && backlog_empty(); }
   double inserted_mass() const { return inserted_mass_; }

@@ -377,6 +377,22 @@ Case parse_case(std::string_view text, const std::string& name,
     }
     out->finish();
   }
+  if (auto ck = root.table("checkpoint")) {
+    c.checkpoint.every = ck->number_or("every", c.checkpoint.every);
+    c.checkpoint.every_wall = ck->number_or("every_wall", c.checkpoint.every_wall);
+    c.checkpoint.keep = static_cast<int>(ck->integer_or("keep", c.checkpoint.keep));
+    if (!(c.checkpoint.every >= 0.0))
+      ck->fail("every", fmt::format("must be >= 0 s of simulated time (0: none), got {}",
+                                    c.checkpoint.every));
+    if (!(c.checkpoint.every_wall >= 0.0))
+      ck->fail("every_wall", fmt::format("must be >= 0 s of wall time (0: none), got {}",
+                                         c.checkpoint.every_wall));
+    if (c.checkpoint.keep < 2 || c.checkpoint.keep > 100)
+      ck->fail("keep", fmt::format("must be 2 to 100 (the newest are kept; a damaged newest "
+                                   "one falls back to the one before), got {}",
+                                   c.checkpoint.keep));
+    ck->finish();
+  }
   root.finish();
 
   check_particles(c, particle_entries);

@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "talus/geometry/wall.hpp"
+#include "talus/sim/checkpointer.hpp"
 #include "talus/sim/chute_spec.hpp"
 #include "talus/sim/simulation.hpp"
 #include "talus/state/pair_table.hpp"
@@ -46,6 +47,7 @@ struct Case {
   std::optional<sim::ChuteCase> chute;  // a chute case: [chute] and the tables around it
   TrajectoryOutput trajectory;
   VtkOutput vtk;
+  sim::CheckpointSpec checkpoint;
   toml::table resolved;  // the case as run: overrides applied, defaults filled in
   std::vector<std::string> warnings;
 };

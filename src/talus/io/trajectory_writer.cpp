@@ -8,9 +8,20 @@
 namespace talus::io {
 
 TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& file,
-                                   std::vector<std::uint32_t> ids, std::int64_t every)
-    : file_(file), ids_(std::move(ids)), every_(static_cast<std::uint64_t>(every)) {
-  file_.stream() << "time,id,x,y,z,vx,vy,vz,wx,wy,wz\n";
+                                   std::vector<std::uint32_t> ids, std::int64_t every,
+                                   bool resuming)
+    : file_(file, !resuming), ids_(std::move(ids)), every_(static_cast<std::uint64_t>(every)) {
+  if (!resuming) file_.stream() << "time,id,x,y,z,vx,vy,vz,wx,wy,wz\n";
+}
+
+void TrajectoryWriter::save(core::ArchiveWriter& out) const {
+  out.section("trajectory");
+  out.put(file_.flush_position());
+}
+
+void TrajectoryWriter::restore(core::ArchiveReader& in) {
+  in.expect_section("trajectory");
+  file_.resume_at(in.get<std::uint64_t>());
 }
 
 void TrajectoryWriter::observe(const sim::Simulation& sim) {

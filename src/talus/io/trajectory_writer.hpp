@@ -14,12 +14,14 @@ namespace talus::io {
 class TrajectoryWriter : public sim::Observer {
  public:
   TrajectoryWriter(const std::filesystem::path& file, std::vector<std::uint32_t> ids,
-                   std::int64_t every);
+                   std::int64_t every, bool resuming = false);
   void observe(const sim::Simulation& sim) override;
   void finish(const sim::Simulation& sim) override;
+  void save(core::ArchiveWriter& out) const override;
+  void restore(core::ArchiveReader& in) override;
 
  private:
-  AtomicFile file_;
+  mutable AtomicFile file_;  // save() flushes it
   std::vector<std::uint32_t> ids_;
   std::uint64_t every_;
 };

@@ -88,6 +88,25 @@ void VtkWriter::finish(const sim::Simulation& sim) {
   write_index();
 }
 
+void VtkWriter::save(core::ArchiveWriter& out) const {
+  out.section("vtk");
+  out.put<std::uint64_t>(snapshots_.size());
+  for (const auto& [t, name] : snapshots_) {
+    out.put(t);
+    out.put_string(name);
+  }
+}
+
+void VtkWriter::restore(core::ArchiveReader& in) {
+  in.expect_section("vtk");
+  const auto n = in.get<std::uint64_t>();
+  snapshots_.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const double t = in.get<double>();
+    snapshots_.emplace_back(t, in.get_string());
+  }
+}
+
 void VtkWriter::write_index() const {
   std::string out =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";

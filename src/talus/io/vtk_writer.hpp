@@ -22,6 +22,8 @@ class VtkWriter : public sim::Observer {
   VtkWriter(std::filesystem::path dir, std::int64_t every);
   void observe(const sim::Simulation& sim) override;
   void finish(const sim::Simulation& sim) override;
+  void save(core::ArchiveWriter& out) const override;
+  void restore(core::ArchiveReader& in) override;
 
  private:
   void write_snapshot(const sim::Simulation& sim);

@@ -33,4 +33,38 @@ void SectionMonitor::observe(const sim::Simulation& sim) {
   samples_.push_back(std::move(m));
 }
 
+void SectionMonitor::save(core::ArchiveWriter& out) const {
+  out.section("monitor");
+  out.put(release_);
+  out.put(next_);
+  out.put(static_cast<std::uint8_t>(active_));
+  out.put<std::uint64_t>(samples_.size());
+  for (const MonitorSample& m : samples_) {
+    out.put(m.time);
+    out.put_vector(std::vector<std::uint64_t>(m.count.begin(), m.count.end()));
+    out.put_vector(m.mean_velocity);
+    out.put(m.phi);
+  }
+}
+
+void SectionMonitor::restore(core::ArchiveReader& in) {
+  in.expect_section("monitor");
+  in.get(release_);
+  in.get(next_);
+  active_ = in.get<std::uint8_t>() != 0;
+  const auto n = in.get<std::uint64_t>();
+  samples_.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    MonitorSample m;
+    in.get(m.time);
+    const auto count = in.get_vector<std::uint64_t>();
+    m.count.assign(count.begin(), count.end());
+    in.get_vector(m.mean_velocity);
+    in.get(m.phi);
+    if (m.count.size() != species_ || m.mean_velocity.size() != species_)
+      throw core::ArchiveError("monitor saved for a different number of species");
+    samples_.push_back(std::move(m));
+  }
+}
+
 }  // namespace talus::measure

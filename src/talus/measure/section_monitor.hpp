@@ -29,6 +29,8 @@ class SectionMonitor : public sim::Observer {
     active_ = true;
   }
   void observe(const sim::Simulation& sim) override;
+  void save(core::ArchiveWriter& out) const override;
+  void restore(core::ArchiveReader& in) override;
 
   const sim::MonitorSpec& spec() const { return spec_; }
   const std::vector<MonitorSample>& samples() const { return samples_; }

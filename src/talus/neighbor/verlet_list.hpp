@@ -30,6 +30,9 @@ class VerletList {
   std::vector<std::uint32_t> rev_pair;   // pair indices, grouped by j
 
   std::size_t builds() const { return builds_; }
+  void set_builds(std::size_t n) { builds_ = n; }
+  // The positions the list was built from (what needs_rebuild measures against).
+  const std::vector<state::Vec3>& positions_at_build() const { return x_at_build_; }
 
  private:
   double skin_ = 0.0;

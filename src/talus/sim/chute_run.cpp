@@ -102,168 +102,324 @@ double bed_volume(const geometry::Chute& chute, double fraction) {
   return v;
 }
 
-ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
-  const ChuteCase& cc = *c.chute;
-  const geometry::Chute chute(cc.chute);
-  const std::size_t n_species = c.species.size();
-  ChuteResult out;
+namespace {
 
-  std::optional<Simulation> sim;
-  std::unique_ptr<insert::ExitRemoval> exit;
-  std::size_t roughness = 0;
-  std::vector<Observer*> observers(options.observers.begin(), options.observers.end());
+// The experiment as a sequence of stages (fill attempts with settling, then the flow), its
+// state held here so that a checkpoint can save it and a resumed run pick it up mid-stage.
+class ChuteRun {
+ public:
+  ChuteRun(const io::Case& c, const ChuteRunOptions& options)
+      : c_(c),
+        cc_(*c.chute),
+        chute_(cc_.chute),
+        opt_(options),
+        rng_(cc_.fill ? cc_.fill->seed : 0) {}
 
-  if (cc.fill) {
-    const FillSpec& fill = *cc.fill;
-    core::Rng rng(fill.seed);
-    std::vector<std::size_t> counts;
-    double volume = 0.0;
-    if (fill.mode == FillSpec::Mode::kFraction) {
-      volume = kSettledFraction * bed_volume(chute, fill.target);
-      out.fill.target_fraction = fill.target;
-    }
-    for (int attempt = 1;; ++attempt) {
-      switch (fill.mode) {
-        case FillSpec::Mode::kFraction:
-          counts = insert::counts_for_volume(fill.mix, volume);
-          break;
-        case FillSpec::Mode::kMass:
-          counts = insert::counts_for_mass(fill.mix, fill.target);
-          break;
-        case FillSpec::Mode::kCount:
-          counts = insert::counts_for_total(fill.mix, static_cast<std::size_t>(fill.target));
-          break;
-      }
-      sim.emplace(empty_chute(c, chute, roughness));
-      try {
-        place_fill(*sim, chute, fill, counts, rng);
-      } catch (const insert::FillError& e) {
-        throw core::InputError(
-            "fill", 0,
-            fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}", c.file,
-                        chute.spec().gate, e.what()));
-      }
-      exit = std::make_unique<insert::ExitRemoval>(chute);
-      Updater* updaters[] = {exit.get()};
-      std::unique_ptr<io::ProgressLine> progress;
-      std::vector<Observer*> settle_obs = observers;
-      if (options.progress) {
-        progress = std::make_unique<io::ProgressLine>(
-            fmt::format("settling (fill {})", attempt), 0.0,
-            fill.settle_time > 0 ? fill.settle_time : fill.max_settle_time, stderr);
-        settle_obs.push_back(progress.get());
-      }
-      const double t_end = fill.settle_time > 0.0 ? fill.settle_time : fill.max_settle_time;
-      double next_check = 0.05;
-      Loop loop{updaters, settle_obs, {}, false};
-      if (fill.settle_time <= 0.0) {
-        loop.done = [&](const Simulation& s) {
-          if (s.time() < next_check) return false;
-          next_check += 0.01;
-          return rms_speed(s) < fill.rest_speed;
-        };
-      }
-      out.settle += run_until(*sim, t_end, loop);
-      if (progress) progress->finish(*sim);
-      out.fill.settle_time = sim->time();
-      out.fill.settled = fill.settle_time > 0.0 || rms_speed(*sim) < fill.rest_speed;
-      out.fill.achieved_fraction = measure::fill_fraction_at_gate(sim->particles(), chute);
-      out.fill.attempts = attempt;
-      if (out.settle.interrupted) break;
-      // Refill only from a bed judged at rest: a fixed settling time may end before the bed
-      // has collapsed, and its depth then says nothing about the material needed.
-      const bool at_rest = fill.settle_time <= 0.0 && out.fill.settled;
-      if (fill.mode != FillSpec::Mode::kFraction || attempt >= fill.max_attempts || !at_rest ||
-          std::fabs(out.fill.achieved_fraction - fill.target) <= fill.tolerance)
-        break;
-      // The bed keeps its shape closely enough that scaling by the bed volume converges; the
-      // step is bounded so that one odd measurement cannot run away.
-      volume *= std::clamp(bed_volume(chute, fill.target) /
-                               std::max(1e-12, bed_volume(chute, out.fill.achieved_fraction)),
-                           0.5, 2.0);
-    }
-    out.fill.count = 0;
-    for (std::size_t k = 0; k < fill.mix.size(); ++k) {
-      out.fill.count += counts[k];
-      out.fill.mass += static_cast<double>(counts[k]) *
-                       core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
-    }
-    out.fill.phi_bar = insert::volume_fraction(fill.mix, counts, cc.small_mix);
-    out.particles.inserted = out.fill.count;
-    sim->deactivate_wall(geometry::Chute::kGateWall);
-  } else {
-    sim.emplace(empty_chute(c, chute, roughness));
-    exit = std::make_unique<insert::ExitRemoval>(chute);
+  ChuteResult run();
+
+ private:
+  enum class Stage : std::uint8_t { kSettle, kFlow };
+
+  void start_attempt();
+  bool settle();  // settles the current fill; true when it must be filled again
+  void finish_fill();
+  void start_flow(double release_time);
+  void flow();
+  ChuteResult result();
+  void save(core::ArchiveWriter& out, const RunResult& so_far) const;
+  void restore(std::string_view state);
+  bool empty(const Simulation& s) const;
+  Loop loop(std::span<Updater* const> updaters, std::span<Observer* const> observers, bool finish) {
+    Loop l{updaters, observers, {}, finish, opt_.checkpoint};
+    return l;
   }
 
-  // t = 0: the gate opens (or the inflow starts).
-  out.release_time = sim->time();
-  exit->set_release_time(out.release_time);
-  for (const MonitorSpec& m : cc.monitors)
-    out.monitors.emplace_back(m, n_species, cc.small_species);
-  for (auto& m : out.monitors) m.set_release_time(out.release_time);
+  const io::Case& c_;
+  const ChuteCase& cc_;
+  const geometry::Chute chute_;
+  ChuteRunOptions opt_;
+  ChuteResult out_;
+  Stage stage_ = Stage::kSettle;
+  std::optional<Simulation> sim_;
+  std::unique_ptr<insert::ExitRemoval> exit_;
+  std::unique_ptr<insert::Inflow> inflow_;
+  std::size_t roughness_ = 0;
+  // The fill: attempt number, solid volume aimed at, particle counts, the settling test's
+  // next time, and the placement's random stream.
+  int attempt_ = 0;
+  double volume_ = 0.0;
+  std::vector<std::size_t> counts_;
+  double next_check_ = 0.0;
+  core::Rng rng_;
+};
 
-  std::unique_ptr<insert::Inflow> inflow;
-  std::vector<Updater*> updaters;
-  if (cc.inflow) {
-    inflow = std::make_unique<insert::Inflow>(chute, *cc.inflow);
-    updaters.push_back(inflow.get());
+void ChuteRun::start_attempt() {
+  const FillSpec& fill = *cc_.fill;
+  switch (fill.mode) {
+    case FillSpec::Mode::kFraction:
+      counts_ = insert::counts_for_volume(fill.mix, volume_);
+      break;
+    case FillSpec::Mode::kMass:
+      counts_ = insert::counts_for_mass(fill.mix, fill.target);
+      break;
+    case FillSpec::Mode::kCount:
+      counts_ = insert::counts_for_total(fill.mix, static_cast<std::size_t>(fill.target));
+      break;
   }
-  updaters.push_back(exit.get());
-  std::vector<Observer*> flow_obs = observers;
-  for (auto& m : out.monitors) flow_obs.push_back(&m);
+  sim_.emplace(empty_chute(c_, chute_, roughness_));
+  try {
+    place_fill(*sim_, chute_, fill, counts_, rng_);
+  } catch (const insert::FillError& e) {
+    throw core::InputError("fill", 0,
+                           fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}",
+                                       c_.file, chute_.spec().gate, e.what()));
+  }
+  exit_ = std::make_unique<insert::ExitRemoval>(chute_);
+  next_check_ = 0.05;
+}
+
+bool ChuteRun::settle() {
+  const FillSpec& fill = *cc_.fill;
+  Updater* updaters[] = {exit_.get()};
   std::unique_ptr<io::ProgressLine> progress;
-  if (options.progress) {
-    progress = std::make_unique<io::ProgressLine>("flow", out.release_time,
-                                                  out.release_time + c.end_time, stderr);
-    flow_obs.push_back(progress.get());
+  std::vector<Observer*> observers(opt_.observers.begin(), opt_.observers.end());
+  const double t_end = fill.settle_time > 0.0 ? fill.settle_time : fill.max_settle_time;
+  if (opt_.progress) {
+    progress = std::make_unique<io::ProgressLine>(fmt::format("settling (fill {})", attempt_), 0.0,
+                                                  t_end, stderr);
+    observers.push_back(progress.get());
   }
-  Loop loop{updaters, flow_obs, {}, true};
-  auto empty = [&](const Simulation& s) {
-    if (inflow && !inflow->finished(s.time() - out.release_time)) return false;
-    const std::size_t inserted = inflow ? inflow->inserted() : out.particles.inserted;
-    const std::size_t left = s.particles().mobile_count() - exit->pending();
-    return static_cast<double>(left) <=
-           cc.collection.empty_fraction * static_cast<double>(inserted);
-  };
-  if (cc.collection.stop_when_empty) loop.done = empty;
-  // Stopped while settling: no flow; the files say what there is.
-  if (!out.settle.interrupted) out.flow = run_until(*sim, out.release_time + c.end_time, loop);
-  out.interrupted = out.settle.interrupted || out.flow.interrupted;
-  out.flow_time = sim->time() - out.release_time;
+  Loop l = loop(updaters, observers, false);
+  if (fill.settle_time <= 0.0) {
+    l.done = [&](const Simulation& s) {
+      if (s.time() < next_check_) return false;
+      next_check_ += 0.01;
+      return rms_speed(s) < fill.rest_speed;
+    };
+  }
+  out_.settle += run_until(*sim_, t_end, l);
+  if (progress) progress->finish(*sim_);
+  out_.fill.settle_time = sim_->time();
+  out_.fill.settled = fill.settle_time > 0.0 || rms_speed(*sim_) < fill.rest_speed;
+  out_.fill.achieved_fraction = measure::fill_fraction_at_gate(sim_->particles(), chute_);
+  out_.fill.attempts = attempt_;
+  if (out_.settle.interrupted) return false;
+  // Refill only from a bed judged at rest: a fixed settling time may end before the bed
+  // has collapsed, and its depth then says nothing about the material needed.
+  const bool at_rest = fill.settle_time <= 0.0 && out_.fill.settled;
+  if (fill.mode != FillSpec::Mode::kFraction || attempt_ >= fill.max_attempts || !at_rest ||
+      std::fabs(out_.fill.achieved_fraction - fill.target) <= fill.tolerance)
+    return false;
+  // The bed keeps its shape closely enough that scaling by the bed volume converges; the
+  // step is bounded so that one odd measurement cannot run away.
+  volume_ *= std::clamp(bed_volume(chute_, fill.target) /
+                            std::max(1e-12, bed_volume(chute_, out_.fill.achieved_fraction)),
+                        0.5, 2.0);
+  return true;
+}
 
-  out.records = exit->records();
-  out.escapes = exit->escapes();
-  if (inflow) {
-    out.particles.inserted = inflow->inserted();
-    out.inflow_mass = inflow->inserted_mass();
+// What was filled in: counts, mass and mixture (also for a run stopped while settling).
+void ChuteRun::finish_fill() {
+  const FillSpec& fill = *cc_.fill;
+  out_.fill.count = 0;
+  out_.fill.mass = 0.0;
+  for (std::size_t k = 0; k < fill.mix.size(); ++k) {
+    out_.fill.count += counts_[k];
+    out_.fill.mass += static_cast<double>(counts_[k]) *
+                      core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
   }
-  out.particles.roughness_spheres = roughness;
-  out.particles.in_chute = sim->particles().mobile_count() - exit->pending();
+  out_.fill.phi_bar = insert::volume_fraction(fill.mix, counts_, cc_.small_mix);
+  out_.particles.inserted = out_.fill.count;
+}
+
+// t = 0: the gate opens (or the inflow starts).
+void ChuteRun::start_flow(double release_time) {
+  stage_ = Stage::kFlow;
+  out_.release_time = release_time;
+  exit_->set_release_time(release_time);
+  out_.monitors.clear();
+  for (const MonitorSpec& m : cc_.monitors)
+    out_.monitors.emplace_back(m, c_.species.size(), cc_.small_species);
+  for (auto& m : out_.monitors) m.set_release_time(release_time);
+  if (cc_.inflow) inflow_ = std::make_unique<insert::Inflow>(chute_, *cc_.inflow);
+}
+
+void ChuteRun::flow() {
+  std::vector<Updater*> updaters;
+  if (inflow_) updaters.push_back(inflow_.get());
+  updaters.push_back(exit_.get());
+  std::vector<Observer*> observers(opt_.observers.begin(), opt_.observers.end());
+  for (auto& m : out_.monitors) observers.push_back(&m);
+  std::unique_ptr<io::ProgressLine> progress;
+  if (opt_.progress) {
+    progress = std::make_unique<io::ProgressLine>("flow", out_.release_time,
+                                                  out_.release_time + c_.end_time, stderr);
+    observers.push_back(progress.get());
+  }
+  Loop l = loop(updaters, observers, true);
+  const RunResult before = out_.flow;  // what a resumed run had done already
+  if (cc_.collection.stop_when_empty) l.done = [&](const Simulation& s) { return empty(s); };
+  out_.flow = run_until(*sim_, out_.release_time + c_.end_time, l);
+  out_.flow += before;
+}
+
+ChuteResult ChuteRun::run() {
+  if (opt_.resume_state) {
+    restore(*opt_.resume_state);
+  } else if (cc_.fill) {
+    if (cc_.fill->mode == FillSpec::Mode::kFraction) {
+      volume_ = kSettledFraction * bed_volume(chute_, cc_.fill->target);
+      out_.fill.target_fraction = cc_.fill->target;
+    }
+    attempt_ = 1;
+    start_attempt();
+  } else {
+    sim_.emplace(empty_chute(c_, chute_, roughness_));
+    exit_ = std::make_unique<insert::ExitRemoval>(chute_);
+    start_flow(sim_->time());
+  }
+  if (opt_.checkpoint)
+    opt_.checkpoint->set_save(
+        [this](core::ArchiveWriter& a, const RunResult& so_far) { save(a, so_far); });
+  if (stage_ == Stage::kSettle) {
+    while (settle()) {
+      ++attempt_;
+      start_attempt();
+    }
+    finish_fill();
+    if (!out_.settle.interrupted) {
+      sim_->deactivate_wall(geometry::Chute::kGateWall);
+      start_flow(sim_->time());
+    }
+  }
+  // Stopped while settling: no flow; the files say what there is.
+  if (stage_ == Stage::kFlow && !out_.settle.interrupted) flow();
+  return result();
+}
+
+bool ChuteRun::empty(const Simulation& s) const {
+  if (inflow_ && !inflow_->finished(s.time() - out_.release_time)) return false;
+  const std::size_t inserted = inflow_ ? inflow_->inserted() : out_.particles.inserted;
+  const std::size_t left = s.particles().mobile_count() - exit_->pending();
+  return static_cast<double>(left) <= cc_.collection.empty_fraction * static_cast<double>(inserted);
+}
+
+ChuteResult ChuteRun::result() {
+  ChuteResult& out = out_;
+  const Simulation& sim = *sim_;
+  const std::size_t n_species = c_.species.size();
+  out.interrupted = out.settle.interrupted || out.flow.interrupted;
+  out.flow_time = stage_ == Stage::kFlow ? sim.time() - out.release_time : 0.0;
+
+  out.records = exit_->records();
+  out.escapes = exit_->escapes();
+  if (inflow_) {
+    out.particles.inserted = inflow_->inserted();
+    out.inflow_mass = inflow_->inserted_mass();
+  }
+  out.particles.roughness_spheres = roughness_;
+  out.particles.in_chute = sim.particles().mobile_count() - exit_->pending();
   out.particles.collected = out.records.size();
   out.particles.escaped = out.escapes.size();
+  out.particles.escaped_through_wall = 0;
+  out.particles.escaped_over_rim = 0;
+  out.particles.escaped_behind_upper_end = 0;
   for (const auto& e : out.escapes) {
     out.particles.escaped_through_wall += e.place == geometry::Place::kThroughWall;
     out.particles.escaped_over_rim += e.place == geometry::Place::kOverRim;
     out.particles.escaped_behind_upper_end += e.place == geometry::Place::kBehindUpperEnd;
   }
-  out.emptied = empty(*sim);
+  out.emptied = stage_ == Stage::kFlow && empty(sim);
 
   double phi_bar = out.fill.phi_bar;
-  if (inflow) {
+  if (inflow_) {
     // The mixture as fed: the small species' share of the inserted volume.
-    phi_bar = insert::volume_fraction(cc.inflow->mix, inflow->inserted_counts(), cc.small_mix);
+    phi_bar = insert::volume_fraction(cc_.inflow->mix, inflow_->inserted_counts(), cc_.small_mix);
     out.fill.phi_bar = phi_bar;
   }
-  out.layers = measure::collect(out.records, chute, cc.collection, CollectionSpec::Method::kLayers,
-                                n_species, cc.small_species, phi_bar);
+  out.layers =
+      measure::collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kLayers,
+                       n_species, cc_.small_species, phi_bar);
   out.ballistic =
-      measure::collect(out.records, chute, cc.collection, CollectionSpec::Method::kBallistic,
-                       n_species, cc.small_species, phi_bar);
-  out.max_overlap_ratio = sim->max_overlap_ratio();
-  out.phase_times = sim->phase_times();
-  out.neighbor_builds = sim->neighbor_builds();
+      measure::collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kBallistic,
+                       n_species, cc_.small_species, phi_bar);
+  out.max_overlap_ratio = sim.max_overlap_ratio();
+  out.phase_times = sim.phase_times();
+  out.neighbor_builds = sim.neighbor_builds();
   return out;
+}
+
+void ChuteRun::save(core::ArchiveWriter& a, const RunResult& so_far) const {
+  a.section("chute-run");
+  a.put(stage_);
+  a.put(attempt_);
+  a.put(volume_);
+  a.put_vector(std::vector<std::uint64_t>(counts_.begin(), counts_.end()));
+  a.put(next_check_);
+  a.put(rng_.state());
+  a.put(static_cast<std::uint64_t>(roughness_));
+  a.put(out_.fill);
+  a.put(out_.release_time);
+  RunResult settle = out_.settle, flow = out_.flow;
+  (stage_ == Stage::kSettle ? settle : flow) += so_far;
+  a.put(settle);
+  a.put(flow);
+  sim_->save(a);
+  exit_->save(a);
+  a.put<std::uint8_t>(inflow_ != nullptr);
+  if (inflow_) inflow_->save(a);
+  a.put<std::uint64_t>(out_.monitors.size());
+  for (const auto& m : out_.monitors) m.save(a);
+  a.put<std::uint64_t>(opt_.observers.size());
+  for (const Observer* o : opt_.observers) o->save(a);
+}
+
+void ChuteRun::restore(std::string_view state) {
+  core::ArchiveReader a(state);
+  a.expect_section("chute-run");
+  a.get(stage_);
+  if (stage_ != Stage::kSettle && stage_ != Stage::kFlow)
+    throw core::ArchiveError("an unknown stage of the chute run");
+  if (stage_ == Stage::kSettle && !cc_.fill)
+    throw core::ArchiveError("saved while settling a fill this case does not have");
+  a.get(attempt_);
+  a.get(volume_);
+  const auto counts = a.get_vector<std::uint64_t>();
+  counts_.assign(counts.begin(), counts.end());
+  if (cc_.fill && counts_.size() != cc_.fill->mix.size())
+    throw core::ArchiveError("saved for a fill of a different mixture");
+  a.get(next_check_);
+  rng_ = core::Rng::from_state(a.get<std::uint64_t>());
+  std::size_t roughness = 0;
+  sim_.emplace(empty_chute(c_, chute_, roughness));
+  roughness_ = a.get<std::uint64_t>();
+  a.get(out_.fill);
+  const double release_time = a.get<double>();
+  a.get(out_.settle);
+  a.get(out_.flow);
+  sim_->restore(a);
+  exit_ = std::make_unique<insert::ExitRemoval>(chute_);
+  if (stage_ == Stage::kFlow) {
+    if (cc_.fill) finish_fill();
+    start_flow(release_time);
+  }
+  exit_->restore(a);
+  const bool has_inflow = a.get<std::uint8_t>() != 0;
+  if (has_inflow != (inflow_ != nullptr)) throw core::ArchiveError("saved with a different inflow");
+  if (inflow_) inflow_->restore(a);
+  if (a.get<std::uint64_t>() != out_.monitors.size())
+    throw core::ArchiveError("saved with a different number of monitors");
+  for (auto& m : out_.monitors) m.restore(a);
+  if (a.get<std::uint64_t>() != opt_.observers.size())
+    throw core::ArchiveError("saved with different output writers");
+  for (Observer* o : opt_.observers) o->restore(a);
+  if (!a.at_end()) throw core::ArchiveError("trailing data after the chute run's state");
+}
+
+}  // namespace
+
+ChuteResult run_chute(const io::Case& c, const ChuteRunOptions& options) {
+  return ChuteRun(c, options).run();
 }
 
 }  // namespace talus::sim

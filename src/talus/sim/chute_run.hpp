@@ -63,6 +63,10 @@ struct ChuteResult {
 struct ChuteRunOptions {
   std::span<Observer* const> observers;  // writers: see every step of both phases
   bool progress = false;
+  Checkpointer* checkpoint = nullptr;  // writes checkpoints (none when null)
+  // A checkpoint's state to go on from (see Checkpointer); restoring throws ArchiveError,
+  // before any step, when it does not fit the case.
+  const std::string* resume_state = nullptr;
 };
 
 // Throws InputError when the fill cannot be placed (it does not fit behind the gate).

@@ -6,7 +6,11 @@
 #include <sstream>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "talus/core/error.hpp"
 #include "talus/io/atomic_file.hpp"
+#include "talus/io/checkpoint_file.hpp"
 #include "talus/io/chute_output.hpp"
 #include "talus/io/figures.hpp"
 #include "talus/io/progress.hpp"
@@ -25,11 +29,13 @@ Simulation build_simulation(const io::Case& c) {
 
 namespace {
 
-std::vector<std::unique_ptr<Observer>> writers(const io::Case& c, const RunOptions& options) {
+// The writers a case asks for; resuming, they leave their files alone until restored.
+std::vector<std::unique_ptr<Observer>> writers(const io::Case& c, const RunOptions& options,
+                                               bool resuming) {
   std::vector<std::unique_ptr<Observer>> w;
   if (c.trajectory.enabled)
-    w.push_back(std::make_unique<io::TrajectoryWriter>(options.out_dir / "trajectory.csv",
-                                                       c.trajectory.ids, c.trajectory.every));
+    w.push_back(std::make_unique<io::TrajectoryWriter>(
+        options.out_dir / "trajectory.csv", c.trajectory.ids, c.trajectory.every, resuming));
   if (c.vtk.enabled) w.push_back(std::make_unique<io::VtkWriter>(options.out_dir, c.vtk.every));
   return w;
 }
@@ -43,12 +49,32 @@ void write_summaries(const std::filesystem::path& dir, const toml::table& summar
   io::write_file_atomically(dir / "summary.json", io::to_json(summary));
 }
 
-CaseResult run_chute_case(const io::Case& c, const RunOptions& options, int threads) {
-  auto owned = writers(c, options);
-  std::vector<Observer*> view;
-  for (auto& o : owned) view.push_back(o.get());
-  const ChuteResult r = run_chute(c, {view, options.progress});
+// The newest checkpoint that reads and fits the case, with `start` given each one's state in
+// turn (newest first) until one restores without an ArchiveError; a rejected one is named on
+// stderr and the one before it tried.
+template <class Start>
+auto resume_newest(const std::filesystem::path& dir, const std::string& fingerprint,
+                   Start&& start) {
+  std::vector<std::string> rejected;
+  for (const auto& file : io::list_checkpoints(dir)) {
+    try {
+      const io::Checkpoint ck = io::read_checkpoint(file, fingerprint);
+      auto r = start(ck);
+      return r;
+    } catch (const io::CheckpointError& e) {
+      rejected.push_back(fmt::format("{}: {}", file.filename().string(), e.what()));
+    } catch (const core::ArchiveError& e) {
+      rejected.push_back(fmt::format("{}: {}", file.filename().string(), e.what()));
+    }
+    fmt::print(stderr, "warning: checkpoint rejected, {}; trying the one before\n",
+               rejected.back());
+  }
+  std::string why = rejected.empty() ? "there is none" : "none is usable:";
+  for (const auto& r : rejected) why += "\n  " + r;
+  throw core::InputError("resume", 0, fmt::format("cannot resume from {}: {}", dir.string(), why));
+}
 
+CaseResult chute_case_result(const io::Case& c, int threads, const ChuteResult& r) {
   io::RunFacts f;
   f.run = r.settle;
   f.run += r.flow;
@@ -72,10 +98,64 @@ CaseResult run_chute_case(const io::Case& c, const RunOptions& options, int thre
       "flow", toml::table{{"steps", static_cast<std::int64_t>(r.flow.steps)},
                           {"wall_time", r.flow.wall_time},
                           {"particle_steps_per_second", r.flow.particle_steps_per_second()}});
+  return out;
+}
+
+CaseResult run_chute_case(const io::Case& c, const RunOptions& options, int threads,
+                          Checkpointer& checkpoint) {
+  auto start = [&](const std::string* state) {
+    auto owned = writers(c, options, state != nullptr);
+    std::vector<Observer*> view;
+    for (auto& o : owned) view.push_back(o.get());
+    return run_chute(c, {view, options.progress, &checkpoint, state});
+  };
+  std::string resumed_from;
+  const ChuteResult r = options.resume ? resume_newest(checkpoint.dir(), checkpoint.fingerprint(),
+                                                       [&](const io::Checkpoint& ck) {
+                                                         auto res = start(&ck.state);
+                                                         resumed_from = ck.file.string();
+                                                         return res;
+                                                       })
+                                       : start(nullptr);
+  CaseResult out = chute_case_result(c, threads, r);
+  out.resumed_from = resumed_from;
+  if (!resumed_from.empty()) out.summary.insert_or_assign("resumed_from", resumed_from);
   io::write_chute_files(options.out_dir, c, r);
   write_summaries(options.out_dir, out.summary);
   if (options.figures) out.figures = io::draw_chute_figures(options.out_dir);
   return out;
+}
+
+// The state of a plain run for a checkpoint: the simulation, the writers and the run so far.
+void save_plain(core::ArchiveWriter& a, const Simulation& sim, std::span<Observer* const> view,
+                const RunResult& so_far) {
+  a.section("plain-run");
+  a.put(so_far);
+  sim.save(a);
+  a.put<std::uint64_t>(view.size());
+  for (const Observer* o : view) o->save(a);
+}
+
+RunResult restore_plain(std::string_view state, Simulation& sim, std::span<Observer* const> view) {
+  core::ArchiveReader a(state);
+  a.expect_section("plain-run");
+  const auto before = a.get<RunResult>();
+  sim.restore(a);
+  if (a.get<std::uint64_t>() != view.size())
+    throw core::ArchiveError("saved with different output writers");
+  for (Observer* o : view) o->restore(a);
+  if (!a.at_end()) throw core::ArchiveError("trailing data after the run's state");
+  return before;
+}
+
+std::string case_fingerprint(const io::Case& c) {
+  // What may change on resuming: the end time (to run on) and the checkpoint settings.
+  toml::table t = c.resolved;
+  t.erase("checkpoint");
+  if (auto* s = t["simulation"].as_table()) s->erase("end_time");
+  std::ostringstream o;
+  o << t;
+  return io::fingerprint_of(o.str());
 }
 
 }  // namespace
@@ -84,17 +164,41 @@ CaseResult run_case(const io::Case& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const int threads = omp_get_max_threads();
   std::filesystem::create_directories(options.out_dir);
-  if (c.chute) return run_chute_case(c, options, threads);
+  Checkpointer checkpoint(options.out_dir / "checkpoint", c.checkpoint, case_fingerprint(c));
+  if (c.chute) return run_chute_case(c, options, threads, checkpoint);
 
-  Simulation sim = build_simulation(c);
-  auto owned = writers(c, options);
-  if (options.progress)
-    owned.push_back(std::make_unique<io::ProgressLine>("run", 0.0, c.end_time, stderr));
-  std::vector<Observer*> view;
-  for (auto& o : owned) view.push_back(o.get());
-
+  struct Plain {
+    Simulation sim;
+    std::vector<std::unique_ptr<Observer>> owned;
+    std::vector<Observer*> view;
+    RunResult before;
+    std::string from;
+  };
+  auto start = [&](const io::Checkpoint* ck) {
+    auto p =
+        std::make_unique<Plain>(Plain{build_simulation(c), writers(c, options, ck), {}, {}, {}});
+    if (options.progress)
+      p->owned.push_back(std::make_unique<io::ProgressLine>("run", 0.0, c.end_time, stderr));
+    for (auto& o : p->owned) p->view.push_back(o.get());
+    if (ck) {
+      p->before = restore_plain(ck->state, p->sim, p->view);
+      p->from = ck->file.string();
+    }
+    return p;
+  };
+  auto p = options.resume ? resume_newest(checkpoint.dir(), checkpoint.fingerprint(),
+                                          [&](const io::Checkpoint& ck) { return start(&ck); })
+                          : start(nullptr);
+  Simulation& sim = p->sim;
+  checkpoint.set_save([&](core::ArchiveWriter& a, const RunResult& so_far) {
+    RunResult all = p->before;
+    all += so_far;
+    save_plain(a, sim, p->view, all);
+  });
   CaseResult r;
-  r.run = run_until(sim, c.end_time, view);
+  r.run = run_until(sim, c.end_time, Loop{{}, p->view, {}, true, &checkpoint});
+  r.run += p->before;
+  r.resumed_from = p->from;
   io::RunFacts f;
   f.run = r.run;
   f.simulated_time = sim.time();
@@ -106,6 +210,7 @@ CaseResult run_case(const io::Case& c, const RunOptions& options) {
   f.phase_times = sim.phase_times();
   r.summary = io::make_summary(c, f);
   r.interrupted = r.run.interrupted;
+  if (!r.resumed_from.empty()) r.summary.insert_or_assign("resumed_from", r.resumed_from);
   r.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
   write_summaries(options.out_dir, r.summary);
   return r;

@@ -18,6 +18,9 @@ struct RunOptions {
   int threads = 1;        // OpenMP threads; 0: OpenMP's default (one per core)
   bool progress = false;  // show the progress line on stderr
   bool figures = true;    // draw the chute figures (PNG) after a chute run
+  // Go on from the newest usable checkpoint in out_dir/checkpoint (an earlier run of the
+  // same case into out_dir that was stopped or killed).
+  bool resume = false;
 };
 
 struct CaseResult {
@@ -25,6 +28,7 @@ struct CaseResult {
   toml::table summary;
   std::string figures;       // what drawing the figures said (empty when none were asked for)
   bool interrupted = false;  // stopped by SIGINT or SIGTERM; the files hold partial results
+  std::string resumed_from;  // the checkpoint the run went on from (empty: from the start)
 };
 
 // Builds the simulation of a case (particles added, not yet stepped).

@@ -2,6 +2,9 @@
 
 #include <chrono>
 
+#include <fmt/format.h>
+
+#include "talus/core/error.hpp"
 #include "talus/core/stop_signal.hpp"
 
 namespace talus::sim {
@@ -9,6 +12,10 @@ namespace talus::sim {
 RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
   const auto start = std::chrono::steady_clock::now();
   RunResult r;
+  auto so_far = [&] {
+    r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  };
   auto notify = [&] {
     ScopedPhase timer(sim.phase_times(), Phase::kObservers);
     for (Observer* o : loop.observers) o->observe(sim);
@@ -18,7 +25,13 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
   const double dt = sim.settings().time_step;
   while (sim.time() < end_time - 0.5 * dt) {
     r.particle_steps += static_cast<double>(sim.particles().mobile_count());
-    sim.step();
+    try {
+      sim.step();
+    } catch (const core::SimulationError& e) {
+      if (!loop.checkpoint) throw;
+      throw core::SimulationError(
+          fmt::format("{}\n{}", e.what(), loop.checkpoint->write_failure(sim, so_far())));
+    }
     ++r.steps;
     {
       ScopedPhase timer(sim.phase_times(), Phase::kUpdaters);
@@ -26,7 +39,14 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
     }
     notify();
     if (loop.done && loop.done(sim)) break;
-    if (core::stop_requested()) {
+    // A checkpoint holds a state from which the run goes on: after the end test, so that a
+    // resumed run does not skip it.
+    const bool stop = core::stop_requested();
+    if (loop.checkpoint && (stop || loop.checkpoint->due(sim))) {
+      ScopedPhase timer(sim.phase_times(), Phase::kObservers);
+      loop.checkpoint->write(sim, so_far());
+    }
+    if (stop) {
       r.interrupted = true;
       break;
     }
@@ -35,7 +55,7 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
     ScopedPhase timer(sim.phase_times(), Phase::kObservers);
     for (Observer* o : loop.observers) o->finish(sim);
   }
-  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  so_far();
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include <functional>
 #include <span>
 
+#include "talus/sim/checkpointer.hpp"
 #include "talus/sim/observer.hpp"
 #include "talus/sim/simulation.hpp"
 #include "talus/sim/updater.hpp"
@@ -35,12 +36,14 @@ struct Loop {
   std::function<bool(const Simulation&)> done;
   // Observers' finish() is called at the end (false for a phase followed by another).
   bool finish_observers = true;
+  // Writes checkpoints when due and when a signal stops the run (none when null).
+  Checkpointer* checkpoint = nullptr;
 };
 
 RunResult run_until(Simulation& sim, double end_time, const Loop& loop);
 
 inline RunResult run_until(Simulation& sim, double end_time, std::span<Observer* const> observers) {
-  return run_until(sim, end_time, Loop{{}, observers, {}, true});
+  return run_until(sim, end_time, Loop{{}, observers, {}, true, nullptr});
 }
 
 }  // namespace talus::sim

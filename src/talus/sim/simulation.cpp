@@ -40,10 +40,18 @@ void Simulation::deactivate_wall(std::size_t w) {
 void Simulation::rebuild_neighbors() {
   saved_pairs_.save(pair_keys_, pair_xi_, pair_orientation_);
   saved_walls_.save(wall_cand_.key, wall_xi_, wall_orientation_);
-
   if (settings_.box.any()) {
     for (Vec3& x : particles_.x) x = settings_.box.wrap(x);
   }
+  build_lists();
+  pair_xi_.resize(pair_keys_.size());
+  saved_pairs_.restore(pair_keys_, pair_orientation_, pair_xi_);
+  wall_xi_.resize(wall_cand_.size());
+  saved_walls_.restore(wall_cand_.key, wall_orientation_, wall_xi_);
+  topology_changed_ = false;
+}
+
+void Simulation::build_lists() {
   list_.build(particles_, settings_.skin, settings_.box);
   const std::size_t np = list_.pair_count();
   pair_keys_.resize(np);
@@ -55,14 +63,85 @@ void Simulation::rebuild_neighbors() {
       pair_orientation_[k] = contact::pair_orientation(a, b);
     }
   }
-  pair_xi_.resize(np);
-  saved_pairs_.restore(pair_keys_, pair_orientation_, pair_xi_);
-
   wall_cand_.build(particles_, walls_, wall_active_, settings_.skin);
   wall_orientation_.assign(wall_cand_.size(), 1.0);
-  wall_xi_.resize(wall_cand_.size());
-  saved_walls_.restore(wall_cand_.key, wall_orientation_, wall_xi_);
-  topology_changed_ = false;
+}
+
+void Simulation::save(core::ArchiveWriter& out) const {
+  out.section("simulation");
+  out.put(step_);
+  out.put(time_);
+  out.put(settings_.time_step);
+  out.put(static_cast<std::uint8_t>(prepared_));
+  out.put(static_cast<std::uint8_t>(topology_changed_));
+  out.put(static_cast<std::uint64_t>(contacts_));
+  out.put(max_overlap_ratio_);
+  out.put(times_);
+  out.put(static_cast<std::uint64_t>(list_.builds()));
+  out.put_vector(wall_active_);
+  particles_.save(out);
+  out.section("contacts");
+  out.put_vector(list_.positions_at_build());
+  out.put_vector(pair_keys_);
+  out.put_vector(pair_orientation_);
+  out.put_vector(pair_xi_);
+  out.put_vector(wall_cand_.particle);
+  out.put_vector(wall_cand_.wall);
+  out.put_vector(wall_cand_.key);
+  out.put_vector(wall_xi_);
+}
+
+void Simulation::restore(core::ArchiveReader& in) {
+  in.expect_section("simulation");
+  in.get(step_);
+  in.get(time_);
+  if (in.get<double>() != settings_.time_step)
+    throw core::ArchiveError("saved with a different time step");
+  prepared_ = in.get<std::uint8_t>() != 0;
+  topology_changed_ = in.get<std::uint8_t>() != 0;
+  contacts_ = in.get<std::uint64_t>();
+  in.get(max_overlap_ratio_);
+  in.get(times_);
+  const auto builds = in.get<std::uint64_t>();
+  in.get_vector(wall_active_);
+  if (wall_active_.size() != walls_.size())
+    throw core::ArchiveError("saved with a different number of walls");
+  particles_.restore(in);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (particles_.material[i] >= table_.materials().size())
+      throw core::ArchiveError("a particle of a material the case does not have");
+  }
+  in.expect_section("contacts");
+  auto x_ref = in.get_vector<Vec3>();
+  const auto keys = in.get_vector<std::uint64_t>();
+  in.get_vector(pair_orientation_);
+  in.get_vector(pair_xi_);
+  const auto cand_particle = in.get_vector<std::uint32_t>();
+  const auto cand_wall = in.get_vector<std::uint16_t>();
+  const auto cand_key = in.get_vector<std::uint64_t>();
+  in.get_vector(wall_xi_);
+  if (pair_orientation_.size() != keys.size() || pair_xi_.size() != keys.size() ||
+      cand_wall.size() != cand_particle.size() || cand_key.size() != cand_particle.size() ||
+      wall_xi_.size() != cand_particle.size())
+    throw core::ArchiveError("contact arrays of different lengths");
+  if (prepared_ && !topology_changed_) {
+    // The lists as they were: built from the positions they were built from.
+    if (x_ref.size() != particles_.size())
+      throw core::ArchiveError("list positions for a different particle count");
+    std::swap(particles_.x, x_ref);
+    build_lists();
+    std::swap(particles_.x, x_ref);
+    if (pair_keys_ != keys || wall_cand_.key != cand_key)
+      throw core::ArchiveError("the contact lists do not rebuild as saved");
+  } else {
+    // The next step rebuilds the lists; until then only the springs matter, by key.
+    pair_keys_ = keys;
+    wall_cand_.particle = cand_particle;
+    wall_cand_.wall = cand_wall;
+    wall_cand_.key = cand_key;
+    wall_orientation_.assign(cand_key.size(), 1.0);
+  }
+  list_.set_builds(builds);
 }
 
 void Simulation::compute_forces(double spring_dt) {

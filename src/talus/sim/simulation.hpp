@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "talus/core/archive.hpp"
+
 #include "talus/contact/force_loops.hpp"
 #include "talus/contact/history.hpp"
 #include "talus/geometry/wall.hpp"
@@ -75,7 +77,16 @@ class Simulation {
   // Rebuilds the neighbour lists now, carrying the contact history over.
   void rebuild_neighbors();
 
+  // The whole dynamic state (particles, springs, lists' reference positions, gates, step and
+  // time) for a checkpoint. A simulation built from the same case and restored continues bit
+  // for bit as the saved one would have: the lists are rebuilt from the positions they were
+  // built from, so they come out exactly as they were. restore throws ArchiveError when the
+  // archive does not fit this simulation.
+  void save(core::ArchiveWriter& out) const;
+  void restore(core::ArchiveReader& in);
+
  private:
+  void build_lists();
   void compute_forces(double spring_dt);
   // Throws SimulationError, naming the particle(s), position and time, on a non-finite
   // position, velocity or force, or on an overlap beyond settings_.max_overlap.

@@ -49,4 +49,49 @@ void ParticleStore::remove_flagged(const std::vector<char>& flag) {
   compact(t, flag);
 }
 
+void ParticleStore::save(core::ArchiveWriter& out) const {
+  out.section("particles");
+  out.put(next_id_);
+  out.put_vector(id);
+  out.put_vector(species);
+  out.put_vector(material);
+  out.put_vector(radius);
+  out.put_vector(mass);
+  out.put_vector(inv_mass);
+  out.put_vector(inv_inertia);
+  out.put_vector(x);
+  out.put_vector(v);
+  out.put_vector(w);
+  out.put_vector(f);
+  out.put_vector(t);
+}
+
+void ParticleStore::restore(core::ArchiveReader& in) {
+  in.expect_section("particles");
+  in.get(next_id_);
+  in.get_vector(id);
+  in.get_vector(species);
+  in.get_vector(material);
+  in.get_vector(radius);
+  in.get_vector(mass);
+  in.get_vector(inv_mass);
+  in.get_vector(inv_inertia);
+  in.get_vector(x);
+  in.get_vector(v);
+  in.get_vector(w);
+  in.get_vector(f);
+  in.get_vector(t);
+  const std::size_t n = id.size();
+  for (std::size_t s :
+       {species.size(), material.size(), radius.size(), mass.size(), inv_mass.size(),
+        inv_inertia.size(), x.size(), v.size(), w.size(), f.size(), t.size()}) {
+    if (s != n) throw core::ArchiveError("particle arrays of different lengths");
+  }
+  fixed_count_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    fixed_count_ += is_fixed(i);
+    if (id[i] >= next_id_) throw core::ArchiveError("a particle id beyond the next id");
+  }
+}
+
 }  // namespace talus::state

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "talus/core/archive.hpp"
 #include "talus/core/vec3.hpp"
 
 namespace talus::state {
@@ -48,6 +49,11 @@ struct ParticleStore {
   void remove_flagged(const std::vector<char>& flag);
 
   std::uint32_t next_id() const { return next_id_; }
+
+  // The whole store, bit for bit (checkpoints). restore throws ArchiveError on arrays of
+  // different lengths.
+  void save(core::ArchiveWriter& out) const;
+  void restore(core::ArchiveReader& in);
 
  private:
   std::uint32_t next_id_ = 0;

@@ -30,7 +30,9 @@ inline sim::Simulation dense_bed(int per_side = 16, int layers = 40, int settle_
                                   .gravity = {0, 0, -9.81},
                                   .skin = 0.0006,
                                   .max_overlap = 0.2,
-                                  .box = {}});
+                                  .box = {},
+                                  .domain_lo = {},
+                                  .domain_hi = {}});
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int k = 0; k < layers; ++k)

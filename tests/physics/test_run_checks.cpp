@@ -1,5 +1,6 @@
 // Bad states during a run are caught in the step they happen, naming the particles, the
-// place and the time: an overlap beyond simulation.max_overlap, a non-finite state.
+// place and the time: an overlap beyond simulation.max_overlap, a non-finite state, a
+// particle outside the domain or through a chute wall.
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,8 @@
 
 #include "support.hpp"
 #include "talus/core/error.hpp"
+#include "talus/geometry/chute.hpp"
+#include "talus/insert/exit_removal.hpp"
 
 using namespace talus;
 
@@ -62,4 +65,50 @@ TEST(RunChecks, WallOverlapIsNamed) {
   s.add_particle({0, 0, 0.001, {0, 0, 0.00101}, {0, 0, -15.0}, {}});
   const std::string msg = run_until_error(s, 20000);
   EXPECT_NE(msg.find("particle 0 and wall 'floor'"), std::string::npos) << msg;
+}
+
+TEST(RunChecks, AParticleLeavingTheDomainIsCaught) {
+  auto settings = test::settings(1e-5, {}, 2e-4);
+  settings.domain_lo = {-0.1, -0.1, -0.1};
+  settings.domain_hi = {0.1, 0.1, 0.1};
+  sim::Simulation s(test::glass_table(0.9, 0.3), {}, settings);
+  s.add_particle({0, 0, 0.001, {0.09, 0, 0}, {5.0, 0, 0}, {}});
+  const std::string msg = run_until_error(s, 1000);
+  EXPECT_NE(msg.find("particle 0 left the domain"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("x outside [-0.1, 0.1]"), std::string::npos) << msg;
+  // In the step it crossed: 5 m/s covers 0.01 m in 200 steps.
+  EXPECT_NEAR(s.particles().x[0].x, 0.1, 5.0 * 1e-5 + 1e-12);
+}
+
+TEST(RunChecks, ATunnellingBeadStopsAChuteRun) {
+  geometry::ChuteSpec spec;
+  spec.length = 0.4;
+  spec.inclination_deg = 30.0;
+  spec.section = std::make_shared<geometry::CrossSection>(geometry::CrossSection::semicircle(0.04));
+  spec.base = std::make_shared<geometry::BaseProfile>(geometry::BaseProfile::straight());
+  spec.gate = 0.15;
+  const geometry::Chute chute(spec);
+  // No walls in the simulation: the classification alone is under test (the wall's own
+  // overlap check would stop a bead that deep in it first).
+  sim::Simulation s(test::glass_table(0.9, 0.3), {}, test::settings(1e-5, {}, 2e-4));
+  // Below the chute's wall: through it.
+  s.add_particle({0, 0, 0.001, {0.3, 0.0, -0.01}, {0, 0, -1.0}, {}});
+  insert::ExitRemoval exit(chute);
+  s.step();
+  try {
+    exit.update(s);
+    FAIL() << "no error";
+  } catch (const core::SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 0 left the chute through its wall"),
+              std::string::npos)
+        << e.what();
+  }
+  // Over the rim is a bounce, counted, not an error.
+  sim::Simulation s2(test::glass_table(0.9, 0.3), {}, test::settings(1e-5, {}, 2e-4));
+  s2.add_particle({0, 0, 0.001, {0.3, 0.06, 0.05}, {}, {}});
+  insert::ExitRemoval exit2(chute);
+  s2.step();
+  exit2.update(s2);
+  ASSERT_EQ(exit2.escapes().size(), 1u);
+  EXPECT_EQ(exit2.escapes()[0].place, geometry::Place::kOverRim);
 }

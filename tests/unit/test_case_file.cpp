@@ -230,3 +230,24 @@ TEST(EditDistance, Basics) {
   EXPECT_EQ(io::edit_distance("", "abc"), 3u);
   EXPECT_EQ(io::edit_distance("kitten", "sitting"), 3u);
 }
+
+TEST(CaseFile, DomainAndCheckpointKeys) {
+  // The default domain: the particles' box with at least a metre of margin.
+  const io::Case c = io::parse_case(kValid, "case.toml");
+  EXPECT_DOUBLE_EQ(c.settings.domain_lo.x, -1.0);
+  EXPECT_DOUBLE_EQ(c.settings.domain_hi.x, 1.01);
+  const std::string domain =
+      "gravity = [0.0, 0.0, -9.81]\ndomain = { lo = [-0.1, -0.1, -0.1], hi = ";
+  const io::Case d = io::parse_case(
+      replace(kValid, "gravity = [0.0, 0.0, -9.81]", domain + "[0.1, 0.1, 0.1] }"), "case.toml");
+  EXPECT_DOUBLE_EQ(d.settings.domain_hi.z, 0.1);
+  expect_error(replace(kValid, "gravity = [0.0, 0.0, -9.81]", domain + "[0.005, 0.1, 0.1] }"),
+               {"particles[1].position", "outside simulation.domain", "particle 1"}, 29);
+  expect_error(replace(kValid, "gravity = [0.0, 0.0, -9.81]", domain + "[0.1, -0.2, 0.1] }"),
+               {"simulation.domain.hi", "must exceed lo along y"});
+  EXPECT_EQ(c.checkpoint.keep, 2);
+  EXPECT_DOUBLE_EQ(c.checkpoint.every_wall, 600.0);
+  expect_error(kValid + "\n[checkpoint]\nkeep = 1\n", {"checkpoint.keep", "2 to 100"}, 41);
+  expect_error(kValid + "\n[checkpoint]\nevery = -1\n", {"checkpoint.every", ">= 0"});
+  expect_error(kValid + "\n[checkpoint]\nevry = 1\n", {"unknown key", "every"});
+}

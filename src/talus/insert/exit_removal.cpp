@@ -1,6 +1,10 @@
 #include "talus/insert/exit_removal.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+
+#include "talus/core/error.hpp"
 
 #include "talus/sim/simulation.hpp"
 
@@ -43,6 +47,16 @@ void ExitRemoval::update(sim::Simulation& sim) {
       }
       continue;
     }
+    // Through the wall or past the upper end there is no way out but tunnelling: a numerical
+    // failure (time step or speeds), which stops the run. Over the rim a bead may bounce.
+    if (place != geometry::Place::kOverRim)
+      throw core::SimulationError(fmt::format(
+          "t = {:.9g} s: particle {} left the chute {} at (s, t, n) = ({:.6g}, {:.6g}, {:.6g}) m "
+          "with velocity ({:.3g}, {:.3g}, {:.3g}) m/s: it passed through a wall (a time step "
+          "too large or contacts too fast)",
+          sim.time(), p.id[i],
+          place == geometry::Place::kThroughWall ? "through its wall" : "behind its upper end",
+          p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z));
     escapes_.push_back({sim.time() - release_time_, p.id[i], p.x[i], place});
     flag_[i] = 1;
     any = true;

@@ -2,8 +2,8 @@
 // Removal at the exit: a particle whose centre crosses the exit plane s = L is recorded there
 // (time, species, position and velocity, interpolated to the plane) and removed once clear
 // of the lip, so that the cost follows the particles still in the chute. A particle that
-// leaves any other way (through a wall, over the rim, behind the upper end) is removed and
-// counted as escaped: a defect to report, never hidden.
+// bounces over the rim is removed and counted as escaped, reported, never hidden; one found
+// through a wall or behind the upper end has tunnelled, and stops the run (SimulationError).
 
 #include <cstdint>
 #include <vector>

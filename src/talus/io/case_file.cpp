@@ -222,6 +222,43 @@ void add_warnings(Case& c) {
 
 }  // namespace
 
+// Without simulation.domain, a box around the initial particles with a margin of 1 m or twice
+// their largest extent on every side, whichever is more: wide enough for any flow the case
+// sets up, narrow enough to stop a particle flung off before its numbers overflow. With one,
+// every initial particle must lie inside.
+void check_domain(Case& c, std::optional<TableReader>& domain,
+                  const std::vector<TableReader>& entries) {
+  if (c.particles.empty()) return;
+  if (domain) {
+    for (std::size_t i = 0; i < c.particles.size(); ++i) {
+      const Vec3 x = c.particles[i].position;
+      for (int a = 0; a < 3; ++a) {
+        if (c.settings.box.periodic[a]) continue;
+        if (x[a] < c.settings.domain_lo[a] || x[a] > c.settings.domain_hi[a]) {
+          const std::string what =
+              fmt::format("particle {} at ({}, {}, {}) m is outside it", i, x.x, x.y, x.z);
+          if (i < entries.size()) entries[i].fail("position", "outside simulation.domain: " + what);
+          domain->fail("lo", what);
+        }
+      }
+    }
+    return;
+  }
+  Vec3 lo = c.particles[0].position, hi = lo;
+  for (const auto& p : c.particles) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p.position[a]);
+      hi[a] = std::max(hi[a], p.position[a]);
+    }
+  }
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  const double margin = std::max(1.0, 2.0 * extent);
+  for (int a = 0; a < 3; ++a) {
+    c.settings.domain_lo[a] = lo[a] - margin;
+    c.settings.domain_hi[a] = hi[a] + margin;
+  }
+}
+
 Case parse_case(std::string_view text, const std::string& name,
                 const std::vector<std::string>& overrides) {
   Case c;
@@ -354,6 +391,19 @@ Case parse_case(std::string_view text, const std::string& name,
                                          c.settings.max_overlap));
   if (!(c.settings.skin >= 0.0))
     sim->fail("neighbor_skin", fmt::format("must be >= 0 m, got {}", c.settings.skin));
+  std::optional<TableReader> domain = sim->table("domain");
+  if (domain) {
+    if (chute)
+      domain->fail("lo", "a chute case's domain is the chute: leave simulation.domain out");
+    c.settings.domain_lo = domain->vec3("lo");
+    c.settings.domain_hi = domain->vec3("hi");
+    for (int a = 0; a < 3; ++a) {
+      if (!(c.settings.domain_lo[a] < c.settings.domain_hi[a]))
+        domain->fail("hi", fmt::format("must exceed lo along {} ({} >= {})", "xyz"[a],
+                                       c.settings.domain_lo[a], c.settings.domain_hi[a]));
+    }
+    domain->finish();
+  }
   sim->finish();
 
   if (auto out = root.table("output")) {
@@ -396,6 +446,7 @@ Case parse_case(std::string_view text, const std::string& name,
   root.finish();
 
   check_particles(c, particle_entries);
+  if (!chute) check_domain(c, domain, particle_entries);
   check_time_step(c, *sim);
   add_warnings(c);
   return c;

@@ -27,15 +27,13 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
     r.particle_steps += static_cast<double>(sim.particles().mobile_count());
     try {
       sim.step();
+      ++r.steps;
+      ScopedPhase timer(sim.phase_times(), Phase::kUpdaters);
+      for (Updater* u : loop.updaters) u->update(sim);
     } catch (const core::SimulationError& e) {
       if (!loop.checkpoint) throw;
       throw core::SimulationError(
           fmt::format("{}\n{}", e.what(), loop.checkpoint->write_failure(sim, so_far())));
-    }
-    ++r.steps;
-    {
-      ScopedPhase timer(sim.phase_times(), Phase::kUpdaters);
-      for (Updater* u : loop.updaters) u->update(sim);
     }
     notify();
     if (loop.done && loop.done(sim)) break;

@@ -182,6 +182,21 @@ void Simulation::check_state(double step_overlap) const {
           "({:.3g}, {:.3g}, {:.3g}) m/s)",
           t, p.id[i], where(p.x[i]), p.v[i].x, p.v[i].y, p.v[i].z));
   }
+  const bool domain = !(settings_.domain_lo == settings_.domain_hi);
+  for (std::size_t i = 0; domain && i < p.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      if (settings_.box.periodic[a]) continue;
+      const double lo = settings_.domain_lo[a];
+      const double hi = settings_.domain_hi[a];
+      const double xa = p.x[i][a];
+      if (xa < lo || xa > hi)
+        throw core::SimulationError(fmt::format(
+            "t = {:.9g} s: particle {} left the domain at {} ({} outside [{:.6g}, {:.6g}] m, "
+            "simulation.domain), velocity ({:.3g}, {:.3g}, {:.3g}) m/s: it passed through a "
+            "wall or was flung off",
+            t, p.id[i], where(p.x[i]), "xyz"[a], lo, hi, p.v[i].x, p.v[i].y, p.v[i].z));
+    }
+  }
   if (step_overlap <= settings_.max_overlap) return;
   // Find the deepest contact to name it.
   double worst = 0.0;

@@ -36,6 +36,10 @@ struct Settings {
   // law no longer describes such a state (a time step too large, contacts too fast).
   double max_overlap = 0.2;
   neighbor::PeriodicBox box;  // periodic axes (none by default)
+  // A particle whose centre leaves this box (along the axes that are not periodic) stops the
+  // run: it has tunnelled through a wall or been flung off. Off when domain_lo == domain_hi.
+  Vec3 domain_lo;
+  Vec3 domain_hi;
 };
 
 class Simulation {

@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TALUS_BUILD_TESTS "Build the test suite" ON)
 option(TALUS_BUILD_BENCH "Build the benchmarks" ON)
+option(TALUS_FUZZ "Build the fuzz targets as libFuzzer programs (clang)" OFF)
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -18,7 +19,10 @@ find_package(ZLIB REQUIRED)
 # Warnings are errors in our own code only; third-party headers come in as SYSTEM.
 # -Wno-restrict: GCC 12 reports false overlaps inside libstdc++'s string concatenation
 # (GCC bug 105651).
-set(TALUS_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
+set(TALUS_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND TALUS_WARNINGS -Wno-restrict)
+endif()
 
 add_subdirectory(src)
 add_subdirectory(app)
@@ -30,3 +34,4 @@ endif()
 if(TALUS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(fuzz)

@@ -6,7 +6,7 @@ PY := /usr/bin/python3
 TALUS := build/release/app/talus
 SOURCES := $(shell find src app tests bench -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
 
-.PHONY: all deps build demo demo-drop test test-asan bench format format-check clean
+.PHONY: all deps build demo demo-drop test test-asan fuzz bench format format-check clean
 
 all: build
 
@@ -36,6 +36,23 @@ build/asan-ubsan/CMakeCache.txt: | deps
 test-asan: deps build/asan-ubsan/CMakeCache.txt
 	cmake --build --preset asan-ubsan -j $(JOBS)
 	ctest --preset asan-ubsan -j $(JOBS)
+
+# libFuzzer over the case-file reader and the checkpoint reader, FUZZ_SECONDS each, from the
+# corpus in fuzz/corpus/ (new inputs go to build/fuzz/corpus-*, crashes to build/fuzz/).
+FUZZ_SECONDS ?= 20
+build/fuzz/CMakeCache.txt: | deps
+	cmake --preset fuzz
+
+fuzz: deps build/fuzz/CMakeCache.txt
+	cmake --build --preset fuzz -j $(JOBS) --target fuzz_case fuzz_checkpoint
+	@for t in case checkpoint; do \
+	  mkdir -p build/fuzz/corpus-$$t && \
+	  echo "fuzz_$$t: $(FUZZ_SECONDS) s" && \
+	  build/fuzz/fuzz/fuzz_$$t build/fuzz/corpus-$$t fuzz/corpus/$$t -max_total_time=$(FUZZ_SECONDS) \
+	    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix=build/fuzz/crash-$$t- \
+	    2>build/fuzz/fuzz_$$t.log || { tail -40 build/fuzz/fuzz_$$t.log; exit 1; }; \
+	  grep -E 'stat::number_of_executed_units|stat::new_units_added' build/fuzz/fuzz_$$t.log; \
+	done
 
 bench: build
 	bench/run_bench.sh

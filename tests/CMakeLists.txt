@@ -55,8 +55,13 @@ add_test(NAME cli.plot_synthetic_sweep
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_plot)
 add_test(NAME cli.signals_stop_cleanly
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_signals.py ${TALUS_BIN} ${CMAKE_CURRENT_BINARY_DIR}/signals)
+# Under the sanitizers (ten times slower) the resume test takes the small chute.
+if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(TALUS_RESUME_SIZE --small)
+endif()
 add_test(NAME cli.checkpoint_resume
-  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_resume.py ${TALUS_BIN} ${CMAKE_CURRENT_BINARY_DIR}/resume)
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_resume.py ${TALUS_BIN}
+          ${CMAKE_CURRENT_BINARY_DIR}/resume ${TALUS_RESUME_SIZE})
 add_test(NAME style.clang_format
   COMMAND make -s -C ${PROJECT_SOURCE_DIR} format-check)
 # ctest runs tests side by side: one OpenMP thread each keeps the cores from being oversubscribed.

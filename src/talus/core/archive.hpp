@@ -70,7 +70,8 @@ class ArchiveReader {
     if (n > (data_.size() - pos_) / sizeof(T))
       throw ArchiveError("an array of " + std::to_string(n) + " entries runs past the end");
     std::vector<T> v(n);
-    std::memcpy(v.data(), take(n * sizeof(T), "an array"), n * sizeof(T));
+    const char* from = take(n * sizeof(T), "an array");
+    if (n > 0) std::memcpy(v.data(), from, n * sizeof(T));  // an empty vector's data() may be null
     return v;
   }
   template <class T>

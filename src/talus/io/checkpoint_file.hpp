@@ -4,7 +4,7 @@
 //   bytes 0-7   "TALUSCKP"
 //   bytes 8-11  format version (little-endian uint32)
 //   bytes 12-15 CRC-32 (zlib) of everything after byte 15
-//   then        step (uint64), the case fingerprint (string), the state (string), in
+//   then        the run's step (uint64), the case fingerprint (string), the state (string), in
 //               core::ArchiveWriter encoding
 //
 // Written beside the final name, flushed to disk (fsync) and renamed, so that a run killed

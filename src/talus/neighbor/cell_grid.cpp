@@ -1,10 +1,21 @@
 #include "talus/neighbor/cell_grid.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "talus/core/error.hpp"
+
 namespace talus::neighbor {
+
+namespace {
+// Cells along one axis, clamped before the conversion to int (a blown-up extent has none).
+int cell_count(double cells, double max_cells) {
+  return cells < 1.0 ? 1 : static_cast<int>(std::min(cells, max_cells + 1.0));
+}
+}  // namespace
 
 void CellGrid::build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box) {
   const std::size_t n = p.size();
@@ -20,6 +31,11 @@ void CellGrid::build(const state::ParticleStore& p, double min_cell, const Perio
     }
   }
   if (n == 0) lo_ = hi = {};
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(hi[a] - lo_[a]))
+      throw core::SimulationError(fmt::format(
+          "a particle's position along {} is not finite: the state has blown up", "xyz"[a]));
+  }
   double cell = min_cell > 0.0 ? min_cell : 1.0;
   const double max_cells = std::max(1000.0, 4.0 * static_cast<double>(n));
   for (;;) {
@@ -28,10 +44,10 @@ void CellGrid::build(const state::ParticleStore& p, double min_cell, const Perio
       if (box.periodic[a]) {
         // Whole cells across the period, each at least `cell` wide.
         lo_[a] = box.lo[a];
-        dims_[a] = std::max(1, static_cast<int>(std::floor(box.length(a) / cell)));
+        dims_[a] = cell_count(std::floor(box.length(a) / cell), max_cells);
         cell_[a] = box.length(a) / dims_[a];
       } else {
-        dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo_[a]) / cell)) + 1);
+        dims_[a] = cell_count(std::floor((hi[a] - lo_[a]) / cell) + 1.0, max_cells);
         cell_[a] = cell;
       }
       total *= dims_[a];

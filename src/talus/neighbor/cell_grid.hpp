@@ -20,8 +20,10 @@ class CellGrid {
   void build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box = {});
 
   int coord(const core::Vec3& x, int a) const {
-    const int c = static_cast<int>((x[a] - lo_[a]) / cell_[a]);
-    return c < 0 ? 0 : (c >= dims_[a] ? dims_[a] - 1 : c);
+    // Clamped before the conversion: a position far outside (or not a number) has no int.
+    const double c = (x[a] - lo_[a]) / cell_[a];
+    if (!(c >= 0.0)) return 0;
+    return c >= dims_[a] ? dims_[a] - 1 : static_cast<int>(c);
   }
   std::size_t index(int cx, int cy, int cz) const {
     return (static_cast<std::size_t>(cz) * dims_[1] + cy) * dims_[0] + cx;

@@ -20,8 +20,10 @@ Checkpointer::Checkpointer(std::filesystem::path dir, CheckpointSpec spec, std::
 
 bool Checkpointer::due(const Simulation& sim) {
   if (spec_.every > 0.0) {
-    // On the grid k * every, so that a resumed run checkpoints where the first would have.
-    if (next_time_ < 0.0) next_time_ = (std::floor(sim.time() / spec_.every) + 1.0) * spec_.every;
+    // On the grid k * every, so that a resumed run checkpoints where the first would have;
+    // afresh when the time went back (a fill attempt's new simulation).
+    if (next_time_ < 0.0 || sim.time() + spec_.every < next_time_)
+      next_time_ = (std::floor(sim.time() / spec_.every) + 1.0) * spec_.every;
     if (sim.time() >= next_time_ - 0.5 * sim.settings().time_step) return true;
   }
   if (spec_.every_wall > 0.0) {
@@ -34,8 +36,8 @@ bool Checkpointer::due(const Simulation& sim) {
 
 std::filesystem::path Checkpointer::write(const Simulation& sim, const RunResult& so_far) {
   core::ArchiveWriter a;
-  save_(a, so_far);
-  last_ = io::write_checkpoint(dir_, sim.step_count(), fingerprint_, a.data(), spec_.keep);
+  const std::uint64_t run_step = save_(a, so_far);
+  last_ = io::write_checkpoint(dir_, run_step, fingerprint_, a.data(), spec_.keep);
   ++written_;
   last_wall_ = std::chrono::steady_clock::now();
   if (spec_.every > 0.0)
@@ -45,10 +47,10 @@ std::filesystem::path Checkpointer::write(const Simulation& sim, const RunResult
 
 std::string Checkpointer::write_failure(const Simulation& sim, const RunResult& so_far) {
   core::ArchiveWriter a;
-  save_(a, so_far);
+  const std::uint64_t run_step = save_(a, so_far);
   std::filesystem::create_directories(dir_);
   io::write_file_atomically(dir_ / "failed.tck",
-                            io::encode_checkpoint(sim.step_count(), fingerprint_, a.data()));
+                            io::encode_checkpoint(run_step, fingerprint_, a.data()));
   io::write_file_atomically(dir_ / "failed.vtp", io::particles_vtp(sim.particles()));
   std::string s = fmt::format("the failed state is in {} (for ParaView: {})",
                               (dir_ / "failed.tck").string(), (dir_ / "failed.vtp").string());

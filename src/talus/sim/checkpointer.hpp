@@ -6,6 +6,7 @@
 // state in which a step failed.
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -26,7 +27,9 @@ struct CheckpointSpec {
 class Checkpointer {
  public:
   // Archives the run's state; `so_far` is the phase in progress (its steps and wall time).
-  using SaveFn = std::function<void(core::ArchiveWriter&, const RunResult& so_far)>;
+  // Returns the run's step count over all its phases (and fill attempts, each a simulation
+  // of its own that starts at step 0), which names the file: names then sort as the run went.
+  using SaveFn = std::function<std::uint64_t(core::ArchiveWriter&, const RunResult& so_far)>;
 
   Checkpointer(std::filesystem::path dir, CheckpointSpec spec, std::string fingerprint);
 

@@ -126,7 +126,7 @@ class ChuteRun {
   void start_flow(double release_time);
   void flow();
   ChuteResult result();
-  void save(core::ArchiveWriter& out, const RunResult& so_far) const;
+  std::uint64_t save(core::ArchiveWriter& out, const RunResult& so_far) const;
   void restore(std::string_view state);
   bool empty(const Simulation& s) const;
   Loop loop(std::span<Updater* const> updaters, std::span<Observer* const> observers, bool finish) {
@@ -280,7 +280,7 @@ ChuteResult ChuteRun::run() {
   }
   if (opt_.checkpoint)
     opt_.checkpoint->set_save(
-        [this](core::ArchiveWriter& a, const RunResult& so_far) { save(a, so_far); });
+        [this](core::ArchiveWriter& a, const RunResult& so_far) { return save(a, so_far); });
   if (stage_ == Stage::kSettle) {
     while (settle()) {
       ++attempt_;
@@ -349,7 +349,7 @@ ChuteResult ChuteRun::result() {
   return out;
 }
 
-void ChuteRun::save(core::ArchiveWriter& a, const RunResult& so_far) const {
+std::uint64_t ChuteRun::save(core::ArchiveWriter& a, const RunResult& so_far) const {
   a.section("chute-run");
   a.put(stage_);
   a.put(attempt_);
@@ -372,6 +372,7 @@ void ChuteRun::save(core::ArchiveWriter& a, const RunResult& so_far) const {
   for (const auto& m : out_.monitors) m.save(a);
   a.put<std::uint64_t>(opt_.observers.size());
   for (const Observer* o : opt_.observers) o->save(a);
+  return settle.steps + flow.steps;
 }
 
 void ChuteRun::restore(std::string_view state) {

@@ -194,6 +194,7 @@ CaseResult run_case(const io::Case& c, const RunOptions& options) {
     RunResult all = p->before;
     all += so_far;
     save_plain(a, sim, p->view, all);
+    return sim.step_count();
   });
   CaseResult r;
   r.run = run_until(sim, c.end_time, Loop{{}, p->view, {}, true, &checkpoint});

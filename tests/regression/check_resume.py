@@ -8,6 +8,9 @@
 - A corrupt, truncated or wrong-version newest checkpoint is rejected with a message naming
   why, and the one before it is used; a checkpoint of another case is refused (exit 2).
 - A failed step leaves failed.tck and failed.vtp and says where.
+- The thread count changes nothing but timings: the chute on 2 threads (its 2,000 beads are
+  above the force loops' one-thread threshold) writes the same files as on 1, so S and the bin
+  masses are not merely statistically but exactly the same.
 
 Usage: check_resume.py TALUS WORKDIR [--small]
 --small: the 500 beads of tiny-chute.toml with a short flow instead (sanitizer builds).
@@ -69,16 +72,16 @@ def kill_after(talus, args, past_step, rng):
     return checkpoints(out)[-1]
 
 
-def summary_lines(out):
+def summary_lines(out, ignore=()):
     with open(os.path.join(out, "summary.toml")) as f:
-        return [l for l in f if not l.split("=")[0].strip() in VARIES]
+        return [l for l in f if not l.split("=")[0].strip() in VARIES + tuple(ignore)]
 
 
-def same_results(a, b, files):
+def same_results(a, b, files, ignore=()):
     for f in files:
         assert filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False), \
             f"{f} differs between {a} and {b}"
-    la, lb = summary_lines(a), summary_lines(b)
+    la, lb = summary_lines(a, ignore), summary_lines(b, ignore)
     assert la == lb, [x for x in zip(la, lb) if x[0] != x[1]][:5]
 
 
@@ -115,6 +118,12 @@ def main():
     # The reference: never stopped.
     full = os.path.join(work, "full")
     run(talus, CHUTE, "--out", full)
+
+    # Two threads: the same files.
+    two = os.path.join(work, "two-threads")
+    run(talus, CHUTE, "--out", two, "--threads", "2")
+    same_results(full, two, CHUTE_FILES, ignore=("threads",))
+    print("resume: 1 and 2 threads give identical results")
 
     # Killed while settling, resumed, killed while flowing, resumed to the end.
     with open(os.path.join(full, "summary.json")) as f:

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """SIGINT and SIGTERM stop a run and a sweep cleanly: exit status 4, partial results written
-and marked, and a stopped sweep resumes to completion."""
+and marked, and a stopped sweep resumes to completion, the stopped run from its checkpoint."""
 
 import csv
 import json
@@ -59,6 +59,13 @@ def main():
     assert r.returncode == 0, (r.stdout, r.stderr)
     with open(os.path.join(out, "sweep.csv"), newline="") as f:
         assert all(row["status"] == "done" for row in csv.DictReader(f))
+    # The run the signal stopped went on from the checkpoint it wrote.
+    resumed = []
+    for name in sorted(os.listdir(os.path.join(out, "runs"))):
+        with open(os.path.join(out, "runs", name, "summary.json")) as f:
+            if "resumed_from" in json.load(f):
+                resumed.append(name)
+    assert resumed == ["p001_r0"], resumed
     print("signals: run and sweep stop cleanly and resume")
 
 

@@ -12,13 +12,17 @@ namespace {
 
 double deg(double a) { return a * core::kPi / 180.0; }
 
+// sqrt(a^2 + b^2) without std::hypot's guard against overflow, which lengths in metres never
+// need: hypot alone took 10 % of a chute run (perf, examples/paper-chute.toml).
+double length(double a, double b) { return std::sqrt(a * a + b * b); }
+
 SectionPoint nearest_on_segment(const Point2& a, const Point2& b, double t, double n) {
   const double dt = b.t - a.t, dn = b.n - a.n;
   const double len2 = dt * dt + dn * dn;
   const double u = std::clamp(((t - a.t) * dt + (n - a.n) * dn) / len2, 0.0, 1.0);
   const Point2 q{a.t + u * dt, a.n + u * dn};
   const double len = std::sqrt(len2);
-  return {q, {dt / len, dn / len}, std::hypot(t - q.t, n - q.n)};
+  return {q, {dt / len, dn / len}, length(t - q.t, n - q.n)};
 }
 
 }  // namespace
@@ -114,7 +118,7 @@ SectionPoint CrossSection::nearest(double t, double n) const {
     // Lower half of the circle of radius R about (0, R); above the centre the nearest point
     // is a rim point.
     const double dt = t, dn = n - radius_;
-    double rho = std::hypot(dt, dn);
+    double rho = length(dt, dn);
     double ct, cn;  // unit direction from the centre
     if (dn > 0.0 || rho == 0.0) {
       ct = t >= 0.0 ? 1.0 : -1.0;
@@ -124,7 +128,7 @@ SectionPoint CrossSection::nearest(double t, double n) const {
       cn = dn / rho;
     }
     const Point2 q{radius_ * ct, radius_ + radius_ * cn};
-    return {q, {-cn, ct}, std::hypot(t - q.t, n - q.n)};
+    return {q, {-cn, ct}, length(t - q.t, n - q.n)};
   }
   SectionPoint best;
   best.distance = std::numeric_limits<double>::infinity();
@@ -149,7 +153,7 @@ double CrossSection::perimeter() const {
   if (radius_ > 0.0) return core::kPi * radius_;
   double p = 0.0;
   for (std::size_t k = 0; k + 1 < poly_.size(); ++k)
-    p += std::hypot(poly_[k + 1].t - poly_[k].t, poly_[k + 1].n - poly_[k].n);
+    p += length(poly_[k + 1].t - poly_[k].t, poly_[k + 1].n - poly_[k].n);
   return p;
 }
 
@@ -159,7 +163,7 @@ Point2 CrossSection::at_arc_length(double u) const {
     return {radius_ * std::cos(a), radius_ + radius_ * std::sin(a)};
   }
   for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {
-    const double len = std::hypot(poly_[k + 1].t - poly_[k].t, poly_[k + 1].n - poly_[k].n);
+    const double len = length(poly_[k + 1].t - poly_[k].t, poly_[k + 1].n - poly_[k].n);
     if (u <= len || k + 2 == poly_.size()) {
       const double f = std::clamp(u / len, 0.0, 1.0);
       return {poly_[k].t + f * (poly_[k + 1].t - poly_[k].t),

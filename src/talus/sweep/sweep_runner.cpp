@@ -14,6 +14,7 @@
 
 #include "talus/core/stop_signal.hpp"
 #include "talus/io/atomic_file.hpp"
+#include "talus/io/checkpoint_file.hpp"
 
 namespace talus::sweep {
 
@@ -31,13 +32,16 @@ std::string last_line(const std::filesystem::path& log) {
 }
 
 // Starts `talus run` for one run; its output goes to the run's log.txt. The child dies with
-// the sweep (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind writing its files.
+// the sweep (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind writing its files. A
+// run cut off earlier that left checkpoints goes on from them (--resume).
 pid_t start(const SweepSpec& spec, const RunSpec& run, const SweepOptions& o, int threads) {
   const std::filesystem::path dir = run_dir(o.out_dir, run);
+  const bool resume = !io::list_checkpoints(dir / "checkpoint").empty();
   std::filesystem::create_directories(dir);
-  std::vector<std::string> args = {o.talus.string(), "run",        spec.base.string(),
-                                   "--out",          dir.string(), "--quiet",
-                                   "--no-figures",   "--threads",  std::to_string(threads)};
+  std::vector<std::string> args = {
+      o.talus.string(),       "run",     spec.base.string(), resume ? "--resume" : "--out",
+      dir.string(),           "--quiet", "--no-figures",     "--threads",
+      std::to_string(threads)};
   for (const std::string& s : run.overrides) {
     args.push_back("--set");
     args.push_back(s);
@@ -83,7 +87,8 @@ SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
       res.outcomes[k].status = RunOutcome::Status::kSkipped;
       ++res.skipped;
     } else {
-      std::filesystem::remove_all(dir);  // a run cut off earlier starts again from scratch
+      // A run cut off earlier goes on from its checkpoints, or else starts again from scratch.
+      if (io::list_checkpoints(dir / "checkpoint").empty()) std::filesystem::remove_all(dir);
       todo.push_back(k);
     }
   }

@@ -48,6 +48,8 @@ def main():
     p = subprocess.Popen([talus, "sweep", sweep, "--out", out, "--jobs", "1", "--quiet"],
                          stdout=subprocess.PIPE, text=True)
     wait_for(os.path.join(out, "runs", "p000_r0", ".done"), p)
+    wait_for(os.path.join(out, "runs", "p001_r0", "log.txt"), p)
+    time.sleep(0.5)  # p001 is stepping: the signal stops it with a checkpoint
     p.send_signal(signal.SIGTERM)
     stdout, _ = p.communicate(timeout=60)
     assert p.returncode == 4, (p.returncode, stdout)

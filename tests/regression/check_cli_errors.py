@@ -6,26 +6,10 @@ import os
 import subprocess
 import sys
 
-GOOD = """[simulation]
-time_step = 1e-5
-end_time = 1e-4
-
-[[materials]]
-name = "glass"
-density = 2500.0
-youngs_modulus = 5e6
-poisson_ratio = 0.45
-
-[[contacts]]
-between = ["glass", "glass"]
-restitution = 0.9
-friction = 0.3
-
-[[particles]]
-material = "glass"
-diameter = 0.002
-position = [0.0, 0.0, 0.01]
-"""
+HERE = os.path.dirname(os.path.abspath(__file__))
+# Two glass beads in free space: the smallest valid plain case.
+with open(os.path.join(HERE, "..", "data", "two-beads.toml")) as f:
+    GOOD = f.read()
 
 
 def run(talus, *args):

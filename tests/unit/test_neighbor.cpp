@@ -2,6 +2,7 @@
 // before and after many rebuilds; contact history across rebuilds and removals.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <map>
 #include <random>
@@ -276,4 +277,26 @@ TEST(PeriodicBox, AGasConservesMomentumAcrossTheBoundaries) {
       EXPECT_LT(x[a], 0.02 + 3e-4);
     }
   EXPECT_GT(s.contact_count() + s.neighbor_builds(), 100u);
+}
+
+TEST(VerletList, BuiltTheSameOnAnyThreadCount) {
+  // Above the one-thread threshold the rows are found in blocks, one per thread, and joined.
+  std::mt19937 rng(77);
+  state::ParticleStore p;
+  std::uniform_real_distribution<double> pos(0.0, 0.05), rad(0.0005, 0.0015);
+  for (std::size_t i = 0; i < neighbor::kParallelBuildMin + 3001; ++i)
+    p.add({0, 0, rad(rng), {pos(rng), pos(rng), pos(rng)}, {}, {}}, 2500.0);
+  std::vector<neighbor::VerletList> lists(3);
+  for (int t = 1; t <= 3; ++t) {
+    omp_set_num_threads(t);
+    lists[t - 1].build(p, 0.0005);
+  }
+  omp_set_num_threads(1);
+  EXPECT_EQ(listed(p, lists[0]), brute_force(p, 0.0005));
+  for (int t = 1; t < 3; ++t) {
+    EXPECT_EQ(lists[t].first, lists[0].first) << t + 1 << " threads";
+    EXPECT_EQ(lists[t].second, lists[0].second) << t + 1 << " threads";
+    EXPECT_EQ(lists[t].image, lists[0].image) << t + 1 << " threads";
+    EXPECT_EQ(lists[t].rev_pair, lists[0].rev_pair) << t + 1 << " threads";
+  }
 }

@@ -16,6 +16,9 @@
 
 namespace talus::neighbor {
 
+// Below this many particles the list is built on one thread.
+inline constexpr std::size_t kParallelBuildMin = 4096;
+
 class VerletList {
  public:
   void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {});
@@ -38,6 +41,8 @@ class VerletList {
   double skin_ = 0.0;
   std::vector<state::Vec3> x_at_build_;
   CellGrid grid_;
+  std::vector<std::vector<std::uint64_t>> found_;  // per thread: one row's partners
+  std::vector<std::vector<std::uint64_t>> rows_;   // per thread: its block of rows
   std::size_t builds_ = 0;
 };
 

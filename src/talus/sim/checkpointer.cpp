@@ -38,7 +38,6 @@ std::filesystem::path Checkpointer::write(const Simulation& sim, const RunResult
   core::ArchiveWriter a;
   const std::uint64_t run_step = save_(a, so_far);
   last_ = io::write_checkpoint(dir_, run_step, fingerprint_, a.data(), spec_.keep);
-  ++written_;
   last_wall_ = std::chrono::steady_clock::now();
   if (spec_.every > 0.0)
     next_time_ = (std::floor(sim.time() / spec_.every + 0.5) + 1.0) * spec_.every;

@@ -43,8 +43,6 @@ class Checkpointer {
 
   const std::filesystem::path& dir() const { return dir_; }
   const std::string& fingerprint() const { return fingerprint_; }
-  const std::filesystem::path& last() const { return last_; }
-  std::size_t written() const { return written_; }
 
  private:
   std::filesystem::path dir_;
@@ -53,8 +51,7 @@ class Checkpointer {
   SaveFn save_;
   double next_time_ = -1.0;  // simulated time of the next one (set on first use)
   std::chrono::steady_clock::time_point last_wall_;
-  std::filesystem::path last_;
-  std::size_t written_ = 0;
+  std::filesystem::path last_;  // the newest written, named in a failure's message
 };
 
 }  // namespace talus::sim

@@ -29,7 +29,8 @@ def rows(path):
 
 
 def check_bins(out, summary):
-    """phi per bin (paper Eq. 1) and S (Eq. 2) from the counts, by hand."""
+    """phi per bin (paper Eq. 1) and S (Eq. 2) over the bins that hold beads, from the
+    counts, by hand."""
     species = {s["label"]: s["diameter"] for s in summary["species"]}
     small = summary["small_species"]
     phi_bar = summary["fill"]["phi_bar"]
@@ -40,7 +41,8 @@ def check_bins(out, summary):
             vol = {lab: int(r[f"count_{lab}"]) * d ** 3 for lab, d in species.items()}
             phi = vol[small] / sum(vol.values()) if sum(vol.values()) else 0.0
             assert abs(phi - float(r["phi"])) < 1e-5, (method, r, phi)
-            phis.append(phi)
+            if sum(vol.values()):  # an empty bin has no composition and is left out of S
+                phis.append(phi)
         s = math.sqrt(sum((p - phi_bar) ** 2 for p in phis) / len(phis))
         got = summary["collection_methods"][method]["segregation_intensity"]
         assert abs(s - got) < 1e-5, (method, s, got)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "talus/contact/hertz_mindlin.hpp"
 #include "talus/contact/mixing.hpp"
 
@@ -13,68 +15,104 @@ namespace {
 // The pair loop, compiled once with and once without periodic image shifts, chosen once per
 // call (never per contact).
 template <bool kPeriodic>
+Vec3 separation(const state::ParticleStore& p, const neighbor::VerletList& list, std::uint32_t i,
+                std::uint32_t k, const std::array<Vec3, 27>* shifts) {
+  Vec3 d = p.x[list.second[k]] - p.x[i];
+  if constexpr (kPeriodic) d += (*shifts)[list.image[k]];
+  return d;
+}
+
+// Pass 1: the touching pairs, in list order, into buf.pair / buf.first. Each thread scans a
+// contiguous block of rows and the blocks are joined in order.
+template <bool kPeriodic>
+void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& list,
+                   std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts) {
+  const std::size_t n = p.size();
+  const int teams = n >= kParallelMin ? omp_get_max_threads() : 1;
+  buf.found_pair.resize(static_cast<std::size_t>(teams));
+  buf.found_first.resize(static_cast<std::size_t>(teams));
+  std::size_t blocks = 1;
+#pragma omp parallel num_threads(teams)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+#pragma omp single
+    blocks = nt;
+    auto& pairs = buf.found_pair[t];
+    auto& firsts = buf.found_first[t];
+    pairs.clear();
+    firsts.clear();
+    for (auto i = static_cast<std::uint32_t>(n * t / nt); i < n * (t + 1) / nt; ++i) {
+      const double ri = p.radius[i];
+      for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
+        const double cut = ri + p.radius[list.second[k]];
+        const bool touch = core::norm2(separation<kPeriodic>(p, list, i, k, shifts)) < cut * cut;
+        if (touch) {
+          pairs.push_back(k);
+          firsts.push_back(i);
+        } else if (buf.touching[k]) {
+          xi[k] = {};  // the contact opened
+        }
+        buf.touching[k] = touch;
+      }
+    }
+  }
+  buf.pair.clear();
+  buf.first.clear();
+  for (std::size_t t = 0; t < blocks; ++t) {
+    buf.pair.insert(buf.pair.end(), buf.found_pair[t].begin(), buf.found_pair[t].end());
+    buf.first.insert(buf.first.end(), buf.found_first[t].begin(), buf.found_first[t].end());
+  }
+}
+
+template <bool kPeriodic>
 ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list,
                        const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                        double dt, const std::array<Vec3, 27>* shifts) {
-  const std::size_t n = p.size();
-  buf.resize(list.pair_count());
-  std::size_t contacts = 0;
+  if (buf.touching.size() != list.pair_count()) buf.reset(list.pair_count());
+  find_contacts<kPeriodic>(p, list, xi, buf, shifts);
+  const std::size_t nc = buf.pair.size();
+  buf.force.resize(nc);
+  buf.torque_i.resize(nc);
+  buf.torque_j.resize(nc);
+
+  // Pass 2: the contact law on each contact; every iteration costs the same, so equal blocks
+  // balance the threads.
   double max_ratio = 0.0;
-
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_ratio) \
-    if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi_pos = p.x[i];
-    const double ri = p.radius[i];
-    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
-      const std::uint32_t j = list.second[k];
-      Vec3 d = p.x[j] - xi_pos;
-      if constexpr (kPeriodic) d += (*shifts)[list.image[k]];
-      const double cut = ri + p.radius[j];
-      const double dist2 = core::norm2(d);
-      if (dist2 >= cut * cut) {
-        xi[k] = {};
-        buf.force[k] = {};
-        buf.torque_i[k] = {};
-        buf.torque_j[k] = {};
-        continue;
-      }
-      const double dist = std::sqrt(dist2);
-      const double rj = p.radius[j];
-      Kinematics kin;
-      kin.overlap = cut - dist;
-      kin.normal = d / dist;
-      kin.v_rel = p.v[i] - p.v[j];
-      kin.w_lever = p.w[i] * ri + p.w[j] * rj;
-      kin.w_rel = p.w[i] - p.w[j];
-      kin.r_eff = harmonic(ri, rj);
-      // 1/m* = 1/m_i + 1/m_j; a fixed particle has 1/m = 0, like a wall.
-      kin.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-      const ContactForce c = hertz_mindlin(table(p.material[i], p.material[j]), kin, dt, xi[k]);
-      buf.force[k] = c.force;
-      buf.torque_i[k] = c.n_cross_ft * ri + c.rolling_torque;
-      buf.torque_j[k] = c.n_cross_ft * rj - c.rolling_torque;
-      ++contacts;
-      max_ratio = std::max(max_ratio, kin.overlap / (2.0 * std::min(ri, rj)));
-    }
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (p.size() >= kParallelMin)
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::uint32_t k = buf.pair[c];
+    const std::uint32_t i = buf.first[c];
+    const std::uint32_t j = list.second[k];
+    const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
+    const double ri = p.radius[i], rj = p.radius[j];
+    const double dist = core::norm(d);
+    Kinematics kin;
+    kin.overlap = ri + rj - dist;
+    kin.normal = d / dist;
+    kin.v_rel = p.v[i] - p.v[j];
+    kin.w_lever = p.w[i] * ri + p.w[j] * rj;
+    kin.w_rel = p.w[i] - p.w[j];
+    kin.r_eff = harmonic(ri, rj);
+    // 1/m* = 1/m_i + 1/m_j; a fixed particle has 1/m = 0, like a wall.
+    kin.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+    const ContactForce f = hertz_mindlin(table(p.material[i], p.material[j]), kin, dt, xi[k]);
+    buf.force[c] = f.force;
+    buf.torque_i[c] = f.n_cross_ft * ri + f.rolling_torque;
+    buf.torque_j[c] = f.n_cross_ft * rj - f.rolling_torque;
+    max_ratio = std::max(max_ratio, kin.overlap / (2.0 * std::min(ri, rj)));
   }
 
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f, t;
-    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
-      f += buf.force[k];
-      t += buf.torque_i[k];
-    }
-    for (std::uint32_t r = list.rev_first[i]; r < list.rev_first[i + 1]; ++r) {
-      const std::uint32_t k = list.rev_pair[r];
-      f -= buf.force[k];
-      t += buf.torque_j[k];
-    }
-    p.f[i] += f;
-    p.t[i] += t;
+  // Pass 3: the sums, in contact order.
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::uint32_t i = buf.first[c];
+    const std::uint32_t j = list.second[buf.pair[c]];
+    p.f[i] += buf.force[c];
+    p.t[i] += buf.torque_i[c];
+    p.f[j] -= buf.force[c];
+    p.t[j] += buf.torque_j[c];
   }
-  return {contacts, max_ratio};
+  return {nc, max_ratio};
 }
 
 }  // namespace

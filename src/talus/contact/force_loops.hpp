@@ -3,6 +3,7 @@
 // torques into the particles.
 
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -19,17 +20,25 @@ using core::Vec3;
 // Below this many particles a loop runs on one thread: starting the team costs more.
 inline constexpr std::size_t kParallelMin = 1024;
 
-// Per-pair results, written independently for each pair (so threads never collide) and
-// summed per particle in the list's fixed order.
+// The pair loop's working arrays. Each step first finds the touching pairs (a cheap pass
+// over the list: with a skin of 1 mm only about one listed pair in five touches), then applies
+// the contact law to those alone, in one dense loop of equal-cost iterations, then adds the
+// results to the particles in contact order. The order of the contacts is the list's, and
+// the sums are made on one thread in that order, so forces do not depend on the thread count.
 struct PairBuffer {
+  // Per listed pair: touching at the last pass, so its spring may be nonzero (a pair that
+  // stops touching has its spring zeroed once, not on every step it stays apart).
+  std::vector<std::uint8_t> touching;
+  // Per contact: the listed pair and its first particle, then the law's results.
+  std::vector<std::uint32_t> pair;
+  std::vector<std::uint32_t> first;
   std::vector<Vec3> force;     // on i
   std::vector<Vec3> torque_i;  // on i
   std::vector<Vec3> torque_j;  // on j
-  void resize(std::size_t n) {
-    force.resize(n);
-    torque_i.resize(n);
-    torque_j.resize(n);
-  }
+  // Per thread: the contacts found in its block of rows, joined in row order.
+  std::vector<std::vector<std::uint32_t>> found_pair, found_first;
+  // For a freshly built list of n pairs: every spring may be nonzero until the first pass.
+  void reset(std::size_t n) { touching.assign(n, 1); }
 };
 
 struct ContactStats {
@@ -39,7 +48,8 @@ struct ContactStats {
 
 // Forces between particles. xi is the pair history, parallel to the list's pairs; a pair
 // that is not touching has its spring reset to zero (the contact opened). `shifts` are the
-// periodic image shifts by image code (all zero without periodic axes).
+// periodic image shifts by image code (all zero without periodic axes). `buf` must be reset
+// whenever the list is rebuilt.
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                          double dt, const std::array<Vec3, 27>* shifts = nullptr);

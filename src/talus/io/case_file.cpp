@@ -376,6 +376,8 @@ Case parse_case(std::string_view text, const std::string& name,
 
   const double default_skin = d_max > 0.0 ? 0.2 * d_max : 0.0;
   c.settings.skin = sim->number_or("neighbor_skin", default_skin);
+  // Output names particles by id, so a case run can let their slots follow space.
+  c.settings.reorder_every = sim::kCaseReorderEvery;
   c.settings.max_overlap = sim->number_or("max_overlap", c.settings.max_overlap);
   if (c.settings.box.any()) {
     for (int a = 0; a < 3; ++a) {

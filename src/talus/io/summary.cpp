@@ -43,6 +43,7 @@ toml::table make_summary(const Case& c, const RunFacts& f) {
       {"particle_count", toml::table{{"initial", static_cast<std::int64_t>(c.particles.size())},
                                      {"final", static_cast<std::int64_t>(f.final_particles)}}},
       {"contacts_at_end", static_cast<std::int64_t>(f.contacts_at_end)},
+      {"listed_pairs_at_end", static_cast<std::int64_t>(f.listed_pairs_at_end)},
       {"max_overlap_ratio", f.max_overlap_ratio},
       {"dt_over_rayleigh_time", dt_over_rayleigh},
       {"neighbor_builds", static_cast<std::int64_t>(f.neighbor_builds)},

@@ -17,6 +17,7 @@ struct RunFacts {
   int threads = 1;
   std::size_t final_particles = 0;
   std::size_t contacts_at_end = 0;
+  std::size_t listed_pairs_at_end = 0;  // neighbour-list pairs: contacts plus the skin's
   double max_overlap_ratio = 0.0;
   std::size_t neighbor_builds = 0;
   sim::PhaseTimes phase_times;

@@ -27,14 +27,12 @@ void TrajectoryWriter::restore(core::ArchiveReader& in) {
 void TrajectoryWriter::observe(const sim::Simulation& sim) {
   if (sim.step_count() % every_ != 0) return;
   const auto& p = sim.particles();
-  // Ids are slots until particles are removed or re-ordered; look them up otherwise.
+  // Slots change when particles are removed or re-ordered: find each id's slot.
+  slot_of_id_.assign(p.next_id(), kGone);
+  for (std::size_t i = 0; i < p.size(); ++i) slot_of_id_[p.id[i]] = static_cast<std::uint32_t>(i);
   for (std::uint32_t id : ids_) {
-    std::size_t i = id;
-    if (i >= p.size() || p.id[i] != id) {
-      i = 0;
-      while (i < p.size() && p.id[i] != id) ++i;
-      if (i == p.size()) continue;  // the particle has left
-    }
+    if (id >= slot_of_id_.size() || slot_of_id_[id] == kGone) continue;  // it has left
+    const std::size_t i = slot_of_id_[id];
     file_.stream() << fmt::format(
         "{:.9g},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},"
         "{:.12g},{:.12g},{:.12g}\n",

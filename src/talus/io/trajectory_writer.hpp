@@ -23,6 +23,8 @@ class TrajectoryWriter : public sim::Observer {
  private:
   mutable AtomicFile file_;  // save() flushes it
   std::vector<std::uint32_t> ids_;
+  static constexpr std::uint32_t kGone = 0xffffffffu;
+  std::vector<std::uint32_t> slot_of_id_;  // scratch, per frame
   std::uint64_t every_;
 };
 

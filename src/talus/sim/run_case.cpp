@@ -206,6 +206,7 @@ CaseResult run_case(const io::Case& c, const RunOptions& options) {
   f.threads = threads;
   f.final_particles = sim.particles().size();
   f.contacts_at_end = sim.contact_count();
+  f.listed_pairs_at_end = sim.listed_pair_count();
   f.max_overlap_ratio = sim.max_overlap_ratio();
   f.neighbor_builds = sim.neighbor_builds();
   f.phase_times = sim.phase_times();

@@ -43,6 +43,8 @@ void Simulation::rebuild_neighbors() {
   if (settings_.box.any()) {
     for (Vec3& x : particles_.x) x = settings_.box.wrap(x);
   }
+  if (settings_.reorder_every > 0 && list_.builds() % settings_.reorder_every == 0)
+    reorder_particles();
   build_lists();
   pair_xi_.resize(pair_keys_.size());
   saved_pairs_.restore(pair_keys_, pair_orientation_, pair_xi_);
@@ -51,9 +53,20 @@ void Simulation::rebuild_neighbors() {
   topology_changed_ = false;
 }
 
+void Simulation::reorder_particles() {
+  // The pair and wall loops fetch each partner's state by slot; in cell order a particle's
+  // partners lie within a few cell layers of it in memory instead of anywhere. Springs are
+  // keyed by id, so they follow (rebuild_neighbors saves them before and restores after).
+  double r_max = 0.0;
+  for (double r : particles_.radius) r_max = std::max(r_max, r);
+  order_grid_.build(particles_, 2.0 * r_max + settings_.skin, settings_.box);
+  particles_.permute(order_grid_.items());
+}
+
 void Simulation::build_lists() {
   list_.build(particles_, settings_.skin, settings_.box);
   const std::size_t np = list_.pair_count();
+  pair_buffer_.reset(np);
   pair_keys_.resize(np);
   pair_orientation_.resize(np);
   for (std::size_t i = 0; i < particles_.size(); ++i) {

@@ -11,6 +11,7 @@
 #include "talus/contact/force_loops.hpp"
 #include "talus/contact/history.hpp"
 #include "talus/geometry/wall.hpp"
+#include "talus/neighbor/cell_grid.hpp"
 #include "talus/neighbor/periodic_box.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 #include "talus/neighbor/wall_candidates.hpp"
@@ -28,6 +29,10 @@ struct StepContext {
   double dt = 0.0;    // s
 };
 
+// How often a case run re-orders its particles (Settings::reorder_every), in neighbour
+// rebuilds: the re-order costs about a tenth of a rebuild (bench/README.md).
+inline constexpr std::size_t kCaseReorderEvery = 20;
+
 struct Settings {
   double time_step = 0.0;  // s
   Vec3 gravity;            // m/s^2
@@ -40,6 +45,9 @@ struct Settings {
   // run: it has tunnelled through a wall or been flung off. Off when domain_lo == domain_hi.
   Vec3 domain_lo;
   Vec3 domain_hi;
+  // Every this many neighbour rebuilds the particles are re-ordered in cell order, so that
+  // particles close in space are close in memory (0: never, slots stay as added).
+  std::size_t reorder_every = 0;
 };
 
 class Simulation {
@@ -72,6 +80,7 @@ class Simulation {
   const PhaseTimes& phase_times() const { return times_; }
   PhaseTimes& phase_times() { return times_; }
   std::size_t contact_count() const { return contacts_; }
+  std::size_t listed_pair_count() const { return list_.pair_count(); }
   double max_overlap_ratio() const { return max_overlap_ratio_; }
   std::size_t neighbor_builds() const { return list_.builds(); }
 
@@ -91,6 +100,7 @@ class Simulation {
 
  private:
   void build_lists();
+  void reorder_particles();
   void compute_forces(double spring_dt);
   // Throws SimulationError, naming the particle(s), position and time, on a non-finite
   // position, velocity or force, or on an overlap beyond settings_.max_overlap.
@@ -103,6 +113,7 @@ class Simulation {
   state::ParticleStore particles_;
 
   neighbor::VerletList list_;
+  neighbor::CellGrid order_grid_;  // for reorder_particles
   std::array<Vec3, 27> shifts_{};
   std::vector<std::uint64_t> pair_keys_;
   std::vector<double> pair_orientation_;

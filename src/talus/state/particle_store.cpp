@@ -31,7 +31,28 @@ void compact(std::vector<T>& a, const std::vector<char>& flag) {
   }
   a.resize(out);
 }
+template <class T>
+void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(a.size());
+  for (std::size_t s = 0; s < a.size(); ++s) out[s] = a[order[s]];
+  a.swap(out);
+}
 }  // namespace
+
+void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
+  gather(id, order);
+  gather(species, order);
+  gather(material, order);
+  gather(radius, order);
+  gather(mass, order);
+  gather(inv_mass, order);
+  gather(inv_inertia, order);
+  gather(x, order);
+  gather(v, order);
+  gather(w, order);
+  gather(f, order);
+  gather(t, order);
+}
 
 void ParticleStore::remove_flagged(const std::vector<char>& flag) {
   for (std::size_t i = 0; i < flag.size(); ++i) fixed_count_ -= flag[i] && is_fixed(i);

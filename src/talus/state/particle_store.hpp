@@ -48,6 +48,10 @@ struct ParticleStore {
   // Removes the particles whose flag is set, keeping the others in their order.
   void remove_flagged(const std::vector<char>& flag);
 
+  // Puts the particles in a new order: slot s takes the particle that was in slot order[s]
+  // (order is a permutation of the slots).
+  void permute(const std::vector<std::uint32_t>& order);
+
   std::uint32_t next_id() const { return next_id_; }
 
   // The whole store, bit for bit (checkpoints). restore throws ArchiveError on arrays of

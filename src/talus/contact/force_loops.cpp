@@ -22,15 +22,18 @@ Vec3 separation(const state::ParticleStore& p, const neighbor::VerletList& list,
   return d;
 }
 
-// Pass 1: the touching pairs, in list order, into buf.pair / buf.first. Each thread scans a
-// contiguous block of rows and the blocks are joined in order.
+// Pass 1: the touching pairs, in list order, into buf.pair. One flat loop over the pairs,
+// with no branch on the outcome (which is as good as random, and mispredicted would cost more
+// than the test itself): each pair is written at the end of the found ones, and the count
+// advances only if it touches. Each thread scans an equal share of the pairs and the shares
+// are joined in order. The arrays are read through local pointers: the byte-sized `touching`
+// store may alias anything, and would otherwise make the compiler reload every address.
 template <bool kPeriodic>
 void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& list,
                    std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts) {
-  const std::size_t n = p.size();
-  const int teams = n >= kParallelMin ? omp_get_max_threads() : 1;
-  buf.found_pair.resize(static_cast<std::size_t>(teams));
-  buf.found_first.resize(static_cast<std::size_t>(teams));
+  const std::size_t np = list.pair_count();
+  const int teams = p.size() >= kParallelMin ? omp_get_max_threads() : 1;
+  buf.found.resize(static_cast<std::size_t>(teams));
   std::size_t blocks = 1;
 #pragma omp parallel num_threads(teams)
   {
@@ -38,31 +41,34 @@ void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& li
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
 #pragma omp single
     blocks = nt;
-    auto& pairs = buf.found_pair[t];
-    auto& firsts = buf.found_first[t];
-    pairs.clear();
-    firsts.clear();
-    for (auto i = static_cast<std::uint32_t>(n * t / nt); i < n * (t + 1) / nt; ++i) {
-      const double ri = p.radius[i];
-      for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
-        const double cut = ri + p.radius[list.second[k]];
-        const bool touch = core::norm2(separation<kPeriodic>(p, list, i, k, shifts)) < cut * cut;
-        if (touch) {
-          pairs.push_back(k);
-          firsts.push_back(i);
-        } else if (buf.touching[k]) {
-          xi[k] = {};  // the contact opened
-        }
-        buf.touching[k] = touch;
-      }
+    const std::size_t lo = np * t / nt, hi = np * (t + 1) / nt;
+    std::vector<std::uint32_t>& out = buf.found[t];
+    out.resize(hi - lo + 1);  // room for every pair to touch, and one more write
+    std::uint32_t* const pair_out = out.data();
+    const Vec3* const x = p.x.data();
+    const double* const radius = p.radius.data();
+    const std::uint32_t* const owner = list.owner.data();
+    const std::uint32_t* const second = list.second.data();
+    const std::uint8_t* const image = list.image.data();
+    std::uint8_t* const touching = buf.touching.data();
+    Vec3* const spring = xi.data();
+    std::size_t found = 0;
+    for (std::size_t k = lo; k < hi; ++k) {
+      const std::uint32_t i = owner[k], j = second[k];
+      Vec3 d = x[j] - x[i];
+      if constexpr (kPeriodic) d += (*shifts)[image[k]];
+      const double cut = radius[i] + radius[j];
+      const std::uint8_t touch = core::norm2(d) < cut * cut;
+      pair_out[found] = static_cast<std::uint32_t>(k);
+      found += touch;
+      if (touching[k] > touch) spring[k] = {};  // the contact opened (rare: predicted)
+      touching[k] = touch;
     }
+    out.resize(found);
   }
   buf.pair.clear();
-  buf.first.clear();
-  for (std::size_t t = 0; t < blocks; ++t) {
-    buf.pair.insert(buf.pair.end(), buf.found_pair[t].begin(), buf.found_pair[t].end());
-    buf.first.insert(buf.first.end(), buf.found_first[t].begin(), buf.found_first[t].end());
-  }
+  for (std::size_t t = 0; t < blocks; ++t)
+    buf.pair.insert(buf.pair.end(), buf.found[t].begin(), buf.found[t].end());
 }
 
 template <bool kPeriodic>
@@ -82,7 +88,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) if (p.size() >= kParallelMin)
   for (std::size_t c = 0; c < nc; ++c) {
     const std::uint32_t k = buf.pair[c];
-    const std::uint32_t i = buf.first[c];
+    const std::uint32_t i = list.owner[k];
     const std::uint32_t j = list.second[k];
     const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
     const double ri = p.radius[i], rj = p.radius[j];
@@ -105,8 +111,8 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
 
   // Pass 3: the sums, in contact order.
   for (std::size_t c = 0; c < nc; ++c) {
-    const std::uint32_t i = buf.first[c];
-    const std::uint32_t j = list.second[buf.pair[c]];
+    const std::uint32_t k = buf.pair[c];
+    const std::uint32_t i = list.owner[k], j = list.second[k];
     p.f[i] += buf.force[c];
     p.t[i] += buf.torque_i[c];
     p.f[j] -= buf.force[c];

@@ -21,6 +21,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   x_at_build_ = p.x;
   first.assign(n + 1, 0);
   second.clear();
+  owner.clear();
   image.clear();
   if (n == 0) {
     rev_first.assign(1, 0);
@@ -105,7 +106,11 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   }
   for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
   second.resize(first[n]);
+  owner.resize(first[n]);
   image.resize(first[n]);
+  for (std::size_t i = 0; i < n; ++i)
+    std::fill(owner.begin() + first[i], owner.begin() + first[i + 1],
+              static_cast<std::uint32_t>(i));
   for (std::size_t t = 0; t < blocks; ++t) {
     const std::size_t at = first[n * t / blocks];
     for (std::size_t k = 0; k < rows_[t].size(); ++k) {

@@ -28,6 +28,7 @@ class VerletList {
 
   std::vector<std::uint32_t> first;      // size N + 1
   std::vector<std::uint32_t> second;     // partner j of each pair
+  std::vector<std::uint32_t> owner;      // per pair: its first particle i (the row)
   std::vector<std::uint8_t> image;       // per pair: the image shift of j (PeriodicBox code)
   std::vector<std::uint32_t> rev_first;  // size N + 1: pairs naming j as second
   std::vector<std::uint32_t> rev_pair;   // pair indices, grouped by j

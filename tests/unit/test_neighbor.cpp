@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 #include <utility>
@@ -83,9 +84,11 @@ TEST(VerletList, AFarOutlierDoesNotBlowUpTheGrid) {
 namespace {
 
 // A dense, agitated mixture of 2 mm and 3 mm beads in a closed box under gravity.
-sim::Simulation agitated_box(int n_side, std::uint32_t seed) {
+sim::Simulation agitated_box(int n_side, std::uint32_t seed, std::size_t reorder_every = 0) {
   const std::vector<geometry::Wall> walls = test::closed_box(0.004 * n_side);
-  auto s = test::make_sim(test::glass_table(0.9, 0.3), walls, 1e-5, {0.0, 0.0, -9.81}, 3e-4);
+  sim::Settings settings = test::settings(1e-5, {0.0, 0.0, -9.81}, 3e-4);
+  settings.reorder_every = reorder_every;
+  sim::Simulation s(test::glass_table(0.9, 0.3), walls, settings);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jit(-0.0002, 0.0002), vel(-0.5, 0.5);
   for (int i = 0; i < n_side; ++i)
@@ -150,6 +153,24 @@ TEST(ContactHistory, SurvivesARebuildUnchanged) {
   ASSERT_GT(before.size(), 50u) << "the test needs sticking contacts";
   s.rebuild_neighbors();
   EXPECT_EQ(history_by_key(s), before);
+}
+
+TEST(ContactHistory, FollowsTheParticlesWhenTheyAreReordered) {
+  // Re-ordered in cell order at every rebuild: slots change, springs stay with their pairs,
+  // and the list is still exactly the brute-force set.
+  sim::Simulation s = agitated_box(6, 17, 1);
+  for (int step = 0; step < 20000; ++step) s.step();
+  const auto before = history_by_key(s);
+  ASSERT_GT(before.size(), 50u) << "the test needs sticking contacts";
+  // Added with x slowest, re-ordered with z slowest: the slots are no longer the ids.
+  std::vector<std::uint32_t> added(s.particles().size());
+  std::iota(added.begin(), added.end(), 0u);
+  EXPECT_NE(s.particles().id, added);
+  // Moved within its cell or to the next: a re-order at this rebuild carries the springs too.
+  s.rebuild_neighbors();
+  EXPECT_EQ(history_by_key(s), before);
+  EXPECT_EQ(listed(s.particles(), s.neighbor_list()),
+            brute_force(s.particles(), s.settings().skin));
 }
 
 TEST(ContactHistory, SurvivesRemovalOfOtherParticles) {

@@ -1,8 +1,10 @@
 #pragma once
 // Contact history (the tangential spring xi) in flat arrays parallel to a contact list,
 // keyed by stable ids, never by array slot. Before a neighbour rebuild the live springs are
-// saved sorted by key; after it each new contact looks its key up (a binary search, only at
-// rebuilds) and starts at zero when it is new.
+// saved with their keys; after it each is put back where its pair is in the new list, and
+// every other pair starts at zero. Pair springs find their place without a search over all
+// pairs: the ids give the slots, the lower slot the row, and the row is a few entries long
+// (SavedPairs). Wall springs, fewer, are looked up by key (SavedHistory).
 //
 // A pair's spring is stored oriented from the lower id to the higher, so a pair whose slots
 // swap order between builds keeps its spring: xi_ji = -xi_ij.
@@ -13,6 +15,8 @@
 #include <vector>
 
 #include "talus/core/vec3.hpp"
+#include "talus/neighbor/verlet_list.hpp"
+#include "talus/state/particle_store.hpp"
 
 namespace talus::contact {
 
@@ -66,6 +70,59 @@ class SavedHistory {
     Vec3 xi;
   };
   std::vector<Entry> entries_;
+};
+
+// Pair springs across a neighbour rebuild (and a re-order, removal or insertion of particles
+// with it).
+class SavedPairs {
+ public:
+  // Saves the nonzero springs, each oriented from the lower id to the higher.
+  void save(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
+            std::span<const double> orientation) {
+    entries_.clear();
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (xi[k] == Vec3{}) continue;
+      entries_.push_back({keys[k], xi[k] * orientation[k]});
+    }
+  }
+
+  // Sets xi (parallel to the new list) to the saved spring of each pair that has one, zero
+  // elsewhere. A spring whose particle has gone, or whose pair is no longer listed, is dropped.
+  void restore(const state::ParticleStore& p, const neighbor::VerletList& list,
+               std::span<Vec3> xi) {
+    std::fill(xi.begin(), xi.end(), Vec3{});
+    slot_of_id_.resize(p.next_id());
+    for (std::size_t s = 0; s < p.size(); ++s) slot_of_id_[p.id[s]] = static_cast<std::uint32_t>(s);
+    auto slot = [&](std::uint32_t id, std::uint32_t& s) {
+      if (id >= slot_of_id_.size()) return false;
+      s = slot_of_id_[id];  // stale if the particle has gone: then it names another id
+      return s < p.size() && p.id[s] == id;
+    };
+    for (const Entry& e : entries_) {
+      std::uint32_t a, b;
+      if (!slot(static_cast<std::uint32_t>(e.key >> 32), a) ||
+          !slot(static_cast<std::uint32_t>(e.key & 0xffffffffu), b))
+        continue;
+      // The list holds the pair in row min(a, b); in the stored orientation when the lower
+      // id has the lower slot.
+      const std::uint32_t row = std::min(a, b), partner = std::max(a, b);
+      for (std::uint32_t k = list.first[row]; k < list.first[row + 1]; ++k) {
+        if (list.second[k] != partner) continue;
+        xi[k] = a < b ? e.xi : -e.xi;
+        break;
+      }
+    }
+  }
+
+  std::size_t size() const { return entries_.size(); }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    Vec3 xi;
+  };
+  std::vector<Entry> entries_;
+  std::vector<std::uint32_t> slot_of_id_;
 };
 
 }  // namespace talus::contact

@@ -10,7 +10,9 @@ namespace {
 double rad(double deg) { return deg * core::kPi / 180.0; }
 }  // namespace
 
-Chute::Chute(ChuteSpec spec) : spec_(std::move(spec)) {}
+Chute::Chute(ChuteSpec spec) : spec_(std::move(spec)) {
+  if (spec_.section) rim_half_width_ = spec_.section->half_width(spec_.section->depth());
+}
 
 core::Vec3 Chute::gravity() const {
   const double th = rad(spec_.inclination_deg);
@@ -46,8 +48,8 @@ Place Chute::classify(const core::Vec3& x, double radius) const {
   if (x.x < -radius) return Place::kBehindUpperEnd;
   const CrossSection& c = *spec_.section;
   const double n = x.z - spec_.base->elevation(x.x);
-  const double rim = c.half_width(c.depth());
-  if (std::fabs(x.y) > rim + radius) return n >= c.depth() ? Place::kOverRim : Place::kThroughWall;
+  if (std::fabs(x.y) > rim_half_width_ + radius)
+    return n >= c.depth() ? Place::kOverRim : Place::kThroughWall;
   if (n < c.wall_height(x.y) - radius) return Place::kThroughWall;
   return Place::kInside;
 }

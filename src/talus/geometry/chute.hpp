@@ -51,6 +51,7 @@ class Chute {
 
  private:
   ChuteSpec spec_;
+  double rim_half_width_ = 0.0;  // the section's half width at its rim (classify, per bead)
 };
 
 }  // namespace talus::geometry

@@ -47,7 +47,7 @@ void Simulation::rebuild_neighbors() {
     reorder_particles();
   build_lists();
   pair_xi_.resize(pair_keys_.size());
-  saved_pairs_.restore(pair_keys_, pair_orientation_, pair_xi_);
+  saved_pairs_.restore(particles_, list_, pair_xi_);
   wall_xi_.resize(wall_cand_.size());
   saved_walls_.restore(wall_cand_.key, wall_orientation_, wall_xi_);
   topology_changed_ = false;

@@ -122,7 +122,7 @@ class Simulation {
   neighbor::WallCandidates wall_cand_;
   std::vector<Vec3> wall_xi_;
   std::vector<double> wall_orientation_;
-  contact::SavedHistory saved_pairs_;
+  contact::SavedPairs saved_pairs_;
   contact::SavedHistory saved_walls_;
 
   std::uint64_t step_ = 0;

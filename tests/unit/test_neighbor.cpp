@@ -45,6 +45,16 @@ PairSet listed(const state::ParticleStore& p, const neighbor::VerletList& l) {
   return s;
 }
 
+// The particles put in the cell order of the list's own grid, as Simulation does before each
+// build: the list then visits only half of the stencil.
+void put_in_cell_order(state::ParticleStore& p, double skin, const neighbor::PeriodicBox& box) {
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  neighbor::CellGrid g;
+  g.build(p, 2.0 * r_max + skin, box);
+  p.permute(g.items());
+}
+
 // Pairs actually touching, by id.
 PairSet touching(const state::ParticleStore& p) { return brute_force(p, 0.0); }
 
@@ -63,11 +73,15 @@ TEST(VerletList, MatchesBruteForceOnRandomMixedPackings) {
     const PairSet bf = brute_force(p, skin);
     EXPECT_EQ(listed(p, l), bf) << "trial " << trial;
     EXPECT_EQ(l.pair_count(), bf.size());
-    // The transpose lists every pair once under its second particle.
-    ASSERT_EQ(l.rev_pair.size(), l.pair_count());
-    for (std::size_t j = 0; j < p.size(); ++j)
-      for (std::uint32_t r = l.rev_first[j]; r < l.rev_first[j + 1]; ++r)
-        EXPECT_EQ(l.second[l.rev_pair[r]], j);
+    neighbor::VerletList sorted;
+    state::ParticleStore q = p;
+    put_in_cell_order(q, skin, {});
+    sorted.build(q, skin);
+    EXPECT_EQ(listed(q, sorted), brute_force(q, skin)) << "trial " << trial << ", in cell order";
+    // Each pair names its row.
+    ASSERT_EQ(l.owner.size(), l.pair_count());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t k = l.first[i]; k < l.first[i + 1]; ++k) EXPECT_EQ(l.owner[k], i);
   }
 }
 
@@ -258,6 +272,10 @@ TEST(VerletList, PeriodicBoxMatchesMinimumImageBruteForce) {
     std::size_t across = 0;
     for (auto code : l.image) across += code != neighbor::kNoShift;
     EXPECT_GT(across, 50u) << "pairs across the periodic boundaries";
+    put_in_cell_order(p, 0.0003 * trial, box);
+    l.build(p, 0.0003 * trial, box);
+    EXPECT_EQ(listed(p, l), brute_force_periodic(p, 0.0003 * trial, box))
+        << "trial " << trial << ", in cell order";
   }
 }
 
@@ -318,6 +336,6 @@ TEST(VerletList, BuiltTheSameOnAnyThreadCount) {
     EXPECT_EQ(lists[t].first, lists[0].first) << t + 1 << " threads";
     EXPECT_EQ(lists[t].second, lists[0].second) << t + 1 << " threads";
     EXPECT_EQ(lists[t].image, lists[0].image) << t + 1 << " threads";
-    EXPECT_EQ(lists[t].rev_pair, lists[0].rev_pair) << t + 1 << " threads";
+    EXPECT_EQ(lists[t].owner, lists[0].owner) << t + 1 << " threads";
   }
 }

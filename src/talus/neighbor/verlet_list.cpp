@@ -23,11 +23,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   second.clear();
   owner.clear();
   image.clear();
-  if (n == 0) {
-    rev_first.assign(1, 0);
-    rev_pair.clear();
-    return;
-  }
+  if (n == 0) return;
 
   // The grid covers only the particles' bounding box (the box along periodic axes); a cell is
   // at least one cut-off wide.
@@ -45,6 +41,11 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   const auto shifts = box.shifts();
   const auto& start = grid_.start();
   const auto& items = grid_.items();
+  // Particles stored in cell order (Simulation re-orders them so before a build): then every
+  // partner j > i lies in i's own cell or in a cell of higher index, and the cells of lower
+  // index, half the stencil, need not be visited at all.
+  bool cell_order = true;
+  for (std::size_t k = 0; k < n && cell_order; ++k) cell_order = items[k] == k;
   // Rows are independent: each thread finds those of a contiguous block of particles into
   // its own buffer, and the blocks are joined in order, so the list is the same for any
   // thread count.
@@ -65,6 +66,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
     for (std::size_t i = lo; i < hi; ++i) {
       const Vec3 xi = p.x[i];
       const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
+      const std::size_t own = grid_.index(c[0], c[1], c[2]);
       found.clear();
       // The 27 cells around, wrapped through the period where the axis is periodic.
       for (int dz = -1; dz <= 1; ++dz) {
@@ -86,6 +88,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
             const std::uint8_t code = PeriodicBox::image_code(shift[0], shift[1], shift[2]);
             const Vec3 offset = shifts[code];
             const std::size_t cc = grid_.index(cell[0], cell[1], cell[2]);
+            if (cell_order && cc < own) continue;
             for (std::uint32_t k = start[cc]; k < start[cc + 1]; ++k) {
               const std::uint32_t j = items[k];
               if (j <= i) continue;
@@ -117,15 +120,6 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
       second[at + k] = static_cast<std::uint32_t>(rows_[t][k] >> 8);
       image[at + k] = static_cast<std::uint8_t>(rows_[t][k] & 0xff);
     }
-  }
-
-  rev_first.assign(n + 1, 0);
-  for (std::uint32_t j : second) ++rev_first[j + 1];
-  for (std::size_t i = 0; i < n; ++i) rev_first[i + 1] += rev_first[i];
-  rev_pair.resize(second.size());
-  std::vector<std::uint32_t> fill(rev_first.begin(), rev_first.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) rev_pair[fill[second[k]]++] = k;
   }
 }
 

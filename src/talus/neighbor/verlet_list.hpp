@@ -2,11 +2,9 @@
 // Verlet neighbour list with a skin, built from a cell grid in O(N).
 //
 // Pairs (i, j) with |x_i - x_j| < R_i + R_j + skin are listed once, i < j (two fixed
-// particles never), in compressed
-// rows: the partners of i are second[first[i] .. first[i+1]). The transpose (for each j the
-// pairs that name it second) lets forces be summed per particle in a fixed order, so results
-// do not depend on the thread count. The list stays valid until some particle has moved more
-// than half the skin since the build.
+// particles never), in compressed rows: the partners of i are second[first[i] .. first[i+1]),
+// in ascending order, and owner[k] is the row of pair k. The list is the same for any thread
+// count. It stays valid until some particle has moved more than half the skin since the build.
 
 #include <cstdint>
 #include <vector>
@@ -26,12 +24,10 @@ class VerletList {
 
   std::size_t pair_count() const { return second.size(); }
 
-  std::vector<std::uint32_t> first;      // size N + 1
-  std::vector<std::uint32_t> second;     // partner j of each pair
-  std::vector<std::uint32_t> owner;      // per pair: its first particle i (the row)
-  std::vector<std::uint8_t> image;       // per pair: the image shift of j (PeriodicBox code)
-  std::vector<std::uint32_t> rev_first;  // size N + 1: pairs naming j as second
-  std::vector<std::uint32_t> rev_pair;   // pair indices, grouped by j
+  std::vector<std::uint32_t> first;   // size N + 1
+  std::vector<std::uint32_t> second;  // partner j of each pair
+  std::vector<std::uint32_t> owner;   // per pair: its first particle i (the row)
+  std::vector<std::uint8_t> image;    // per pair: the image shift of j (PeriodicBox code)
 
   std::size_t builds() const { return builds_; }
   void set_builds(std::size_t n) { builds_ = n; }

@@ -30,8 +30,9 @@ struct StepContext {
 };
 
 // How often a case run re-orders its particles (Settings::reorder_every), in neighbour
-// rebuilds: the re-order costs about a tenth of a rebuild (bench/README.md).
-inline constexpr std::size_t kCaseReorderEvery = 20;
+// rebuilds: at every one, since a list built from particles in cell order visits only half
+// of the cells around each (bench/README.md).
+inline constexpr std::size_t kCaseReorderEvery = 1;
 
 struct Settings {
   double time_step = 0.0;  // s

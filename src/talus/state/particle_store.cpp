@@ -32,26 +32,26 @@ void compact(std::vector<T>& a, const std::vector<char>& flag) {
   a.resize(out);
 }
 template <class T>
-void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out(a.size());
-  for (std::size_t s = 0; s < a.size(); ++s) out[s] = a[order[s]];
-  a.swap(out);
+void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
+  tmp.resize(a.size());
+  for (std::size_t s = 0; s < a.size(); ++s) tmp[s] = a[order[s]];
+  a.swap(tmp);
 }
 }  // namespace
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  gather(id, order);
-  gather(species, order);
-  gather(material, order);
-  gather(radius, order);
-  gather(mass, order);
-  gather(inv_mass, order);
-  gather(inv_inertia, order);
-  gather(x, order);
-  gather(v, order);
-  gather(w, order);
-  gather(f, order);
-  gather(t, order);
+  gather(id, order, scratch_.u32);
+  gather(species, order, scratch_.u16);
+  gather(material, order, scratch_.u16);
+  gather(radius, order, scratch_.f64);
+  gather(mass, order, scratch_.f64);
+  gather(inv_mass, order, scratch_.f64);
+  gather(inv_inertia, order, scratch_.f64);
+  gather(x, order, scratch_.vec);
+  gather(v, order, scratch_.vec);
+  gather(w, order, scratch_.vec);
+  gather(f, order, scratch_.vec);
+  gather(t, order, scratch_.vec);
 }
 
 void ParticleStore::remove_flagged(const std::vector<char>& flag) {

@@ -49,7 +49,8 @@ struct ParticleStore {
   void remove_flagged(const std::vector<char>& flag);
 
   // Puts the particles in a new order: slot s takes the particle that was in slot order[s]
-  // (order is a permutation of the slots).
+  // (order is a permutation of the slots). The old arrays are kept in `scratch_` for the next
+  // call, so that re-ordering at every neighbour rebuild allocates nothing.
   void permute(const std::vector<std::uint32_t>& order);
 
   std::uint32_t next_id() const { return next_id_; }
@@ -62,6 +63,12 @@ struct ParticleStore {
  private:
   std::uint32_t next_id_ = 0;
   std::size_t fixed_count_ = 0;
+  struct Scratch {
+    std::vector<std::uint32_t> u32;
+    std::vector<std::uint16_t> u16;
+    std::vector<double> f64;
+    std::vector<Vec3> vec;
+  } scratch_;
 };
 
 }  // namespace talus::state

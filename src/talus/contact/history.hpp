@@ -98,6 +98,8 @@ class SavedPairs {
       s = slot_of_id_[id];  // stale if the particle has gone: then it names another id
       return s < p.size() && p.id[s] == id;
     };
+    // Each saved pair has its own slot in the list: the entries are independent.
+#pragma omp parallel for schedule(static) if (entries_.size() >= 4096)
     for (const Entry& e : entries_) {
       std::uint32_t a, b;
       if (!slot(static_cast<std::uint32_t>(e.key >> 32), a) ||

@@ -69,6 +69,7 @@ void Simulation::build_lists() {
   pair_buffer_.reset(np);
   pair_keys_.resize(np);
   pair_orientation_.resize(np);
+#pragma omp parallel for schedule(static) if (np >= contact::kParallelMin)
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
       const std::uint32_t a = particles_.id[i], b = particles_.id[list_.second[k]];
@@ -159,6 +160,7 @@ void Simulation::restore(core::ArchiveReader& in) {
 
 void Simulation::compute_forces(double spring_dt) {
   const std::size_t n = particles_.size();
+#pragma omp parallel for schedule(static) if (n >= contact::kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     particles_.f[i] = settings_.gravity * particles_.mass[i];
     particles_.t[i] = {};
@@ -185,24 +187,36 @@ void Simulation::check_state(double step_overlap) const {
   auto where = [](const Vec3& x) {
     return fmt::format("({:.6g}, {:.6g}, {:.6g}) m", x.x, x.y, x.z);
   };
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    // One sum is finite exactly when all its terms are (barring overflow, also caught).
-    const double sum = p.x[i].x + p.x[i].y + p.x[i].z + p.v[i].x + p.v[i].y + p.v[i].z + p.f[i].x +
-                       p.f[i].y + p.f[i].z;
-    if (!std::isfinite(sum))
+  // One sum is finite exactly when all its terms are (barring overflow, also caught).
+  auto finite = [&p](std::size_t i) {
+    return std::isfinite(p.x[i].x + p.x[i].y + p.x[i].z + p.v[i].x + p.v[i].y + p.v[i].z +
+                         p.f[i].x + p.f[i].y + p.f[i].z);
+  };
+  // Checked on all threads; the first bad particle is then found and named on one.
+  bool all_finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : all_finite) if (p.size() >= contact::kParallelMin)
+  for (std::size_t i = 0; i < p.size(); ++i) all_finite = all_finite && finite(i);
+  for (std::size_t i = 0; !all_finite && i < p.size(); ++i) {
+    if (!finite(i))
       throw core::SimulationError(fmt::format(
           "t = {:.9g} s: particle {} has a non-finite position, velocity or force (at {}, velocity "
           "({:.3g}, {:.3g}, {:.3g}) m/s)",
           t, p.id[i], where(p.x[i]), p.v[i].x, p.v[i].y, p.v[i].z));
   }
   const bool domain = !(settings_.domain_lo == settings_.domain_hi);
-  for (std::size_t i = 0; domain && i < p.size(); ++i) {
+  auto outside = [&](std::size_t i, int a) {
+    return !settings_.box.periodic[a] &&
+           (p.x[i][a] < settings_.domain_lo[a] || p.x[i][a] > settings_.domain_hi[a]);
+  };
+  bool all_inside = true;
+#pragma omp parallel for schedule(static) reduction(&& : all_inside) if (domain && p.size() >= contact::kParallelMin)
+  for (std::size_t i = 0; i < (domain ? p.size() : 0); ++i)
+    all_inside = all_inside && !outside(i, 0) && !outside(i, 1) && !outside(i, 2);
+  for (std::size_t i = 0; !all_inside && i < p.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
-      if (settings_.box.periodic[a]) continue;
       const double lo = settings_.domain_lo[a];
       const double hi = settings_.domain_hi[a];
-      const double xa = p.x[i][a];
-      if (xa < lo || xa > hi)
+      if (outside(i, a))
         throw core::SimulationError(fmt::format(
             "t = {:.9g} s: particle {} left the domain at {} ({} outside [{:.6g}, {:.6g}] m, "
             "simulation.domain), velocity ({:.3g}, {:.3g}, {:.3g}) m/s: it passed through a "

@@ -34,6 +34,7 @@ void compact(std::vector<T>& a, const std::vector<char>& flag) {
 template <class T>
 void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
   tmp.resize(a.size());
+#pragma omp parallel for schedule(static) if (a.size() >= 4096)
   for (std::size_t s = 0; s < a.size(); ++s) tmp[s] = a[order[s]];
   a.swap(tmp);
 }

@@ -132,33 +132,59 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
 
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,
                          const std::vector<geometry::Wall>& walls, const state::PairTable& table,
-                         std::span<Vec3> xi, double dt) {
-  ContactStats stats;
-  for (std::size_t e = 0; e < cand.size(); ++e) {
+                         std::span<Vec3> xi, WallBuffer& buf, double dt) {
+  const std::size_t nc = cand.size();
+  const bool parallel = nc >= kParallelMin && omp_get_max_threads() > 1;
+  if (parallel) {
+    buf.force.resize(nc);
+    buf.torque.resize(nc);
+    buf.touching.resize(nc);
+  }
+  std::size_t contacts = 0;
+  double max_ratio = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : contacts) reduction(max : max_ratio) \
+    if (parallel)
+  for (std::size_t e = 0; e < nc; ++e) {
     const std::uint32_t i = cand.particle[e];
     const geometry::Wall& wall = walls[cand.wall[e]];
     const geometry::SurfacePoint sp = geometry::nearest(wall.shape, p.x[i]);
     const double ri = p.radius[i];
+    Vec3 force, torque;
     if (sp.distance >= ri) {
       xi[e] = {};
-      continue;
+    } else {
+      // The wall is a partner of infinite radius and mass, at rest (PHYSICS.md section 1).
+      Kinematics kin;
+      kin.overlap = ri - sp.distance;
+      kin.normal = -sp.normal;
+      kin.v_rel = p.v[i];
+      kin.w_lever = p.w[i] * ri;
+      kin.w_rel = p.w[i];
+      kin.r_eff = ri;
+      kin.m_eff = p.mass[i];
+      const ContactForce c = hertz_mindlin(table(p.material[i], wall.material), kin, dt, xi[e]);
+      force = c.force;
+      torque = c.n_cross_ft * ri + c.rolling_torque;
+      ++contacts;
+      max_ratio = std::max(max_ratio, kin.overlap / (2.0 * ri));
     }
-    // The wall is a partner of infinite radius and mass, at rest (PHYSICS.md section 1).
-    Kinematics kin;
-    kin.overlap = ri - sp.distance;
-    kin.normal = -sp.normal;
-    kin.v_rel = p.v[i];
-    kin.w_lever = p.w[i] * ri;
-    kin.w_rel = p.w[i];
-    kin.r_eff = ri;
-    kin.m_eff = p.mass[i];
-    const ContactForce c = hertz_mindlin(table(p.material[i], wall.material), kin, dt, xi[e]);
-    p.f[i] += c.force;
-    p.t[i] += c.n_cross_ft * ri + c.rolling_torque;
-    ++stats.contacts;
-    stats.max_overlap_ratio = std::max(stats.max_overlap_ratio, kin.overlap / (2.0 * ri));
+    if (parallel) {
+      buf.force[e] = force;
+      buf.torque[e] = torque;
+      buf.touching[e] = sp.distance < ri;
+    } else if (sp.distance < ri) {
+      p.f[i] += force;
+      p.t[i] += torque;
+    }
   }
-  return stats;
+  // The same sums in the same order as on one thread: a particle may touch several walls.
+  for (std::size_t e = 0; parallel && e < nc; ++e) {
+    if (!buf.touching[e]) continue;
+    const std::uint32_t i = cand.particle[e];
+    p.f[i] += buf.force[e];
+    p.t[i] += buf.torque[e];
+  }
+  return {contacts, max_ratio};
 }
 
 }  // namespace talus::contact

@@ -40,6 +40,13 @@ struct PairBuffer {
   void reset(std::size_t n) { touching.assign(n, 1); }
 };
 
+// Per wall candidate: the law's results, when the candidates are shared among threads (then
+// added to the particles on one thread, in candidate order, as one thread would have).
+struct WallBuffer {
+  std::vector<Vec3> force, torque;
+  std::vector<std::uint8_t> touching;
+};
+
 struct ContactStats {
   std::size_t contacts = 0;
   double max_overlap_ratio = 0.0;  // deepest overlap / smaller diameter
@@ -56,6 +63,6 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
 // Forces between particles and walls; xi parallel to the candidates.
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,
                          const std::vector<geometry::Wall>& walls, const state::PairTable& table,
-                         std::span<Vec3> xi, double dt);
+                         std::span<Vec3> xi, WallBuffer& buf, double dt);
 
 }  // namespace talus::contact

@@ -173,7 +173,8 @@ void Simulation::compute_forces(double spring_dt) {
   }
   {
     ScopedPhase timer(times_, Phase::kWallForces);
-    wall = contact::wall_forces(particles_, wall_cand_, walls_, table_, wall_xi_, spring_dt);
+    wall = contact::wall_forces(particles_, wall_cand_, walls_, table_, wall_xi_, wall_buffer_,
+                                spring_dt);
   }
   contacts_ = pair.contacts + wall.contacts;
   const double step_overlap = std::max(pair.max_overlap_ratio, wall.max_overlap_ratio);

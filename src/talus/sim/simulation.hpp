@@ -120,6 +120,7 @@ class Simulation {
   std::vector<double> pair_orientation_;
   std::vector<Vec3> pair_xi_;
   contact::PairBuffer pair_buffer_;
+  contact::WallBuffer wall_buffer_;
   neighbor::WallCandidates wall_cand_;
   std::vector<Vec3> wall_xi_;
   std::vector<double> wall_orientation_;

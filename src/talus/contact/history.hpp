@@ -37,16 +37,27 @@ inline std::uint64_t wall_key(std::uint32_t wall, std::uint32_t primitive,
          (static_cast<std::uint64_t>(primitive & 0xffffu) << 32) | particle_id;
 }
 
+struct SavedSpring {
+  std::uint64_t key;
+  Vec3 xi;  // in the stored frame
+};
+
+// The nonzero springs with their keys; orientation[k] maps slot k's spring to the stored frame.
+inline void collect_springs(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
+                            std::span<const double> orientation, std::vector<SavedSpring>& out) {
+  out.clear();
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (xi[k] == Vec3{}) continue;
+    out.push_back({keys[k], xi[k] * orientation[k]});
+  }
+}
+
 class SavedHistory {
  public:
-  // Saves the nonzero springs; orientation[k] maps slot k's spring to the stored frame.
+  // Saves the nonzero springs, sorted by key.
   void save(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
             std::span<const double> orientation) {
-    entries_.clear();
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      if (xi[k] == Vec3{}) continue;
-      entries_.push_back({keys[k], xi[k] * orientation[k]});
-    }
+    collect_springs(keys, xi, orientation, entries_);
     std::sort(entries_.begin(), entries_.end(),
               [](const Entry& a, const Entry& b) { return a.key < b.key; });
   }
@@ -65,10 +76,7 @@ class SavedHistory {
   std::size_t size() const { return entries_.size(); }
 
  private:
-  struct Entry {
-    std::uint64_t key;
-    Vec3 xi;
-  };
+  using Entry = SavedSpring;
   std::vector<Entry> entries_;
 };
 
@@ -79,11 +87,7 @@ class SavedPairs {
   // Saves the nonzero springs, each oriented from the lower id to the higher.
   void save(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
             std::span<const double> orientation) {
-    entries_.clear();
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      if (xi[k] == Vec3{}) continue;
-      entries_.push_back({keys[k], xi[k] * orientation[k]});
-    }
+    collect_springs(keys, xi, orientation, entries_);
   }
 
   // Sets xi (parallel to the new list) to the saved spring of each pair that has one, zero
@@ -119,10 +123,7 @@ class SavedPairs {
   std::size_t size() const { return entries_.size(); }
 
  private:
-  struct Entry {
-    std::uint64_t key;
-    Vec3 xi;
-  };
+  using Entry = SavedSpring;
   std::vector<Entry> entries_;
   std::vector<std::uint32_t> slot_of_id_;
 };

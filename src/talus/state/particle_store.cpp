@@ -1,5 +1,7 @@
 #include "talus/state/particle_store.hpp"
 
+#include <type_traits>
+
 #include "talus/core/constants.hpp"
 
 namespace talus::state {
@@ -40,35 +42,35 @@ void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vec
 }
 }  // namespace
 
+template <class F>
+void ParticleStore::each_array(F&& visit) {
+  visit(id);
+  visit(species);
+  visit(material);
+  visit(radius);
+  visit(mass);
+  visit(inv_mass);
+  visit(inv_inertia);
+  visit(x);
+  visit(v);
+  visit(w);
+  visit(f);
+  visit(t);
+}
+
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  gather(id, order, scratch_.u32);
-  gather(species, order, scratch_.u16);
-  gather(material, order, scratch_.u16);
-  gather(radius, order, scratch_.f64);
-  gather(mass, order, scratch_.f64);
-  gather(inv_mass, order, scratch_.f64);
-  gather(inv_inertia, order, scratch_.f64);
-  gather(x, order, scratch_.vec);
-  gather(v, order, scratch_.vec);
-  gather(w, order, scratch_.vec);
-  gather(f, order, scratch_.vec);
-  gather(t, order, scratch_.vec);
+  each_array([&](auto& a) {
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    if constexpr (std::is_same_v<T, std::uint32_t>) gather(a, order, scratch_.u32);
+    if constexpr (std::is_same_v<T, std::uint16_t>) gather(a, order, scratch_.u16);
+    if constexpr (std::is_same_v<T, double>) gather(a, order, scratch_.f64);
+    if constexpr (std::is_same_v<T, Vec3>) gather(a, order, scratch_.vec);
+  });
 }
 
 void ParticleStore::remove_flagged(const std::vector<char>& flag) {
   for (std::size_t i = 0; i < flag.size(); ++i) fixed_count_ -= flag[i] && is_fixed(i);
-  compact(id, flag);
-  compact(species, flag);
-  compact(material, flag);
-  compact(radius, flag);
-  compact(mass, flag);
-  compact(inv_mass, flag);
-  compact(inv_inertia, flag);
-  compact(x, flag);
-  compact(v, flag);
-  compact(w, flag);
-  compact(f, flag);
-  compact(t, flag);
+  each_array([&](auto& a) { compact(a, flag); });
 }
 
 void ParticleStore::save(core::ArchiveWriter& out) const {

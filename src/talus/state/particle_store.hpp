@@ -61,6 +61,10 @@ struct ParticleStore {
   void restore(core::ArchiveReader& in);
 
  private:
+  // Calls f on every per-particle array (what removal and re-ordering must move together).
+  template <class F>
+  void each_array(F&& visit);
+
   std::uint32_t next_id_ = 0;
   std::size_t fixed_count_ = 0;
   struct Scratch {

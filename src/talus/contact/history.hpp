@@ -95,19 +95,13 @@ class SavedPairs {
   void restore(const state::ParticleStore& p, const neighbor::VerletList& list,
                std::span<Vec3> xi) {
     std::fill(xi.begin(), xi.end(), Vec3{});
-    slot_of_id_.resize(p.next_id());
-    for (std::size_t s = 0; s < p.size(); ++s) slot_of_id_[p.id[s]] = static_cast<std::uint32_t>(s);
-    auto slot = [&](std::uint32_t id, std::uint32_t& s) {
-      if (id >= slot_of_id_.size()) return false;
-      s = slot_of_id_[id];  // stale if the particle has gone: then it names another id
-      return s < p.size() && p.id[s] == id;
-    };
+    slots_.build(p);
     // Each saved pair has its own slot in the list: the entries are independent.
 #pragma omp parallel for schedule(static) if (entries_.size() >= 4096)
     for (const Entry& e : entries_) {
       std::uint32_t a, b;
-      if (!slot(static_cast<std::uint32_t>(e.key >> 32), a) ||
-          !slot(static_cast<std::uint32_t>(e.key & 0xffffffffu), b))
+      if (!slots_.find(static_cast<std::uint32_t>(e.key >> 32), a) ||
+          !slots_.find(static_cast<std::uint32_t>(e.key & 0xffffffffu), b))
         continue;
       // The list holds the pair in row min(a, b); in the stored orientation when the lower
       // id has the lower slot.
@@ -125,7 +119,7 @@ class SavedPairs {
  private:
   using Entry = SavedSpring;
   std::vector<Entry> entries_;
-  std::vector<std::uint32_t> slot_of_id_;
+  state::SlotIndex slots_;
 };
 
 }  // namespace talus::contact

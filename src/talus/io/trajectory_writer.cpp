@@ -28,11 +28,10 @@ void TrajectoryWriter::observe(const sim::Simulation& sim) {
   if (sim.step_count() % every_ != 0) return;
   const auto& p = sim.particles();
   // Slots change when particles are removed or re-ordered: find each id's slot.
-  slot_of_id_.assign(p.next_id(), kGone);
-  for (std::size_t i = 0; i < p.size(); ++i) slot_of_id_[p.id[i]] = static_cast<std::uint32_t>(i);
+  slots_.build(p);
   for (std::uint32_t id : ids_) {
-    if (id >= slot_of_id_.size() || slot_of_id_[id] == kGone) continue;  // it has left
-    const std::size_t i = slot_of_id_[id];
+    std::uint32_t i;
+    if (!slots_.find(id, i)) continue;  // it has left
     file_.stream() << fmt::format(
         "{:.9g},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},"
         "{:.12g},{:.12g},{:.12g}\n",

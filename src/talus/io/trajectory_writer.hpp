@@ -8,6 +8,7 @@
 
 #include "talus/io/atomic_file.hpp"
 #include "talus/sim/observer.hpp"
+#include "talus/state/particle_store.hpp"
 
 namespace talus::io {
 
@@ -23,8 +24,7 @@ class TrajectoryWriter : public sim::Observer {
  private:
   mutable AtomicFile file_;  // save() flushes it
   std::vector<std::uint32_t> ids_;
-  static constexpr std::uint32_t kGone = 0xffffffffu;
-  std::vector<std::uint32_t> slot_of_id_;  // scratch, per frame
+  state::SlotIndex slots_;  // scratch, per frame
   std::uint64_t every_;
 };
 

@@ -118,4 +118,19 @@ void ParticleStore::restore(core::ArchiveReader& in) {
   }
 }
 
+void SlotIndex::build(const ParticleStore& p) {
+  std::uint32_t max_id = 0;
+  for (std::uint32_t id : p.id) max_id = std::max(max_id, id);
+  dense_ = max_id < 8 * p.size() + 65536;
+  if (dense_) {
+    by_id_.assign(p.size() == 0 ? 0 : static_cast<std::size_t>(max_id) + 1, kNone);
+    for (std::size_t s = 0; s < p.size(); ++s) by_id_[p.id[s]] = static_cast<std::uint32_t>(s);
+  } else {
+    sorted_.resize(p.size());
+    for (std::size_t s = 0; s < p.size(); ++s)
+      sorted_[s] = {p.id[s], static_cast<std::uint32_t>(s)};
+    std::sort(sorted_.begin(), sorted_.end());
+  }
+}
+
 }  // namespace talus::state

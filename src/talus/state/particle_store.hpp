@@ -3,7 +3,9 @@
 // the particle's current slot. Slots change when particles are removed or re-ordered; the id
 // never does, and is what contact history and output refer to.
 
+#include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "talus/core/archive.hpp"
@@ -73,6 +75,32 @@ struct ParticleStore {
     std::vector<double> f64;
     std::vector<Vec3> vec;
   } scratch_;
+};
+
+// The slot of each id in a store: a table indexed by id while the ids are not much sparser
+// than the particles, a sorted list searched otherwise (a long run that removed most of what
+// it inserted, or an archive's ids, which are not to be trusted with an allocation).
+class SlotIndex {
+ public:
+  void build(const ParticleStore& p);
+  // Sets `slot` and returns true when a particle has this id.
+  bool find(std::uint32_t id, std::uint32_t& slot) const {
+    if (dense_) {
+      if (id >= by_id_.size() || by_id_[id] == kNone) return false;
+      slot = by_id_[id];
+      return true;
+    }
+    const auto it = std::lower_bound(sorted_.begin(), sorted_.end(), std::make_pair(id, 0u));
+    if (it == sorted_.end() || it->first != id) return false;
+    slot = it->second;
+    return true;
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  bool dense_ = true;
+  std::vector<std::uint32_t> by_id_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sorted_;  // (id, slot)
 };
 
 }  // namespace talus::state

@@ -48,10 +48,8 @@ PairSet listed(const state::ParticleStore& p, const neighbor::VerletList& l) {
 // The particles put in the cell order of the list's own grid, as Simulation does before each
 // build: the list then visits only half of the stencil.
 void put_in_cell_order(state::ParticleStore& p, double skin, const neighbor::PeriodicBox& box) {
-  double r_max = 0.0;
-  for (double r : p.radius) r_max = std::max(r_max, r);
   neighbor::CellGrid g;
-  g.build(p, 2.0 * r_max + skin, box);
+  g.build(p, neighbor::VerletList::cutoff(p, skin), box);
   p.permute(g.items());
 }
 

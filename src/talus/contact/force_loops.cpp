@@ -7,6 +7,7 @@
 
 #include "talus/contact/hertz_mindlin.hpp"
 #include "talus/contact/mixing.hpp"
+#include "talus/core/parallel.hpp"
 
 namespace talus::contact {
 
@@ -34,38 +35,32 @@ void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& li
   const std::size_t np = list.pair_count();
   const int teams = p.size() >= kParallelMin ? omp_get_max_threads() : 1;
   buf.found.resize(static_cast<std::size_t>(teams));
-  std::size_t blocks = 1;
-#pragma omp parallel num_threads(teams)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-#pragma omp single
-    blocks = nt;
-    const std::size_t lo = np * t / nt, hi = np * (t + 1) / nt;
-    std::vector<std::uint32_t>& out = buf.found[t];
-    out.resize(hi - lo + 1);  // room for every pair to touch, and one more write
-    std::uint32_t* const pair_out = out.data();
-    const Vec3* const x = p.x.data();
-    const double* const radius = p.radius.data();
-    const std::uint32_t* const owner = list.owner.data();
-    const std::uint32_t* const second = list.second.data();
-    const std::uint8_t* const image = list.image.data();
-    std::uint8_t* const touching = buf.touching.data();
-    Vec3* const spring = xi.data();
-    std::size_t found = 0;
-    for (std::size_t k = lo; k < hi; ++k) {
-      const std::uint32_t i = owner[k], j = second[k];
-      Vec3 d = x[j] - x[i];
-      if constexpr (kPeriodic) d += (*shifts)[image[k]];
-      const double cut = radius[i] + radius[j];
-      const std::uint8_t touch = core::norm2(d) < cut * cut;
-      pair_out[found] = static_cast<std::uint32_t>(k);
-      found += touch;
-      if (touching[k] > touch) spring[k] = {};  // the contact opened (rare: predicted)
-      touching[k] = touch;
-    }
-    out.resize(found);
-  }
+  const std::size_t blocks =
+      core::in_blocks(np, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+        std::vector<std::uint32_t>& out = buf.found[t];
+        out.resize(hi - lo + 1);  // room for every pair to touch, and one more write
+        std::uint32_t* const pair_out = out.data();
+        const Vec3* const x = p.x.data();
+        const double* const radius = p.radius.data();
+        const std::uint32_t* const owner = list.owner.data();
+        const std::uint32_t* const second = list.second.data();
+        const std::uint8_t* const image = list.image.data();
+        std::uint8_t* const touching = buf.touching.data();
+        Vec3* const spring = xi.data();
+        std::size_t found = 0;
+        for (std::size_t k = lo; k < hi; ++k) {
+          const std::uint32_t i = owner[k], j = second[k];
+          Vec3 d = x[j] - x[i];
+          if constexpr (kPeriodic) d += (*shifts)[image[k]];
+          const double cut = radius[i] + radius[j];
+          const std::uint8_t touch = core::norm2(d) < cut * cut;
+          pair_out[found] = static_cast<std::uint32_t>(k);
+          found += touch;
+          if (touching[k] > touch) spring[k] = {};  // the contact opened (rare: predicted)
+          touching[k] = touch;
+        }
+        out.resize(found);
+      });
   buf.pair.clear();
   for (std::size_t t = 0; t < blocks; ++t)
     buf.pair.insert(buf.pair.end(), buf.found[t].begin(), buf.found[t].end());

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "talus/core/error.hpp"
+#include "talus/core/parallel.hpp"
 
 namespace talus::neighbor {
 
@@ -27,16 +28,15 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
 
   // The grid covers only the particles' bounding box (the box along periodic axes); a cell is
   // at least one cut-off wide.
-  double r_max = 0.0;
-  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, p.radius[i]);
-  grid_.build(p, 2.0 * r_max + skin, box);
+  const double reach = cutoff(p, skin);
+  grid_.build(p, reach, box);
   for (int a = 0; a < 3; ++a) {
     // With fewer than 3 cells a neighbour cell would be visited twice through the period.
     if (box.periodic[a] && grid_.dim(a) < 3)
       throw core::SimulationError(
           fmt::format("the periodic box is {:.4g} m along axis {}, less than 3 cut-offs "
                       "({:.4g} m each)",
-                      box.length(a), "xyz"[a], 2.0 * r_max + skin));
+                      box.length(a), "xyz"[a], reach));
   }
   const auto shifts = box.shifts();
   const auto& start = grid_.start();
@@ -52,61 +52,55 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   const int teams = n >= kParallelBuildMin ? omp_get_max_threads() : 1;
   found_.resize(static_cast<std::size_t>(teams));
   rows_.resize(static_cast<std::size_t>(teams));
-  std::size_t blocks = 1;  // the team OpenMP gave (maybe fewer than asked for)
-#pragma omp parallel num_threads(teams)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-#pragma omp single
-    blocks = nt;
-    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    std::vector<std::uint64_t>& found = found_[t];  // (j << 8) | image, for sorting by j
-    std::vector<std::uint64_t>& out = rows_[t];
-    out.clear();
-    for (std::size_t i = lo; i < hi; ++i) {
-      const Vec3 xi = p.x[i];
-      const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
-      const std::size_t own = grid_.index(c[0], c[1], c[2]);
-      found.clear();
-      // The 27 cells around, wrapped through the period where the axis is periodic.
-      for (int dz = -1; dz <= 1; ++dz) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int d[3] = {dx, dy, dz};
-            int cell[3], shift[3];
-            bool inside = true;
-            for (int a = 0; a < 3; ++a) {
-              cell[a] = c[a] + d[a];
-              shift[a] = 0;
-              if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
-                if (!box.periodic[a]) inside = false;
-                shift[a] = cell[a] < 0 ? -1 : 1;
-                cell[a] -= shift[a] * grid_.dim(a);
+  const std::size_t blocks =
+      core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+        std::vector<std::uint64_t>& found = found_[t];  // (j << 8) | image, for sorting by j
+        std::vector<std::uint64_t>& out = rows_[t];
+        out.clear();
+        for (std::size_t i = lo; i < hi; ++i) {
+          const Vec3 xi = p.x[i];
+          const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
+          const std::size_t own = grid_.index(c[0], c[1], c[2]);
+          found.clear();
+          // The 27 cells around, wrapped through the period where the axis is periodic.
+          for (int dz = -1; dz <= 1; ++dz) {
+            for (int dy = -1; dy <= 1; ++dy) {
+              for (int dx = -1; dx <= 1; ++dx) {
+                const int d[3] = {dx, dy, dz};
+                int cell[3], shift[3];
+                bool inside = true;
+                for (int a = 0; a < 3; ++a) {
+                  cell[a] = c[a] + d[a];
+                  shift[a] = 0;
+                  if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
+                    if (!box.periodic[a]) inside = false;
+                    shift[a] = cell[a] < 0 ? -1 : 1;
+                    cell[a] -= shift[a] * grid_.dim(a);
+                  }
+                }
+                if (!inside) continue;
+                const std::uint8_t code = PeriodicBox::image_code(shift[0], shift[1], shift[2]);
+                const Vec3 offset = shifts[code];
+                const std::size_t cc = grid_.index(cell[0], cell[1], cell[2]);
+                if (cell_order && cc < own) continue;
+                for (std::uint32_t k = start[cc]; k < start[cc + 1]; ++k) {
+                  const std::uint32_t j = items[k];
+                  if (j <= i) continue;
+                  if (p.inv_mass[i] == 0.0 && p.inv_mass[j] == 0.0) continue;  // two fixed spheres
+                  const double cut = p.radius[i] + p.radius[j] + skin;
+                  if (core::norm2(p.x[j] + offset - xi) < cut * cut)
+                    found.push_back((static_cast<std::uint64_t>(j) << 8) | code);
+                }
               }
             }
-            if (!inside) continue;
-            const std::uint8_t code = PeriodicBox::image_code(shift[0], shift[1], shift[2]);
-            const Vec3 offset = shifts[code];
-            const std::size_t cc = grid_.index(cell[0], cell[1], cell[2]);
-            if (cell_order && cc < own) continue;
-            for (std::uint32_t k = start[cc]; k < start[cc + 1]; ++k) {
-              const std::uint32_t j = items[k];
-              if (j <= i) continue;
-              if (p.inv_mass[i] == 0.0 && p.inv_mass[j] == 0.0) continue;  // two fixed spheres
-              const double cut = p.radius[i] + p.radius[j] + skin;
-              if (core::norm2(p.x[j] + offset - xi) < cut * cut)
-                found.push_back((static_cast<std::uint64_t>(j) << 8) | code);
-            }
           }
+          // Partners in ascending order: the list, and so the force sums, do not depend on the
+          // grid's layout.
+          std::sort(found.begin(), found.end());
+          out.insert(out.end(), found.begin(), found.end());
+          first[i + 1] = static_cast<std::uint32_t>(found.size());  // the row's length, for now
         }
-      }
-      // Partners in ascending order: the list, and so the force sums, do not depend on the
-      // grid's layout.
-      std::sort(found.begin(), found.end());
-      out.insert(out.end(), found.begin(), found.end());
-      first[i + 1] = static_cast<std::uint32_t>(found.size());  // the row's length, for now
-    }
-  }
+      });
   for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
   second.resize(first[n]);
   owner.resize(first[n]);
@@ -122,6 +116,12 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
       image[at + k] = static_cast<std::uint8_t>(rows_[t][k] & 0xff);
     }
   }
+}
+
+double VerletList::cutoff(const state::ParticleStore& p, double skin) {
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  return 2.0 * r_max + skin;
 }
 
 bool VerletList::needs_rebuild(const state::ParticleStore& p) const {

@@ -21,6 +21,9 @@ class VerletList {
  public:
   void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {});
   bool needs_rebuild(const state::ParticleStore& p) const;
+  // The largest pair cut-off, 2 R_max + skin: the width of the grid's cells. Particles put in
+  // the cell order of a grid of this width (CellGrid::items) are searched on half the stencil.
+  static double cutoff(const state::ParticleStore& p, double skin);
 
   std::size_t pair_count() const { return second.size(); }
 

@@ -57,9 +57,8 @@ void Simulation::reorder_particles() {
   // The pair and wall loops fetch each partner's state by slot; in cell order a particle's
   // partners lie within a few cell layers of it in memory instead of anywhere. Springs are
   // keyed by id, so they follow (rebuild_neighbors saves them before and restores after).
-  double r_max = 0.0;
-  for (double r : particles_.radius) r_max = std::max(r_max, r);
-  order_grid_.build(particles_, 2.0 * r_max + settings_.skin, settings_.box);
+  order_grid_.build(particles_, neighbor::VerletList::cutoff(particles_, settings_.skin),
+                    settings_.box);
   particles_.permute(order_grid_.items());
 }
 

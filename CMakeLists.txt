@@ -16,6 +16,12 @@ find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(ZLIB REQUIRED)
 
+# Floating point, everywhere: no fused multiply-add contraction, so that the vector clones of
+# the contact law (core/vector_clones.hpp) give the same bits as the baseline build and a run
+# gives the same numbers on any x86-64; and no errno from sqrt, which nothing reads and which
+# would keep the compiler from vectorising it.
+add_compile_options(-ffp-contract=off -fno-math-errno)
+
 # Warnings are errors in our own code only; third-party headers come in as SYSTEM.
 # -Wno-restrict: GCC 12 reports false overlaps inside libstdc++'s string concatenation
 # (GCC bug 105651).

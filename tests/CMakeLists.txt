@@ -16,6 +16,7 @@ talus_test(unit_tests
   unit/test_mixing.cpp
   unit/test_wall_shapes.cpp
   unit/test_history.cpp
+  unit/test_pair_forces.cpp
   unit/test_neighbor.cpp
   unit/test_case_file.cpp
   unit/test_chute_geometry.cpp

@@ -8,6 +8,7 @@
 #include "talus/contact/hertz_mindlin.hpp"
 #include "talus/contact/mixing.hpp"
 #include "talus/core/parallel.hpp"
+#include "talus/core/vector_clones.hpp"
 
 namespace talus::contact {
 
@@ -66,6 +67,80 @@ void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& li
     buf.pair.insert(buf.pair.end(), buf.found[t].begin(), buf.found[t].end());
 }
 
+// Up to kSize contacts' inputs to the law, gathered from the particles by slot, one array
+// per quantity, so that the law runs over them as one loop in vector registers: the compiler
+// will not vectorise a loop that fetches each partner's state through the list.
+struct Lanes {
+  static constexpr std::size_t kSize = 32;
+  double dx[kSize], dy[kSize], dz[kSize];  // x_j - x_i, with the image shift
+  double vx[kSize], vy[kSize], vz[kSize];  // v_i - v_j
+  double wix[kSize], wiy[kSize], wiz[kSize];
+  double wjx[kSize], wjy[kSize], wjz[kSize];
+  double ri[kSize], rj[kSize];
+  double inv_mass[kSize];  // 1/m_i + 1/m_j
+  double youngs[kSize], shear[kSize], beta[kSize], friction[kSize], rolling[kSize];
+  double sx[kSize], sy[kSize], sz[kSize];  // the spring, updated in place
+  double ratio[kSize];                     // out: overlap / smaller diameter
+};
+
+// Where the law's results for a run of contacts go: the buffer's columns at its first one.
+struct LawOut {
+  double* __restrict fx;
+  double* __restrict fy;
+  double* __restrict fz;
+  double* __restrict tix;
+  double* __restrict tiy;
+  double* __restrict tiz;
+  double* __restrict tjx;
+  double* __restrict tjy;
+  double* __restrict tjz;
+};
+
+// The law on lanes [0, m), compiled for each vector width (core/vector_clones.hpp). Each
+// lane computes exactly what hertz_mindlin() computes for that contact on its own.
+TALUS_VECTOR_CLONES
+void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out) {
+#pragma GCC ivdep
+  for (std::size_t l = 0; l < m; ++l) {
+    const Vec3 d{b.dx[l], b.dy[l], b.dz[l]};
+    const Vec3 wi{b.wix[l], b.wiy[l], b.wiz[l]};
+    const Vec3 wj{b.wjx[l], b.wjy[l], b.wjz[l]};
+    const double ri = b.ri[l], rj = b.rj[l];
+    const double dist = core::norm(d);
+    Kinematics kin;
+    kin.overlap = ri + rj - dist;
+    kin.normal = d / dist;
+    kin.v_rel = {b.vx[l], b.vy[l], b.vz[l]};
+    kin.w_lever = wi * ri + wj * rj;
+    kin.w_rel = wi - wj;
+    kin.r_eff = harmonic(ri, rj);
+    kin.m_eff = 1.0 / b.inv_mass[l];  // a fixed particle has 1/m = 0, like a wall
+    state::PairCoefficients c;
+    c.youngs_eff = b.youngs[l];
+    c.shear_eff = b.shear[l];
+    c.beta = b.beta[l];
+    c.friction = b.friction[l];
+    c.rolling_friction = b.rolling[l];
+    Vec3 xi{b.sx[l], b.sy[l], b.sz[l]};
+    const ContactForce f = hertz_mindlin(c, kin, dt, xi);
+    const Vec3 ti = f.n_cross_ft * ri + f.rolling_torque;
+    const Vec3 tj = f.n_cross_ft * rj - f.rolling_torque;
+    out.fx[l] = f.force.x;
+    out.fy[l] = f.force.y;
+    out.fz[l] = f.force.z;
+    out.tix[l] = ti.x;
+    out.tiy[l] = ti.y;
+    out.tiz[l] = ti.z;
+    out.tjx[l] = tj.x;
+    out.tjy[l] = tj.y;
+    out.tjz[l] = tj.z;
+    b.sx[l] = xi.x;
+    b.sy[l] = xi.y;
+    b.sz[l] = xi.z;
+    b.ratio[l] = kin.overlap / (2.0 * std::min(ri, rj));
+  }
+}
+
 template <bool kPeriodic>
 ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list,
                        const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
@@ -73,45 +148,70 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   if (buf.touching.size() != list.pair_count()) buf.reset(list.pair_count());
   find_contacts<kPeriodic>(p, list, xi, buf, shifts);
   const std::size_t nc = buf.pair.size();
-  buf.force.resize(nc);
-  buf.torque_i.resize(nc);
-  buf.torque_j.resize(nc);
+  for (auto* column : {&buf.force, &buf.torque_i, &buf.torque_j})
+    for (std::vector<double>& v : *column) v.resize(nc);
 
-  // Pass 2: the contact law on each contact; every iteration costs the same, so equal blocks
-  // balance the threads.
+  // Pass 2: the contact law, a run of Lanes::kSize contacts at a time: gather their inputs,
+  // apply the law to all of them at once, put the springs back. Every run costs the same, so
+  // equal shares balance the threads; and each contact's result is the same whichever run
+  // and thread it falls in.
+  const std::size_t runs = (nc + Lanes::kSize - 1) / Lanes::kSize;
   double max_ratio = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) if (p.size() >= kParallelMin)
-  for (std::size_t c = 0; c < nc; ++c) {
-    const std::uint32_t k = buf.pair[c];
-    const std::uint32_t i = list.owner[k];
-    const std::uint32_t j = list.second[k];
-    const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
-    const double ri = p.radius[i], rj = p.radius[j];
-    const double dist = core::norm(d);
-    Kinematics kin;
-    kin.overlap = ri + rj - dist;
-    kin.normal = d / dist;
-    kin.v_rel = p.v[i] - p.v[j];
-    kin.w_lever = p.w[i] * ri + p.w[j] * rj;
-    kin.w_rel = p.w[i] - p.w[j];
-    kin.r_eff = harmonic(ri, rj);
-    // 1/m* = 1/m_i + 1/m_j; a fixed particle has 1/m = 0, like a wall.
-    kin.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-    const ContactForce f = hertz_mindlin(table(p.material[i], p.material[j]), kin, dt, xi[k]);
-    buf.force[c] = f.force;
-    buf.torque_i[c] = f.n_cross_ft * ri + f.rolling_torque;
-    buf.torque_j[c] = f.n_cross_ft * rj - f.rolling_torque;
-    max_ratio = std::max(max_ratio, kin.overlap / (2.0 * std::min(ri, rj)));
+  for (std::size_t r = 0; r < runs; ++r) {
+    const std::size_t c0 = r * Lanes::kSize;
+    const std::size_t m = std::min(Lanes::kSize, nc - c0);
+    Lanes b;
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::uint32_t k = buf.pair[c0 + l];
+      const std::uint32_t i = list.owner[k], j = list.second[k];
+      const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
+      const Vec3 v = p.v[i] - p.v[j];
+      const state::PairCoefficients& c = table(p.material[i], p.material[j]);
+      b.dx[l] = d.x;
+      b.dy[l] = d.y;
+      b.dz[l] = d.z;
+      b.vx[l] = v.x;
+      b.vy[l] = v.y;
+      b.vz[l] = v.z;
+      b.wix[l] = p.w[i].x;
+      b.wiy[l] = p.w[i].y;
+      b.wiz[l] = p.w[i].z;
+      b.wjx[l] = p.w[j].x;
+      b.wjy[l] = p.w[j].y;
+      b.wjz[l] = p.w[j].z;
+      b.ri[l] = p.radius[i];
+      b.rj[l] = p.radius[j];
+      b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
+      b.youngs[l] = c.youngs_eff;
+      b.shear[l] = c.shear_eff;
+      b.beta[l] = c.beta;
+      b.friction[l] = c.friction;
+      b.rolling[l] = c.rolling_friction;
+      b.sx[l] = xi[k].x;
+      b.sy[l] = xi[k].y;
+      b.sz[l] = xi[k].z;
+    }
+    law_on_lanes(
+        b, m, dt,
+        {buf.force[0].data() + c0, buf.force[1].data() + c0, buf.force[2].data() + c0,
+         buf.torque_i[0].data() + c0, buf.torque_i[1].data() + c0, buf.torque_i[2].data() + c0,
+         buf.torque_j[0].data() + c0, buf.torque_j[1].data() + c0, buf.torque_j[2].data() + c0});
+    for (std::size_t l = 0; l < m; ++l) {
+      xi[buf.pair[c0 + l]] = {b.sx[l], b.sy[l], b.sz[l]};
+      max_ratio = std::max(max_ratio, b.ratio[l]);
+    }
   }
 
   // Pass 3: the sums, in contact order.
   for (std::size_t c = 0; c < nc; ++c) {
     const std::uint32_t k = buf.pair[c];
     const std::uint32_t i = list.owner[k], j = list.second[k];
-    p.f[i] += buf.force[c];
-    p.t[i] += buf.torque_i[c];
-    p.f[j] -= buf.force[c];
-    p.t[j] += buf.torque_j[c];
+    const Vec3 f{buf.force[0][c], buf.force[1][c], buf.force[2][c]};
+    p.f[i] += f;
+    p.t[i] += Vec3{buf.torque_i[0][c], buf.torque_i[1][c], buf.torque_i[2][c]};
+    p.f[j] -= f;
+    p.t[j] += Vec3{buf.torque_j[0][c], buf.torque_j[1][c], buf.torque_j[2][c]};
   }
   return {nc, max_ratio};
 }

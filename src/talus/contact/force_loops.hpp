@@ -29,11 +29,12 @@ struct PairBuffer {
   // Per listed pair: touching at the last pass, so its spring may be nonzero (a pair that
   // stops touching has its spring zeroed once, not on every step it stays apart).
   std::vector<std::uint8_t> touching;
-  // Per contact: the listed pair, then the law's results.
+  // Per contact: the listed pair, then the law's results, one array per component (the law
+  // writes them a vector register at a time).
   std::vector<std::uint32_t> pair;
-  std::vector<Vec3> force;     // on i
-  std::vector<Vec3> torque_i;  // on i
-  std::vector<Vec3> torque_j;  // on j
+  std::array<std::vector<double>, 3> force;     // on i
+  std::array<std::vector<double>, 3> torque_i;  // on i
+  std::array<std::vector<double>, 3> torque_j;  // on j
   // Per thread: the contacts found in its share of the pairs, joined in order.
   std::vector<std::vector<std::uint32_t>> found;
   // For a freshly built list of n pairs: every spring may be nonzero until the first pass.

@@ -54,34 +54,41 @@ inline NormalResult hertz_normal(const state::PairCoefficients& c, double overla
 // plane and truncated at the Coulomb limit mu |F_n|; damping only while sticking.
 // slip_velocity is the tangential velocity of i's surface relative to j's at the contact.
 // Returns F_t on i and updates the spring xi in place.
+// Both outcomes are computed and one is selected, with no branch: the pair loop applies the
+// law to many contacts at once in vector registers, where a branch cannot be taken per lane.
+// The selected result has the same bits as a branch would give.
 inline Vec3 mindlin_tangential(const state::PairCoefficients& c, double sqrt_rd, double m_eff,
                                const Vec3& n, const Vec3& slip_velocity, double normal_force,
                                double dt, Vec3& xi) {
-  xi += slip_velocity * dt;
-  xi -= n * core::dot(xi, n);
+  Vec3 spring = xi + slip_velocity * dt;
+  spring -= n * core::dot(spring, n);
   const double k_t = 8.0 * c.shear_eff * sqrt_rd;
-  Vec3 ft = xi * (-k_t);
+  const Vec3 elastic = spring * (-k_t);
   const double limit = c.friction * std::fabs(normal_force);
-  const double ft2 = core::norm2(ft);
-  if (ft2 > limit * limit) {
-    ft *= limit / std::sqrt(ft2);
-    xi = ft * (-1.0 / k_t);
-  } else {
-    const double gamma_t = -kTwoSqrtFiveSixths * c.beta * std::sqrt(k_t * m_eff);
-    ft -= slip_velocity * gamma_t;
-  }
-  return ft;
+  const double ft2 = core::norm2(elastic);
+  const bool slides = ft2 > limit * limit;
+  // Sliding: F_t on the Coulomb limit, the spring shortened to match.
+  const Vec3 sliding = elastic * (limit / std::sqrt(ft2));
+  // Sticking: the spring plus damping.
+  const double gamma_t = -kTwoSqrtFiveSixths * c.beta * std::sqrt(k_t * m_eff);
+  const Vec3 sticking = elastic - slip_velocity * gamma_t;
+  const Vec3 slid_spring = sliding * (-1.0 / k_t);
+  xi = {slides ? slid_spring.x : spring.x, slides ? slid_spring.y : spring.y,
+        slides ? slid_spring.z : spring.z};
+  return {slides ? sliding.x : sticking.x, slides ? sliding.y : sticking.y,
+          slides ? sliding.z : sticking.z};
 }
 
 // Constant directional torque of magnitude mu_r R* |F_n| opposing the relative rolling
-// angular velocity (the part of w_i - w_j perpendicular to n).
+// angular velocity (the part of w_i - w_j perpendicular to n); zero without rolling friction
+// or rolling (selected, not branched, as above).
 inline Vec3 rolling_resistance(const state::PairCoefficients& c, const Vec3& n, const Vec3& w_rel,
                                double r_eff, double normal_force) {
-  if (c.rolling_friction <= 0.0) return {};
   const Vec3 w_roll = w_rel - n * core::dot(w_rel, n);
   const double mag = core::norm(w_roll);
-  if (mag == 0.0) return {};
-  return w_roll * (-c.rolling_friction * r_eff * std::fabs(normal_force) / mag);
+  const bool rolls = c.rolling_friction > 0.0 && mag > 0.0;
+  const Vec3 torque = w_roll * (-c.rolling_friction * r_eff * std::fabs(normal_force) / mag);
+  return {rolls ? torque.x : 0.0, rolls ? torque.y : 0.0, rolls ? torque.z : 0.0};
 }
 
 inline ContactForce hertz_mindlin(const state::PairCoefficients& c, const Kinematics& k, double dt,

@@ -1,0 +1,103 @@
+// The pair loop against the contact law applied to one contact at a time: the loop gathers
+// contacts into lanes and applies the law to many at once in vector registers (on a CPU that
+// has them), and must still give every contact the bits the scalar law gives it.
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "talus/contact/force_loops.hpp"
+#include "talus/contact/hertz_mindlin.hpp"
+#include "talus/contact/mixing.hpp"
+
+using namespace talus;
+using core::Vec3;
+
+namespace {
+
+struct Expected {
+  std::vector<Vec3> f, t, xi;
+  int sliding = 0, sticking = 0, rolling = 0;
+};
+
+// Forces, torques and springs as one contact at a time through hertz_mindlin(), added in the
+// list's order (the order the pair loop promises).
+Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList& list,
+                       const state::PairTable& table, std::vector<Vec3> xi, double dt) {
+  Expected e{std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()), {}};
+  for (std::size_t k = 0; k < list.pair_count(); ++k) {
+    const std::uint32_t i = list.owner[k], j = list.second[k];
+    const Vec3 d = p.x[j] - p.x[i];
+    const double ri = p.radius[i], rj = p.radius[j];
+    const double dist = core::norm(d);
+    if (dist >= ri + rj) {
+      xi[k] = {};
+      continue;
+    }
+    contact::Kinematics kin;
+    kin.overlap = ri + rj - dist;
+    kin.normal = d / dist;
+    kin.v_rel = p.v[i] - p.v[j];
+    kin.w_lever = p.w[i] * ri + p.w[j] * rj;
+    kin.w_rel = p.w[i] - p.w[j];
+    kin.r_eff = contact::harmonic(ri, rj);
+    kin.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+    const state::PairCoefficients& c = table(p.material[i], p.material[j]);
+    const Vec3 before = xi[k] + (kin.v_rel + core::cross(kin.w_lever, kin.normal)) * dt;
+    const contact::ContactForce f = contact::hertz_mindlin(c, kin, dt, xi[k]);
+    // Sliding shortens the spring to the Coulomb limit; sticking keeps its projected length.
+    const Vec3 kept = before - kin.normal * core::dot(before, kin.normal);
+    (core::norm2(xi[k]) < 0.999 * core::norm2(kept) ? e.sliding : e.sticking) += 1;
+    e.rolling += core::norm2(f.rolling_torque) > 0.0;
+    e.f[i] += f.force;
+    e.t[i] += f.n_cross_ft * ri + f.rolling_torque;
+    e.f[j] -= f.force;
+    e.t[j] += f.n_cross_ft * rj - f.rolling_torque;
+  }
+  e.xi = std::move(xi);
+  return e;
+}
+
+}  // namespace
+
+TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
+  // Two materials with unlike coefficients, one pair with rolling friction; a loose random
+  // heap of mixed sizes, some beads fixed; random springs, some beyond the Coulomb limit.
+  state::PairTable table({{"glass", 2500.0, 5e6, 0.45}, {"steel", 7800.0, 2e7, 0.3}});
+  table.set(0, 0, {0.9, 0.3, 0.0});
+  table.set(0, 1, {0.6, 0.5, 0.02});
+  table.set(1, 1, {0.8, 0.2, 0.1});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  state::ParticleStore p;
+  for (int n = 0; n < 600; ++n) {
+    state::ParticleInit in;
+    in.material = static_cast<std::uint16_t>(n % 3 == 0);
+    in.radius = 1e-3 * (1.25 + 0.25 * u(rng));
+    in.position = Vec3{u(rng), u(rng), u(rng)} * 0.01;
+    in.velocity = Vec3{u(rng), u(rng), u(rng)} * 0.5;
+    in.angular_velocity = Vec3{u(rng), u(rng), u(rng)} * 200.0;
+    in.fixed = n % 17 == 0;
+    p.add(in, table.materials()[in.material].density);
+  }
+  neighbor::VerletList list;
+  list.build(p, 1e-3);
+  std::vector<Vec3> xi(list.pair_count());
+  for (Vec3& s : xi) s = Vec3{u(rng), u(rng), u(rng)} * (u(rng) > 0.0 ? 1e-4 : 1e-7);
+  const double dt = 1e-5;
+  const Expected want = one_at_a_time(p, list, table, xi, dt);
+
+  for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
+  contact::PairBuffer buf;
+  const contact::ContactStats stats = contact::pair_forces(p, list, table, xi, buf, dt);
+  ASSERT_GT(stats.contacts, 100u);  // many runs of lanes, and a part-filled last one
+  EXPECT_GT(want.sliding, 20);
+  EXPECT_GT(want.sticking, 20);
+  EXPECT_GT(want.rolling, 20);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p.f[i], want.f[i]) << "force on slot " << i;
+    ASSERT_EQ(p.t[i], want.t[i]) << "torque on slot " << i;
+  }
+  for (std::size_t k = 0; k < xi.size(); ++k) ASSERT_EQ(xi[k], want.xi[k]) << "spring " << k;
+}

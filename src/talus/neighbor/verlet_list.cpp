@@ -43,9 +43,11 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   const auto& items = grid_.items();
   // Particles stored in cell order (Simulation re-orders them so before a build): then every
   // partner j > i lies in i's own cell or in a cell of higher index, and the cells of lower
-  // index, half the stencil, need not be visited at all.
+  // index, half the stencil, need not be visited at all; and a cell's particles are the
+  // slots start[c] .. start[c + 1] themselves.
   bool cell_order = true;
   for (std::size_t k = 0; k < n && cell_order; ++k) cell_order = items[k] == k;
+  const int nx = grid_.dim(0);
   // Rows are independent: each thread finds those of a contiguous block of particles into
   // its own buffer, and the blocks are joined in order, so the list is the same for any
   // thread count.
@@ -56,47 +58,69 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
       core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
         std::vector<std::uint64_t>& found = found_[t];  // (j << 8) | image, for sorting by j
         std::vector<std::uint64_t>& out = rows_[t];
+        const Vec3* const x = p.x.data();
+        const double* const radius = p.radius.data();
+        const double* const inv_mass = p.inv_mass.data();
         out.clear();
+        // Candidates j in items[ka .. kb), all at the same image shift.
+        auto scan = [&](std::size_t i, std::uint32_t ka, std::uint32_t kb, std::uint8_t code) {
+          const Vec3 xi = x[i] - shifts[code];
+          const double ri = radius[i] + skin;
+          const bool i_fixed = inv_mass[i] == 0.0;
+          for (std::uint32_t k = ka; k < kb; ++k) {
+            const std::uint32_t j = cell_order ? k : items[k];
+            if (!cell_order && j <= i) continue;
+            if (i_fixed && inv_mass[j] == 0.0) continue;  // two fixed spheres
+            const double cut = ri + radius[j];
+            if (core::norm2(x[j] - xi) < cut * cut)
+              found.push_back((static_cast<std::uint64_t>(j) << 8) | code);
+          }
+        };
         for (std::size_t i = lo; i < hi; ++i) {
-          const Vec3 xi = p.x[i];
+          const Vec3 xi = x[i];
           const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
           const std::size_t own = grid_.index(c[0], c[1], c[2]);
           found.clear();
-          // The 27 cells around, wrapped through the period where the axis is periodic.
+          // The 27 cells around as 9 rows along x, wrapped through the period where an axis
+          // is periodic. Cells next to each other along x are next to each other in the grid,
+          // so a row's cells hold one contiguous run of candidates (split where x wraps).
           for (int dz = -1; dz <= 1; ++dz) {
             for (int dy = -1; dy <= 1; ++dy) {
-              for (int dx = -1; dx <= 1; ++dx) {
-                const int d[3] = {dx, dy, dz};
-                int cell[3], shift[3];
-                bool inside = true;
-                for (int a = 0; a < 3; ++a) {
-                  cell[a] = c[a] + d[a];
-                  shift[a] = 0;
-                  if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
-                    if (!box.periodic[a]) inside = false;
-                    shift[a] = cell[a] < 0 ? -1 : 1;
-                    cell[a] -= shift[a] * grid_.dim(a);
-                  }
+              int cell[3] = {0, c[1] + dy, c[2] + dz}, shift[3] = {0, 0, 0};
+              bool inside = true;
+              for (int a = 1; a < 3; ++a) {
+                if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
+                  if (!box.periodic[a]) inside = false;
+                  shift[a] = cell[a] < 0 ? -1 : 1;
+                  cell[a] -= shift[a] * grid_.dim(a);
                 }
-                if (!inside) continue;
-                const std::uint8_t code = PeriodicBox::image_code(shift[0], shift[1], shift[2]);
-                const Vec3 offset = shifts[code];
-                const std::size_t cc = grid_.index(cell[0], cell[1], cell[2]);
-                if (cell_order && cc < own) continue;
-                for (std::uint32_t k = start[cc]; k < start[cc + 1]; ++k) {
-                  const std::uint32_t j = items[k];
-                  if (j <= i) continue;
-                  if (p.inv_mass[i] == 0.0 && p.inv_mass[j] == 0.0) continue;  // two fixed spheres
-                  const double cut = p.radius[i] + p.radius[j] + skin;
-                  if (core::norm2(p.x[j] + offset - xi) < cut * cut)
-                    found.push_back((static_cast<std::uint64_t>(j) << 8) | code);
+              }
+              if (!inside) continue;
+              const std::size_t row = grid_.index(0, cell[1], cell[2]);
+              // Cells [xa, xb] of the row without a shift along x, and the wrapped ones.
+              const int xa = std::max(c[0] - 1, 0), xb = std::min(c[0] + 1, nx - 1);
+              struct Run {
+                int a, b, sx;
+              } runs[3] = {{xa, xb, 0}, {nx - 1, nx - 1, -1}, {0, 0, 1}};
+              const bool wrap_lo = c[0] == 0 && box.periodic[0];
+              const bool wrap_hi = c[0] == nx - 1 && box.periodic[0];
+              for (int r = 0; r < 3; ++r) {
+                if ((r == 1 && !wrap_lo) || (r == 2 && !wrap_hi)) continue;
+                std::size_t ca = row + runs[r].a;
+                const std::size_t cb = row + runs[r].b;
+                if (cell_order) {
+                  if (cb < own) continue;
+                  ca = std::max(ca, own);
                 }
+                std::uint32_t ka = start[ca];
+                if (cell_order && ca == own) ka = static_cast<std::uint32_t>(i + 1);
+                scan(i, ka, start[cb + 1], PeriodicBox::image_code(runs[r].sx, shift[1], shift[2]));
               }
             }
           }
           // Partners in ascending order: the list, and so the force sums, do not depend on the
-          // grid's layout.
-          std::sort(found.begin(), found.end());
+          // grid's layout. (In cell order they mostly come out sorted already.)
+          if (!std::is_sorted(found.begin(), found.end())) std::sort(found.begin(), found.end());
           out.insert(out.end(), found.begin(), found.end());
           first[i + 1] = static_cast<std::uint32_t>(found.size());  // the row's length, for now
         }

@@ -10,6 +10,8 @@
 #include "talus/contact/force_loops.hpp"
 #include "talus/contact/hertz_mindlin.hpp"
 #include "talus/contact/mixing.hpp"
+#include "talus/geometry/wall_shapes.hpp"
+#include "talus/neighbor/wall_candidates.hpp"
 
 using namespace talus;
 using core::Vec3;
@@ -100,4 +102,56 @@ TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
     ASSERT_EQ(p.t[i], want.t[i]) << "torque on slot " << i;
   }
   for (std::size_t k = 0; k < xi.size(); ++k) ASSERT_EQ(xi[k], want.xi[k]) << "spring " << k;
+}
+
+TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {
+  // Spheres jostling near a floor and a half pipe, within the skin, touching and parting:
+  // the loop that skips a sphere while it has moved less than its clearance must give the
+  // same forces and springs, step by step, as one that looks at every candidate every time.
+  state::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
+  table.set(0, 0, {0.9, 0.3, 0.05});
+  std::vector<geometry::Wall> walls(2);
+  walls[0].shape = geometry::Plane{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
+  walls[1].shape =
+      geometry::Cylinder{{-0.05, 0.0, 0.02}, {1.0, 0.0, 0.0}, 0.1, 0.02, true, {0.0, 0.0, 1.0}};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  state::ParticleStore p;
+  for (int n = 0; n < 400; ++n) {
+    state::ParticleInit in;
+    in.radius = 1e-3;
+    const double a = 1.5 * u(rng);  // around the pipe's lower half, and on the floor
+    in.position = n % 2 ? Vec3{0.04 * u(rng), 0.0199 * std::sin(a), 0.02 - 0.0199 * std::cos(a)}
+                        : Vec3{0.04 * u(rng), 0.04 * u(rng), 1e-3 + 5e-4 * u(rng)};
+    in.velocity = Vec3{u(rng), u(rng), u(rng)} * 0.1;
+    in.angular_velocity = Vec3{u(rng), u(rng), u(rng)} * 50.0;
+    p.add(in, 2500.0);
+  }
+  neighbor::WallCandidates cand;
+  cand.build(p, walls, {1, 1}, 1e-3);
+  ASSERT_GT(cand.size(), 300u);
+  std::vector<Vec3> xi_skip(cand.size()), xi_all(cand.size());
+  contact::WallBuffer skip, all;
+  const double dt = 1e-5;
+  std::size_t skipped_looks = 0, touching_steps = 0;
+  for (int step = 0; step < 300; ++step) {
+    // Random walks of up to 10 um a step (a sphere at 1 m/s moves 10 um).
+    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += Vec3{u(rng), u(rng), u(rng)} * 5.8e-6;
+    for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
+    const auto got = contact::wall_forces(p, cand, walls, table, xi_skip, skip, dt);
+    const std::vector<Vec3> f = p.f, t = p.t;
+    for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
+    all.reset(cand.size());
+    const auto want = contact::wall_forces(p, cand, walls, table, xi_all, all, dt);
+    ASSERT_EQ(got.contacts, want.contacts) << "step " << step;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      ASSERT_EQ(f[i], p.f[i]) << "step " << step << " slot " << i;
+      ASSERT_EQ(t[i], p.t[i]) << "step " << step << " slot " << i;
+    }
+    ASSERT_EQ(xi_skip, xi_all) << "step " << step;
+    touching_steps += want.contacts;
+    for (std::size_t e = 0; e < cand.size(); ++e) skipped_looks += skip.clearance[e] > 0.0;
+  }
+  EXPECT_GT(touching_steps, 100u * 300u);  // contacts made and broken throughout
+  EXPECT_GT(skipped_looks, 100u * 300u);   // and many candidates skipped
 }

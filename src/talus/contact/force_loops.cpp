@@ -229,6 +229,10 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
                          const std::vector<geometry::Wall>& walls, const state::PairTable& table,
                          std::span<Vec3> xi, WallBuffer& buf, double dt) {
   const std::size_t nc = cand.size();
+  if (buf.clearance.size() != nc) buf.reset(nc);
+  buf.exact.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    buf.exact[w] = geometry::distance_is_exact(walls[w].shape);
   const bool parallel = nc >= kParallelMin && omp_get_max_threads() > 1;
   if (parallel) {
     buf.force.resize(nc);
@@ -241,13 +245,24 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
     if (parallel)
   for (std::size_t e = 0; e < nc; ++e) {
     const std::uint32_t i = cand.particle[e];
+    if (core::norm2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]) {
+      // Still clear of the wall: no force, and the spring was zeroed when it was found clear.
+      if (parallel) buf.touching[e] = 0;
+      continue;
+    }
     const geometry::Wall& wall = walls[cand.wall[e]];
     const geometry::SurfacePoint sp = geometry::nearest(wall.shape, p.x[i]);
     const double ri = p.radius[i];
     Vec3 force, torque;
     if (sp.distance >= ri) {
       xi[e] = {};
+      // A hair less than the gap, for the distance's rounding.
+      if (buf.exact[cand.wall[e]]) {
+        buf.clear_at[e] = p.x[i];
+        buf.clearance[e] = (sp.distance - ri) * (1.0 - 1e-9);
+      }
     } else {
+      buf.clearance[e] = 0.0;
       // The wall is a partner of infinite radius and mass, at rest (PHYSICS.md section 1).
       Kinematics kin;
       kin.overlap = ri - sp.distance;

@@ -97,4 +97,13 @@ inline SurfacePoint nearest(const WallShape& shape, const Vec3& x) {
   return std::visit([&](const auto& s) { return s.nearest(x); }, shape);
 }
 
+// Whether nearest(x).distance is the exact (Euclidean, or for a plane signed) distance, which
+// changes no faster than x moves: a sphere found clear of such a wall by g is still clear
+// while it has moved less than g. ChuteSurface is exact on a straight base only (on a curved
+// one its normal is corrected, within O(d^2 / R_c)).
+inline bool distance_is_exact(const WallShape& shape) {
+  if (const auto* c = std::get_if<ChuteSurface>(&shape)) return c->base->kind() == "straight";
+  return true;
+}
+
 }  // namespace talus::geometry

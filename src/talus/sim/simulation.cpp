@@ -77,6 +77,7 @@ void Simulation::build_lists() {
     }
   }
   wall_cand_.build(particles_, walls_, wall_active_, settings_.skin);
+  wall_buffer_.reset(wall_cand_.size());
   wall_orientation_.assign(wall_cand_.size(), 1.0);
 }
 

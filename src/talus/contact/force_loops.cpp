@@ -24,23 +24,49 @@ Vec3 separation(const state::ParticleStore& p, const neighbor::VerletList& list,
   return d;
 }
 
-// Pass 1: the touching pairs, in list order, into buf.pair. One flat loop over the pairs,
-// with no branch on the outcome (which is as good as random, and mispredicted would cost more
-// than the test itself): each pair is written at the end of the found ones, and the count
-// advances only if it touches. Each thread scans an equal share of the pairs and the shares
-// are joined in order. The arrays are read through local pointers: the byte-sized `touching`
-// store may alias anything, and would otherwise make the compiler reload every address.
-template <bool kPeriodic>
+// Whether some particle has moved more than `limit` since the near pairs were found (or they
+// never were, or the particles changed).
+bool near_pairs_stale(const state::ParticleStore& p, const PairBuffer& buf, double limit) {
+  if (!buf.near_fresh || buf.near_at.size() != p.size()) return true;
+  const double limit2 = limit * limit;
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (p.size() >= kParallelMin)
+  for (std::size_t i = 0; i < p.size(); ++i)
+    moved = moved || core::norm2(p.x[i] - buf.near_at[i]) > limit2;
+  return moved;
+}
+
+// Pass 1: the touching pairs, in list order, into buf.pair. One flat loop, with no branch on
+// the outcome (which is as good as random, and mispredicted would cost more than the test
+// itself): each pair is written at the end of the found ones, and the count advances only if
+// it touches. Each thread scans an equal share and the shares are joined in order. The
+// arrays are read through local pointers: the byte-sized `touching` store may alias
+// anything, and would otherwise make the compiler reload every address.
+//
+// kAll: over every listed pair, also finding the near pairs (gap under buf.near_skin, in
+// list order) into buf.near. Otherwise over the near pairs only: a listed pair that was not
+// near cannot touch before some particle has moved half the near skin, and then pair_loop
+// looks at all of them again. A pair that is not looked at is not touching, and its spring
+// was zeroed when it was last looked at, so the contacts and springs are exactly those of a
+// pass over every pair.
+template <bool kPeriodic, bool kAll>
 void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& list,
                    std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts) {
-  const std::size_t np = list.pair_count();
+  const std::size_t n = kAll ? list.pair_count() : buf.near.size();
   const int teams = p.size() >= kParallelMin ? omp_get_max_threads() : 1;
   buf.found.resize(static_cast<std::size_t>(teams));
+  buf.near_found.resize(static_cast<std::size_t>(teams));
+  const double near_skin = buf.near_skin;
   const std::size_t blocks =
-      core::in_blocks(np, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
-        std::vector<std::uint32_t>& out = buf.found[t];
-        out.resize(hi - lo + 1);  // room for every pair to touch, and one more write
-        std::uint32_t* const pair_out = out.data();
+      core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+        // Room for every pair to touch (or be near), and one more write.
+        ScratchRow& out = buf.found[t];
+        ScratchRow& near_out = buf.near_found[t];
+        out.room(hi - lo + 1);
+        if constexpr (kAll) near_out.room(hi - lo + 1);
+        std::uint32_t* const pair_out = out.data.data();
+        std::uint32_t* const near_pair_out = near_out.data.data();
+        const std::uint32_t* const near = buf.near.data();
         const Vec3* const x = p.x.data();
         const double* const radius = p.radius.data();
         const std::uint32_t* const owner = list.owner.data();
@@ -48,23 +74,33 @@ void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& li
         const std::uint8_t* const image = list.image.data();
         std::uint8_t* const touching = buf.touching.data();
         Vec3* const spring = xi.data();
-        std::size_t found = 0;
-        for (std::size_t k = lo; k < hi; ++k) {
+        std::size_t found = 0, near_found = 0;
+        for (std::size_t e = lo; e < hi; ++e) {
+          const std::uint32_t k = kAll ? static_cast<std::uint32_t>(e) : near[e];
           const std::uint32_t i = owner[k], j = second[k];
           Vec3 d = x[j] - x[i];
           if constexpr (kPeriodic) d += (*shifts)[image[k]];
           const double cut = radius[i] + radius[j];
-          const std::uint8_t touch = core::norm2(d) < cut * cut;
-          pair_out[found] = static_cast<std::uint32_t>(k);
+          const double d2 = core::norm2(d);
+          const std::uint8_t touch = d2 < cut * cut;
+          pair_out[found] = k;
           found += touch;
+          if constexpr (kAll) {
+            near_pair_out[near_found] = k;
+            near_found += d2 < (cut + near_skin) * (cut + near_skin);
+          }
           if (touching[k] > touch) spring[k] = {};  // the contact opened (rare: predicted)
           touching[k] = touch;
         }
-        out.resize(found);
+        out.size = found;
+        near_out.size = near_found;
       });
   buf.pair.clear();
-  for (std::size_t t = 0; t < blocks; ++t)
-    buf.pair.insert(buf.pair.end(), buf.found[t].begin(), buf.found[t].end());
+  for (std::size_t t = 0; t < blocks; ++t) buf.found[t].append_to(buf.pair);
+  if constexpr (kAll) {
+    buf.near.clear();
+    for (std::size_t t = 0; t < blocks; ++t) buf.near_found[t].append_to(buf.near);
+  }
 }
 
 // Up to kSize contacts' inputs to the law, gathered from the particles by slot, one array
@@ -145,8 +181,16 @@ template <bool kPeriodic>
 ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list,
                        const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                        double dt, const std::array<Vec3, 27>* shifts) {
-  if (buf.touching.size() != list.pair_count()) buf.reset(list.pair_count());
-  find_contacts<kPeriodic>(p, list, xi, buf, shifts);
+  if (buf.touching.size() != list.pair_count()) buf.reset(list.pair_count(), buf.near_skin);
+  // The near pairs are good while every particle has moved less than half the near skin
+  // (a hair less, for rounding) since they were found.
+  if (near_pairs_stale(p, buf, 0.499 * buf.near_skin)) {
+    find_contacts<kPeriodic, true>(p, list, xi, buf, shifts);
+    buf.near_at = p.x;
+    buf.near_fresh = true;
+  } else {
+    find_contacts<kPeriodic, false>(p, list, xi, buf, shifts);
+  }
   const std::size_t nc = buf.pair.size();
   for (auto* column : {&buf.force, &buf.torque_i, &buf.torque_j})
     for (std::vector<double>& v : *column) v.resize(nc);

@@ -20,25 +20,54 @@ using core::Vec3;
 // Below this many particles a loop runs on one thread: starting the team costs more.
 inline constexpr std::size_t kParallelMin = 1024;
 
+// A row of pair indices that keeps its room between steps (a std::vector resized down and up
+// again would zero the room it regains every time).
+struct ScratchRow {
+  std::vector<std::uint32_t> data;
+  std::size_t size = 0;
+  void room(std::size_t n) {
+    if (data.size() < n) data.resize(n);
+  }
+  void append_to(std::vector<std::uint32_t>& v) const {
+    v.insert(v.end(), data.begin(), data.begin() + static_cast<std::ptrdiff_t>(size));
+  }
+};
+
 // The pair loop's working arrays. Each step first finds the touching pairs (a cheap pass
 // over the list: with a skin of 1 mm only about one listed pair in five touches), then applies
 // the contact law to those alone, in one dense loop of equal-cost iterations, then adds the
 // results to the particles in contact order. The order of the contacts is the list's, and
 // the sums are made on one thread in that order, so forces do not depend on the thread count.
+//
+// The first pass looks only at the near pairs, those listed pairs less than `near_skin` apart,
+// found in a pass over all of them when some particle has moved half the near skin since
+// (with the case runs' near skin, a fifth of the neighbour skin: every 7-8 steps in the dense
+// periodic case, where half of the listed pairs are near; in the paper's chute two in five).
+// This gives exactly the contacts a pass over every pair would: see find_contacts.
 struct PairBuffer {
+  double near_skin = 0.0;  // m; 0: every pair at every step
   // Per listed pair: touching at the last pass, so its spring may be nonzero (a pair that
   // stops touching has its spring zeroed once, not on every step it stays apart).
   std::vector<std::uint8_t> touching;
+  // The near pairs, in list order, and the positions they were found at.
+  std::vector<std::uint32_t> near;
+  std::vector<Vec3> near_at;
+  bool near_fresh = false;
   // Per contact: the listed pair, then the law's results, one array per component (the law
   // writes them a vector register at a time).
   std::vector<std::uint32_t> pair;
   std::array<std::vector<double>, 3> force;     // on i
   std::array<std::vector<double>, 3> torque_i;  // on i
   std::array<std::vector<double>, 3> torque_j;  // on j
-  // Per thread: the contacts found in its share of the pairs, joined in order.
-  std::vector<std::vector<std::uint32_t>> found;
-  // For a freshly built list of n pairs: every spring may be nonzero until the first pass.
-  void reset(std::size_t n) { touching.assign(n, 1); }
+  // Per thread: the contacts (and near pairs) found in its share, joined in order.
+  std::vector<ScratchRow> found, near_found;
+  // For a freshly built list of n pairs: every spring may be nonzero until the first pass,
+  // and the near pairs are to be found.
+  void reset(std::size_t n, double near_pair_skin) {
+    near_skin = near_pair_skin;
+    touching.assign(n, 1);
+    near_fresh = false;
+  }
 };
 
 // Per wall candidate: the law's results, when the candidates are shared among threads (then

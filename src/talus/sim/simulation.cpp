@@ -65,7 +65,7 @@ void Simulation::reorder_particles() {
 void Simulation::build_lists() {
   list_.build(particles_, settings_.skin, settings_.box);
   const std::size_t np = list_.pair_count();
-  pair_buffer_.reset(np);
+  pair_buffer_.reset(np, kNearSkinFraction * settings_.skin);
   pair_keys_.resize(np);
   pair_orientation_.resize(np);
 #pragma omp parallel for schedule(static) if (np >= contact::kParallelMin)

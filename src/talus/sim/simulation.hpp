@@ -34,6 +34,11 @@ struct StepContext {
 // of the cells around each (bench/README.md).
 inline constexpr std::size_t kCaseReorderEvery = 1;
 
+// The pair loop's near skin (contact::PairBuffer), as a fraction of the neighbour skin: it
+// looks at the listed pairs closer than this, and at all of them again when some particle has
+// moved half of it (bench/README.md).
+inline constexpr double kNearSkinFraction = 0.2;
+
 struct Settings {
   double time_step = 0.0;  // s
   Vec3 gravity;            // m/s^2

@@ -3,6 +3,7 @@
 // has them), and must still give every contact the bits the scalar law gives it.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <random>
 #include <vector>
@@ -73,11 +74,11 @@ TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   state::ParticleStore p;
-  for (int n = 0; n < 600; ++n) {
+  for (int n = 0; n < 3000; ++n) {
     state::ParticleInit in;
     in.material = static_cast<std::uint16_t>(n % 3 == 0);
     in.radius = 1e-3 * (1.25 + 0.25 * u(rng));
-    in.position = Vec3{u(rng), u(rng), u(rng)} * 0.01;
+    in.position = Vec3{u(rng), u(rng), u(rng)} * 0.018;
     in.velocity = Vec3{u(rng), u(rng), u(rng)} * 0.5;
     in.angular_velocity = Vec3{u(rng), u(rng), u(rng)} * 200.0;
     in.fixed = n % 17 == 0;
@@ -90,18 +91,26 @@ TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
   const double dt = 1e-5;
   const Expected want = one_at_a_time(p, list, table, xi, dt);
 
-  for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
-  contact::PairBuffer buf;
-  const contact::ContactStats stats = contact::pair_forces(p, list, table, xi, buf, dt);
-  ASSERT_GT(stats.contacts, 100u);  // many runs of lanes, and a part-filled last one
-  EXPECT_GT(want.sliding, 20);
-  EXPECT_GT(want.sticking, 20);
-  EXPECT_GT(want.rolling, 20);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    ASSERT_EQ(p.f[i], want.f[i]) << "force on slot " << i;
-    ASSERT_EQ(p.t[i], want.t[i]) << "torque on slot " << i;
+  EXPECT_GT(want.sliding, 100);
+  EXPECT_GT(want.sticking, 100);
+  EXPECT_GT(want.rolling, 100);
+  // On one thread and shared among several (the sums then made by blocks of particles).
+  const int threads = omp_get_max_threads();
+  for (int t : {1, 2, 3}) {
+    omp_set_num_threads(t);
+    for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
+    std::vector<Vec3> springs = xi;
+    contact::PairBuffer buf;
+    const contact::ContactStats stats = contact::pair_forces(p, list, table, springs, buf, dt);
+    ASSERT_GT(stats.contacts, 1000u);  // many runs of lanes, and a part-filled last one
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      ASSERT_EQ(p.f[i], want.f[i]) << t << " threads, force on slot " << i;
+      ASSERT_EQ(p.t[i], want.t[i]) << t << " threads, torque on slot " << i;
+    }
+    for (std::size_t k = 0; k < xi.size(); ++k)
+      ASSERT_EQ(springs[k], want.xi[k]) << t << " threads, spring " << k;
   }
-  for (std::size_t k = 0; k < xi.size(); ++k) ASSERT_EQ(xi[k], want.xi[k]) << "spring " << k;
+  omp_set_num_threads(threads);
 }
 
 TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {

@@ -247,16 +247,48 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
     }
   }
 
-  // Pass 3: the sums, in contact order.
-  for (std::size_t c = 0; c < nc; ++c) {
-    const std::uint32_t k = buf.pair[c];
-    const std::uint32_t i = list.owner[k], j = list.second[k];
-    const Vec3 f{buf.force[0][c], buf.force[1][c], buf.force[2][c]};
-    p.f[i] += f;
+  // Pass 3: the sums, on each particle in contact order, as one thread adding up the
+  // contacts one after the other would make them. Each thread sums into a contiguous block of
+  // particles: first what contacts owned by earlier blocks give its particles (their second
+  // particle is in this block), then its own contacts. That is contact order for every
+  // particle, since a pair's owner comes before its second particle, and the contacts are in
+  // the order of their owners.
+  const std::size_t n = p.size();
+  const auto owner_of = [&](std::size_t c) { return list.owner[buf.pair[c]]; };
+  const auto add_first = [&](std::size_t c, std::uint32_t i) {
+    p.f[i] += Vec3{buf.force[0][c], buf.force[1][c], buf.force[2][c]};
     p.t[i] += Vec3{buf.torque_i[0][c], buf.torque_i[1][c], buf.torque_i[2][c]};
-    p.f[j] -= f;
+  };
+  const auto add_second = [&](std::size_t c, std::uint32_t j) {
+    p.f[j] -= Vec3{buf.force[0][c], buf.force[1][c], buf.force[2][c]};
     p.t[j] += Vec3{buf.torque_j[0][c], buf.torque_j[1][c], buf.torque_j[2][c]};
-  }
+  };
+  const int teams = n >= kParallelMin ? omp_get_max_threads() : 1;
+  std::vector<std::size_t>& from = buf.block_contacts;  // per block: its first contact
+  from.resize(static_cast<std::size_t>(teams) + 1);
+  core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+    // The block's contacts: those whose owner is in [lo, hi).
+    std::size_t a = 0, b = nc;
+    while (a < b) {
+      const std::size_t mid = (a + b) / 2;
+      if (owner_of(mid) < lo)
+        a = mid + 1;
+      else
+        b = mid;
+    }
+    from[t] = a;
+#pragma omp barrier
+    const std::size_t end = hi == n ? nc : from[t + 1];
+    for (std::size_t c = 0; c < a; ++c) {
+      const std::uint32_t j = list.second[buf.pair[c]];
+      if (j >= lo && j < hi) add_second(c, j);
+    }
+    for (std::size_t c = a; c < end; ++c) {
+      const std::uint32_t k = buf.pair[c];
+      add_first(c, list.owner[k]);
+      if (list.second[k] < hi) add_second(c, list.second[k]);
+    }
+  });
   return {nc, max_ratio};
 }
 

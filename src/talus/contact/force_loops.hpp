@@ -37,7 +37,8 @@ struct ScratchRow {
 // over the list: with a skin of 1 mm only about one listed pair in five touches), then applies
 // the contact law to those alone, in one dense loop of equal-cost iterations, then adds the
 // results to the particles in contact order. The order of the contacts is the list's, and
-// the sums are made on one thread in that order, so forces do not depend on the thread count.
+// every particle's sum is made in that order (by blocks of particles, one per thread), so
+// forces do not depend on the thread count.
 //
 // The first pass looks only at the near pairs, those listed pairs less than `near_skin` apart,
 // found in a pass over all of them when some particle has moved half the near skin since
@@ -59,8 +60,10 @@ struct PairBuffer {
   std::array<std::vector<double>, 3> force;     // on i
   std::array<std::vector<double>, 3> torque_i;  // on i
   std::array<std::vector<double>, 3> torque_j;  // on j
-  // Per thread: the contacts (and near pairs) found in its share, joined in order.
+  // Per thread: the contacts (and near pairs) found in its share, joined in order; and the
+  // first contact of its block of particles, for the sums.
   std::vector<ScratchRow> found, near_found;
+  std::vector<std::size_t> block_contacts;
   // For a freshly built list of n pairs: every spring may be nonzero until the first pass,
   // and the near pairs are to be found.
   void reset(std::size_t n, double near_pair_skin) {

@@ -30,7 +30,9 @@ bool near_pairs_stale(const state::ParticleStore& p, const PairBuffer& buf, doub
   if (!buf.near_fresh || buf.near_at.size() != p.size()) return true;
   const double limit2 = limit * limit;
   bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) if (p.size() >= kParallelMin)
+#pragma omp parallel for schedule(static) \
+    reduction(||                          \
+              : moved) if (core::worth_a_team(p.size(), kParallelMin))
   for (std::size_t i = 0; i < p.size(); ++i)
     moved = moved || core::norm2(p.x[i] - buf.near_at[i]) > limit2;
   return moved;
@@ -201,7 +203,9 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   // and thread it falls in.
   const std::size_t runs = (nc + Lanes::kSize - 1) / Lanes::kSize;
   double max_ratio = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (p.size() >= kParallelMin)
+#pragma omp parallel for schedule(static) \
+    reduction(max                         \
+              : max_ratio) if (core::worth_a_team(p.size(), kParallelMin))
   for (std::size_t r = 0; r < runs; ++r) {
     const std::size_t c0 = r * Lanes::kSize;
     const std::size_t m = std::min(Lanes::kSize, nc - c0);
@@ -254,24 +258,27 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   // particle, since a pair's owner comes before its second particle, and the contacts are in
   // the order of their owners.
   const std::size_t n = p.size();
-  const auto owner_of = [&](std::size_t c) { return list.owner[buf.pair[c]]; };
-  const auto add_first = [&](std::size_t c, std::uint32_t i) {
-    p.f[i] += Vec3{buf.force[0][c], buf.force[1][c], buf.force[2][c]};
-    p.t[i] += Vec3{buf.torque_i[0][c], buf.torque_i[1][c], buf.torque_i[2][c]};
-  };
-  const auto add_second = [&](std::size_t c, std::uint32_t j) {
-    p.f[j] -= Vec3{buf.force[0][c], buf.force[1][c], buf.force[2][c]};
-    p.t[j] += Vec3{buf.torque_j[0][c], buf.torque_j[1][c], buf.torque_j[2][c]};
-  };
   const int teams = n >= kParallelMin ? omp_get_max_threads() : 1;
   std::vector<std::size_t>& from = buf.block_contacts;  // per block: its first contact
   from.resize(static_cast<std::size_t>(teams) + 1);
   core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+    // Local pointers: the compiler cannot tell that the sums do not move the arrays.
+    const std::uint32_t* const pair = buf.pair.data();
+    const std::uint32_t* const owner = list.owner.data();
+    const std::uint32_t* const second = list.second.data();
+    const double *const fx = buf.force[0].data(), *const fy = buf.force[1].data(),
+                        *const fz = buf.force[2].data();
+    const double *const tix = buf.torque_i[0].data(), *const tiy = buf.torque_i[1].data(),
+                        *const tiz = buf.torque_i[2].data();
+    const double *const tjx = buf.torque_j[0].data(), *const tjy = buf.torque_j[1].data(),
+                        *const tjz = buf.torque_j[2].data();
+    Vec3* const f = p.f.data();
+    Vec3* const tq = p.t.data();
     // The block's contacts: those whose owner is in [lo, hi).
     std::size_t a = 0, b = nc;
     while (a < b) {
       const std::size_t mid = (a + b) / 2;
-      if (owner_of(mid) < lo)
+      if (owner[pair[mid]] < lo)
         a = mid + 1;
       else
         b = mid;
@@ -280,13 +287,20 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
 #pragma omp barrier
     const std::size_t end = hi == n ? nc : from[t + 1];
     for (std::size_t c = 0; c < a; ++c) {
-      const std::uint32_t j = list.second[buf.pair[c]];
-      if (j >= lo && j < hi) add_second(c, j);
+      const std::uint32_t j = second[pair[c]];
+      if (j >= lo && j < hi) {
+        f[j] -= Vec3{fx[c], fy[c], fz[c]};
+        tq[j] += Vec3{tjx[c], tjy[c], tjz[c]};
+      }
     }
     for (std::size_t c = a; c < end; ++c) {
-      const std::uint32_t k = buf.pair[c];
-      add_first(c, list.owner[k]);
-      if (list.second[k] < hi) add_second(c, list.second[k]);
+      const std::uint32_t i = owner[pair[c]], j = second[pair[c]];
+      f[i] += Vec3{fx[c], fy[c], fz[c]};
+      tq[i] += Vec3{tix[c], tiy[c], tiz[c]};
+      if (j < hi) {
+        f[j] -= Vec3{fx[c], fy[c], fz[c]};
+        tq[j] += Vec3{tjx[c], tjy[c], tjz[c]};
+      }
     }
   });
   return {nc, max_ratio};
@@ -309,7 +323,7 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   buf.exact.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w)
     buf.exact[w] = geometry::distance_is_exact(walls[w].shape);
-  const bool parallel = nc >= kParallelMin && omp_get_max_threads() > 1;
+  const bool parallel = core::worth_a_team(nc, kParallelMin);
   if (parallel) {
     buf.force.resize(nc);
     buf.torque.resize(nc);

@@ -14,6 +14,7 @@
 #include <span>
 #include <vector>
 
+#include "talus/core/parallel.hpp"
 #include "talus/core/vec3.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 #include "talus/state/particle_store.hpp"
@@ -97,7 +98,7 @@ class SavedPairs {
     std::fill(xi.begin(), xi.end(), Vec3{});
     slots_.build(p);
     // Each saved pair has its own slot in the list: the entries are independent.
-#pragma omp parallel for schedule(static) if (entries_.size() >= 4096)
+#pragma omp parallel for schedule(static) if (core::worth_a_team(entries_.size(), 4096))
     for (const Entry& e : entries_) {
       std::uint32_t a, b;
       if (!slots_.find(static_cast<std::uint32_t>(e.key >> 32), a) ||

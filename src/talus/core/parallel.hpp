@@ -8,11 +8,25 @@
 
 namespace talus::core {
 
+// Whether a loop over n items is worth a team of threads: not below `min` items, where
+// starting the team costs more than the loop, and not with one thread, since even a team of
+// one costs about a microsecond to start (measured on the 2-core development machine), and a
+// step of the paper's chute runs some ten loops of a few microseconds each.
+inline bool worth_a_team(std::size_t n, std::size_t min) {
+  return n >= min && omp_get_max_threads() > 1;
+}
+
 // Runs body(block, lo, hi) on a team of up to `teams` threads, each on one contiguous block
 // [lo, hi) of [0, n), split evenly. Returns how many blocks there were (OpenMP may give
 // fewer threads than asked for): per-block results 0 .. blocks-1 are then joined in order.
 template <class Body>
 std::size_t in_blocks(std::size_t n, int teams, Body&& body) {
+  if (teams <= 1) {
+    // One block, on this thread: even a team of one costs microseconds to start, and the
+    // chute's loops take only tens of them.
+    body(std::size_t{0}, std::size_t{0}, n);
+    return 1;
+  }
   std::size_t blocks = 1;
 #pragma omp parallel num_threads(teams)
   {

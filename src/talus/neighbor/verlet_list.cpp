@@ -129,7 +129,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   second.resize(first[n]);
   owner.resize(first[n]);
   image.resize(first[n]);
-#pragma omp parallel for schedule(static) if (n >= kParallelBuildMin)
+#pragma omp parallel for schedule(static) if (core::worth_a_team(n, kParallelBuildMin))
   for (std::size_t i = 0; i < n; ++i)
     std::fill(owner.begin() + first[i], owner.begin() + first[i + 1],
               static_cast<std::uint32_t>(i));
@@ -152,7 +152,9 @@ bool VerletList::needs_rebuild(const state::ParticleStore& p) const {
   if (p.size() != x_at_build_.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
   bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) if (p.size() >= kParallelBuildMin)
+#pragma omp parallel for schedule(static) \
+    reduction(||                          \
+              : moved) if (core::worth_a_team(p.size(), kParallelBuildMin))
   for (std::size_t i = 0; i < p.size(); ++i)
     moved = moved || core::norm2(p.x[i] - x_at_build_[i]) > limit2;
   return moved;

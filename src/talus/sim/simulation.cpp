@@ -1,4 +1,5 @@
 #include "talus/sim/simulation.hpp"
+#include "talus/core/parallel.hpp"
 
 #include <fmt/format.h>
 
@@ -68,7 +69,7 @@ void Simulation::build_lists() {
   pair_buffer_.reset(np, kNearSkinFraction * settings_.skin);
   pair_keys_.resize(np);
   pair_orientation_.resize(np);
-#pragma omp parallel for schedule(static) if (np >= contact::kParallelMin)
+#pragma omp parallel for schedule(static) if (core::worth_a_team(np, contact::kParallelMin))
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
       const std::uint32_t a = particles_.id[i], b = particles_.id[list_.second[k]];
@@ -160,7 +161,7 @@ void Simulation::restore(core::ArchiveReader& in) {
 
 void Simulation::compute_forces(double spring_dt) {
   const std::size_t n = particles_.size();
-#pragma omp parallel for schedule(static) if (n >= contact::kParallelMin)
+#pragma omp parallel for schedule(static) if (core::worth_a_team(n, contact::kParallelMin))
   for (std::size_t i = 0; i < n; ++i) {
     particles_.f[i] = settings_.gravity * particles_.mass[i];
     particles_.t[i] = {};
@@ -195,7 +196,7 @@ void Simulation::check_state(double step_overlap) const {
   };
   // Checked on all threads; the first bad particle is then found and named on one.
   bool all_finite = true;
-#pragma omp parallel for schedule(static) reduction(&& : all_finite) if (p.size() >= contact::kParallelMin)
+#pragma omp parallel for schedule(static) reduction(&& : all_finite) if (core::worth_a_team(p.size(), contact::kParallelMin))
   for (std::size_t i = 0; i < p.size(); ++i) all_finite = all_finite && finite(i);
   for (std::size_t i = 0; !all_finite && i < p.size(); ++i) {
     if (!finite(i))
@@ -210,7 +211,7 @@ void Simulation::check_state(double step_overlap) const {
            (p.x[i][a] < settings_.domain_lo[a] || p.x[i][a] > settings_.domain_hi[a]);
   };
   bool all_inside = true;
-#pragma omp parallel for schedule(static) reduction(&& : all_inside) if (domain && p.size() >= contact::kParallelMin)
+#pragma omp parallel for schedule(static) reduction(&& : all_inside) if (domain && core::worth_a_team(p.size(), contact::kParallelMin))
   for (std::size_t i = 0; i < (domain ? p.size() : 0); ++i)
     all_inside = all_inside && !outside(i, 0) && !outside(i, 1) && !outside(i, 2);
   for (std::size_t i = 0; !all_inside && i < p.size(); ++i) {

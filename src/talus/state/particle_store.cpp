@@ -3,6 +3,7 @@
 #include <type_traits>
 
 #include "talus/core/constants.hpp"
+#include "talus/core/parallel.hpp"
 
 namespace talus::state {
 
@@ -36,7 +37,7 @@ void compact(std::vector<T>& a, const std::vector<char>& flag) {
 template <class T>
 void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
   tmp.resize(a.size());
-#pragma omp parallel for schedule(static) if (a.size() >= 4096)
+#pragma omp parallel for schedule(static) if (core::worth_a_team(a.size(), 4096))
   for (std::size_t s = 0; s < a.size(); ++s) tmp[s] = a[order[s]];
   a.swap(tmp);
 }

@@ -28,14 +28,7 @@ Vec3 separation(const state::ParticleStore& p, const neighbor::VerletList& list,
 // never were, or the particles changed).
 bool near_pairs_stale(const state::ParticleStore& p, const PairBuffer& buf, double limit) {
   if (!buf.near_fresh || buf.near_at.size() != p.size()) return true;
-  const double limit2 = limit * limit;
-  bool moved = false;
-#pragma omp parallel for schedule(static) \
-    reduction(||                          \
-              : moved) if (core::worth_a_team(p.size(), kParallelMin))
-  for (std::size_t i = 0; i < p.size(); ++i)
-    moved = moved || core::norm2(p.x[i] - buf.near_at[i]) > limit2;
-  return moved;
+  return neighbor::moved_beyond(p.x, buf.near_at, limit);
 }
 
 // Pass 1: the touching pairs, in list order, into buf.pair. One flat loop, with no branch on

@@ -150,14 +150,19 @@ double VerletList::cutoff(const state::ParticleStore& p, double skin) {
 
 bool VerletList::needs_rebuild(const state::ParticleStore& p) const {
   if (p.size() != x_at_build_.size()) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
-  bool moved = false;
-#pragma omp parallel for schedule(static) \
-    reduction(||                          \
-              : moved) if (core::worth_a_team(p.size(), kParallelBuildMin))
-  for (std::size_t i = 0; i < p.size(); ++i)
-    moved = moved || core::norm2(p.x[i] - x_at_build_[i]) > limit2;
-  return moved;
+  return moved_beyond(p.x, x_at_build_, 0.5 * skin_);
+}
+
+bool moved_beyond(const std::vector<Vec3>& x, const std::vector<Vec3>& ref, double limit) {
+  const double limit2 = limit * limit;
+  const std::size_t n = x.size();
+  const Vec3* const a = x.data();
+  const Vec3* const b = ref.data();
+  // A count rather than a short-circuit `or`, so that the loop has no branch and vectorises.
+  std::size_t over = 0;
+#pragma omp parallel for schedule(static) reduction(+ : over) if (core::worth_a_team(n, kParallelBuildMin))
+  for (std::size_t i = 0; i < n; ++i) over += core::norm2(a[i] - b[i]) > limit2;
+  return over > 0;
 }
 
 }  // namespace talus::neighbor

@@ -46,4 +46,8 @@ class VerletList {
   std::size_t builds_ = 0;
 };
 
+// Whether some x[i] is farther than `limit` from ref[i] (x and ref of the same size).
+bool moved_beyond(const std::vector<state::Vec3>& x, const std::vector<state::Vec3>& ref,
+                  double limit);
+
 }  // namespace talus::neighbor

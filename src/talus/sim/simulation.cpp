@@ -194,11 +194,12 @@ void Simulation::check_state(double step_overlap) const {
     return std::isfinite(p.x[i].x + p.x[i].y + p.x[i].z + p.v[i].x + p.v[i].y + p.v[i].z +
                          p.f[i].x + p.f[i].y + p.f[i].z);
   };
-  // Checked on all threads; the first bad particle is then found and named on one.
-  bool all_finite = true;
-#pragma omp parallel for schedule(static) reduction(&& : all_finite) if (core::worth_a_team(p.size(), contact::kParallelMin))
-  for (std::size_t i = 0; i < p.size(); ++i) all_finite = all_finite && finite(i);
-  for (std::size_t i = 0; !all_finite && i < p.size(); ++i) {
+  // Checked on all threads, as counts (no branch, so the loops vectorise); the first bad
+  // particle is then found and named on one.
+  std::size_t bad = 0;
+#pragma omp parallel for schedule(static) reduction(+ : bad) if (core::worth_a_team(p.size(), contact::kParallelMin))
+  for (std::size_t i = 0; i < p.size(); ++i) bad += !finite(i);
+  for (std::size_t i = 0; bad > 0 && i < p.size(); ++i) {
     if (!finite(i))
       throw core::SimulationError(fmt::format(
           "t = {:.9g} s: particle {} has a non-finite position, velocity or force (at {}, velocity "
@@ -210,10 +211,11 @@ void Simulation::check_state(double step_overlap) const {
     return !settings_.box.periodic[a] &&
            (p.x[i][a] < settings_.domain_lo[a] || p.x[i][a] > settings_.domain_hi[a]);
   };
-  bool all_inside = true;
-#pragma omp parallel for schedule(static) reduction(&& : all_inside) if (domain && core::worth_a_team(p.size(), contact::kParallelMin))
+  std::size_t out = 0;
+#pragma omp parallel for schedule(static) reduction(+ : out) if (domain && core::worth_a_team(p.size(), contact::kParallelMin))
   for (std::size_t i = 0; i < (domain ? p.size() : 0); ++i)
-    all_inside = all_inside && !outside(i, 0) && !outside(i, 1) && !outside(i, 2);
+    out += outside(i, 0) | outside(i, 1) | outside(i, 2);
+  const bool all_inside = out == 0;
   for (std::size_t i = 0; !all_inside && i < p.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
       const double lo = settings_.domain_lo[a];

@@ -64,19 +64,16 @@ Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList
 
 }  // namespace
 
-TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
-  // Two materials with unlike coefficients, one pair with rolling friction; a loose random
-  // heap of mixed sizes, some beads fixed; random springs, some beyond the Coulomb limit.
-  state::PairTable table({{"glass", 2500.0, 5e6, 0.45}, {"steel", 7800.0, 2e7, 0.3}});
-  table.set(0, 0, {0.9, 0.3, 0.0});
-  table.set(0, 1, {0.6, 0.5, 0.02});
-  table.set(1, 1, {0.8, 0.2, 0.1});
+// A loose random heap of mixed sizes, some beads fixed, random springs (some beyond the
+// Coulomb limit): the pair loop on 1, 2 and 3 threads against the law one contact at a time.
+static void expect_the_bits_of_the_law_alone(const state::PairTable& table) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   state::ParticleStore p;
+  const int materials = static_cast<int>(table.materials().size());
   for (int n = 0; n < 3000; ++n) {
     state::ParticleInit in;
-    in.material = static_cast<std::uint16_t>(n % 3 == 0);
+    in.material = static_cast<std::uint16_t>(n % 3 == 0 ? materials - 1 : 0);
     in.radius = 1e-3 * (1.25 + 0.25 * u(rng));
     in.position = Vec3{u(rng), u(rng), u(rng)} * 0.018;
     in.velocity = Vec3{u(rng), u(rng), u(rng)} * 0.5;
@@ -111,6 +108,19 @@ TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
       ASSERT_EQ(springs[k], want.xi[k]) << t << " threads, spring " << k;
   }
   omp_set_num_threads(threads);
+}
+
+TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
+  // Two materials with unlike coefficients, one pair with rolling friction.
+  state::PairTable two({{"glass", 2500.0, 5e6, 0.45}, {"steel", 7800.0, 2e7, 0.3}});
+  two.set(0, 0, {0.9, 0.3, 0.0});
+  two.set(0, 1, {0.6, 0.5, 0.02});
+  two.set(1, 1, {0.8, 0.2, 0.1});
+  expect_the_bits_of_the_law_alone(two);
+  // One material: the loop takes its coefficients once, not per contact.
+  state::PairTable one({{"glass", 2500.0, 5e6, 0.45}});
+  one.set(0, 0, {0.7, 0.4, 0.05});
+  expect_the_bits_of_the_law_alone(one);
 }
 
 TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {

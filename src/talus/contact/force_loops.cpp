@@ -129,8 +129,11 @@ struct LawOut {
 
 // The law on lanes [0, m), compiled for each vector width (core/vector_clones.hpp). Each
 // lane computes exactly what hertz_mindlin() computes for that contact on its own.
-TALUS_VECTOR_CLONES
-void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out) {
+// kSame: every lane has the coefficients `same` (one material pair in the whole table, the
+// usual case), which the gather then need not copy into each lane.
+template <bool kSame>
+[[gnu::always_inline]] inline void law_loop(Lanes& b, std::size_t m, double dt, const LawOut& out,
+                                            const state::PairCoefficients& same) {
 #pragma GCC ivdep
   for (std::size_t l = 0; l < m; ++l) {
     const Vec3 d{b.dx[l], b.dy[l], b.dz[l]};
@@ -146,12 +149,14 @@ void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out) {
     kin.w_rel = wi - wj;
     kin.r_eff = harmonic(ri, rj);
     kin.m_eff = 1.0 / b.inv_mass[l];  // a fixed particle has 1/m = 0, like a wall
-    state::PairCoefficients c;
-    c.youngs_eff = b.youngs[l];
-    c.shear_eff = b.shear[l];
-    c.beta = b.beta[l];
-    c.friction = b.friction[l];
-    c.rolling_friction = b.rolling[l];
+    state::PairCoefficients c = same;
+    if constexpr (!kSame) {
+      c.youngs_eff = b.youngs[l];
+      c.shear_eff = b.shear[l];
+      c.beta = b.beta[l];
+      c.friction = b.friction[l];
+      c.rolling_friction = b.rolling[l];
+    }
     Vec3 xi{b.sx[l], b.sy[l], b.sz[l]};
     const ContactForce f = hertz_mindlin(c, kin, dt, xi);
     const Vec3 ti = f.n_cross_ft * ri + f.rolling_torque;
@@ -170,6 +175,15 @@ void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out) {
     b.sz[l] = xi.z;
     b.ratio[l] = kin.overlap / (2.0 * std::min(ri, rj));
   }
+}
+
+TALUS_VECTOR_CLONES
+void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out,
+                  const state::PairCoefficients* same) {
+  if (same)
+    law_loop<true>(b, m, dt, out, *same);
+  else
+    law_loop<false>(b, m, dt, out, {});
 }
 
 template <bool kPeriodic>
@@ -195,6 +209,8 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   // equal shares balance the threads; and each contact's result is the same whichever run
   // and thread it falls in.
   const std::size_t runs = (nc + Lanes::kSize - 1) / Lanes::kSize;
+  const state::PairCoefficients* const same =
+      table.materials().size() == 1 ? &table(0, 0) : nullptr;
   double max_ratio = 0.0;
 #pragma omp parallel for schedule(static) \
     reduction(max                         \
@@ -208,7 +224,6 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
       const std::uint32_t i = list.owner[k], j = list.second[k];
       const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
       const Vec3 v = p.v[i] - p.v[j];
-      const state::PairCoefficients& c = table(p.material[i], p.material[j]);
       b.dx[l] = d.x;
       b.dy[l] = d.y;
       b.dz[l] = d.z;
@@ -224,11 +239,14 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
       b.ri[l] = p.radius[i];
       b.rj[l] = p.radius[j];
       b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
-      b.youngs[l] = c.youngs_eff;
-      b.shear[l] = c.shear_eff;
-      b.beta[l] = c.beta;
-      b.friction[l] = c.friction;
-      b.rolling[l] = c.rolling_friction;
+      if (!same) {
+        const state::PairCoefficients& c = table(p.material[i], p.material[j]);
+        b.youngs[l] = c.youngs_eff;
+        b.shear[l] = c.shear_eff;
+        b.beta[l] = c.beta;
+        b.friction[l] = c.friction;
+        b.rolling[l] = c.rolling_friction;
+      }
       b.sx[l] = xi[k].x;
       b.sy[l] = xi[k].y;
       b.sz[l] = xi[k].z;
@@ -237,7 +255,8 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
         b, m, dt,
         {buf.force[0].data() + c0, buf.force[1].data() + c0, buf.force[2].data() + c0,
          buf.torque_i[0].data() + c0, buf.torque_i[1].data() + c0, buf.torque_i[2].data() + c0,
-         buf.torque_j[0].data() + c0, buf.torque_j[1].data() + c0, buf.torque_j[2].data() + c0});
+         buf.torque_j[0].data() + c0, buf.torque_j[1].data() + c0, buf.torque_j[2].data() + c0},
+        same);
     for (std::size_t l = 0; l < m; ++l) {
       xi[buf.pair[c0 + l]] = {b.sx[l], b.sy[l], b.sz[l]};
       max_ratio = std::max(max_ratio, b.ratio[l]);

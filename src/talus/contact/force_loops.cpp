@@ -129,6 +129,16 @@ struct LawOut {
 
 // The law on lanes [0, m), compiled for each vector width (core/vector_clones.hpp). Each
 // lane computes exactly what hertz_mindlin() computes for that contact on its own.
+// A lane's coefficients, filled in by the gather when they are not all the same.
+template <class L>
+void set_lane_coefficients(L& b, std::size_t l, const state::PairCoefficients& c) {
+  b.youngs[l] = c.youngs_eff;
+  b.shear[l] = c.shear_eff;
+  b.beta[l] = c.beta;
+  b.friction[l] = c.friction;
+  b.rolling[l] = c.rolling_friction;
+}
+
 // kSame: every lane has the coefficients `same` (one material pair in the whole table, the
 // usual case), which the gather then need not copy into each lane.
 template <bool kSame>
@@ -150,6 +160,7 @@ template <bool kSame>
     kin.r_eff = harmonic(ri, rj);
     kin.m_eff = 1.0 / b.inv_mass[l];  // a fixed particle has 1/m = 0, like a wall
     state::PairCoefficients c = same;
+    // Written out in each loop: behind a helper, GCC 12 vectorised only one of the loops.
     if constexpr (!kSame) {
       c.youngs_eff = b.youngs[l];
       c.shear_eff = b.shear[l];
@@ -184,6 +195,68 @@ void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out,
     law_loop<true>(b, m, dt, out, *same);
   else
     law_loop<false>(b, m, dt, out, {});
+}
+
+// The same for wall contacts: a wall is a partner of infinite radius and mass, at rest
+// (PHYSICS.md section 1), so the kinematics are the sphere's own.
+struct WallLanes {
+  static constexpr std::size_t kSize = 32;
+  double nx[kSize], ny[kSize], nz[kSize];  // unit normal from the sphere towards the wall
+  double overlap[kSize];
+  double vx[kSize], vy[kSize], vz[kSize];
+  double wx[kSize], wy[kSize], wz[kSize];
+  double r[kSize], m[kSize];
+  double youngs[kSize], shear[kSize], beta[kSize], friction[kSize], rolling[kSize];
+  double sx[kSize], sy[kSize], sz[kSize];  // the spring, updated in place
+  double fx[kSize], fy[kSize], fz[kSize];  // out: force on the sphere
+  double tx[kSize], ty[kSize], tz[kSize];  // out: torque on the sphere
+};
+
+template <bool kSame>
+[[gnu::always_inline]] inline void wall_law_loop(WallLanes& b, std::size_t m, double dt,
+                                                 const state::PairCoefficients& same) {
+#pragma GCC ivdep
+  for (std::size_t l = 0; l < m; ++l) {
+    const Vec3 w{b.wx[l], b.wy[l], b.wz[l]};
+    Kinematics kin;
+    kin.overlap = b.overlap[l];
+    kin.normal = {b.nx[l], b.ny[l], b.nz[l]};
+    kin.v_rel = {b.vx[l], b.vy[l], b.vz[l]};
+    kin.w_lever = w * b.r[l];
+    kin.w_rel = w;
+    kin.r_eff = b.r[l];
+    kin.m_eff = b.m[l];
+    state::PairCoefficients c = same;
+    // Written out in each loop: behind a helper, GCC 12 vectorised only one of the loops.
+    if constexpr (!kSame) {
+      c.youngs_eff = b.youngs[l];
+      c.shear_eff = b.shear[l];
+      c.beta = b.beta[l];
+      c.friction = b.friction[l];
+      c.rolling_friction = b.rolling[l];
+    }
+    Vec3 xi{b.sx[l], b.sy[l], b.sz[l]};
+    const ContactForce f = hertz_mindlin(c, kin, dt, xi);
+    const Vec3 t = f.n_cross_ft * b.r[l] + f.rolling_torque;
+    b.fx[l] = f.force.x;
+    b.fy[l] = f.force.y;
+    b.fz[l] = f.force.z;
+    b.tx[l] = t.x;
+    b.ty[l] = t.y;
+    b.tz[l] = t.z;
+    b.sx[l] = xi.x;
+    b.sy[l] = xi.y;
+    b.sz[l] = xi.z;
+  }
+}
+
+TALUS_VECTOR_CLONES
+void wall_law_on_lanes(WallLanes& b, std::size_t m, double dt,
+                       const state::PairCoefficients* same) {
+  if (same)
+    wall_law_loop<true>(b, m, dt, *same);
+  else
+    wall_law_loop<false>(b, m, dt, {});
 }
 
 template <bool kPeriodic>
@@ -239,14 +312,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
       b.ri[l] = p.radius[i];
       b.rj[l] = p.radius[j];
       b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
-      if (!same) {
-        const state::PairCoefficients& c = table(p.material[i], p.material[j]);
-        b.youngs[l] = c.youngs_eff;
-        b.shear[l] = c.shear_eff;
-        b.beta[l] = c.beta;
-        b.friction[l] = c.friction;
-        b.rolling[l] = c.rolling_friction;
-      }
+      if (!same) set_lane_coefficients(b, l, table(p.material[i], p.material[j]));
       b.sx[l] = xi[k].x;
       b.sy[l] = xi[k].y;
       b.sz[l] = xi[k].z;
@@ -335,66 +401,93 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   buf.exact.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w)
     buf.exact[w] = geometry::distance_is_exact(walls[w].shape);
-  const bool parallel = core::worth_a_team(nc, kParallelMin);
-  if (parallel) {
-    buf.force.resize(nc);
-    buf.torque.resize(nc);
-    buf.touching.resize(nc);
-  }
-  std::size_t contacts = 0;
+  buf.normal.resize(nc);
+  buf.overlap.resize(nc);
+
+  // Pass 1: the touching candidates, in candidate order, with their overlap and normal.
+  const int teams = core::worth_a_team(nc, kParallelMin) ? omp_get_max_threads() : 1;
+  buf.found.resize(static_cast<std::size_t>(teams));
+  const std::size_t blocks =
+      core::in_blocks(nc, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+        ScratchRow& out = buf.found[t];
+        out.room(hi - lo);
+        std::size_t found = 0;
+        for (std::size_t e = lo; e < hi; ++e) {
+          const std::uint32_t i = cand.particle[e];
+          // Still clear of the wall: no force, and the spring was zeroed when found clear.
+          if (core::norm2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]) continue;
+          const geometry::SurfacePoint sp = geometry::nearest(walls[cand.wall[e]].shape, p.x[i]);
+          const double ri = p.radius[i];
+          if (sp.distance >= ri) {
+            xi[e] = {};
+            // A hair less than the gap, for the distance's rounding.
+            if (buf.exact[cand.wall[e]]) {
+              buf.clear_at[e] = p.x[i];
+              buf.clearance[e] = (sp.distance - ri) * (1.0 - 1e-9);
+            }
+            continue;
+          }
+          buf.clearance[e] = 0.0;
+          buf.overlap[e] = ri - sp.distance;
+          buf.normal[e] = -sp.normal;
+          out.data[found++] = static_cast<std::uint32_t>(e);
+        }
+        out.size = found;
+      });
+  buf.contact.clear();
+  for (std::size_t t = 0; t < blocks; ++t) buf.found[t].append_to(buf.contact);
+  const std::size_t contacts = buf.contact.size();
+  buf.force.resize(contacts);
+  buf.torque.resize(contacts);
+
+  // Pass 2: the law, a run of lanes at a time (see pair_loop).
+  const state::PairCoefficients* const same =
+      table.materials().size() == 1 ? &table(0, 0) : nullptr;
+  const std::size_t runs = (contacts + WallLanes::kSize - 1) / WallLanes::kSize;
   double max_ratio = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts) reduction(max : max_ratio) \
-    if (parallel)
-  for (std::size_t e = 0; e < nc; ++e) {
-    const std::uint32_t i = cand.particle[e];
-    if (core::norm2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]) {
-      // Still clear of the wall: no force, and the spring was zeroed when it was found clear.
-      if (parallel) buf.touching[e] = 0;
-      continue;
+#pragma omp parallel for schedule(static) \
+    reduction(max                         \
+              : max_ratio) if (core::worth_a_team(contacts, kParallelMin))
+  for (std::size_t r = 0; r < runs; ++r) {
+    const std::size_t c0 = r * WallLanes::kSize;
+    const std::size_t m = std::min(WallLanes::kSize, contacts - c0);
+    WallLanes b;
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::uint32_t e = buf.contact[c0 + l];
+      const std::uint32_t i = cand.particle[e];
+      b.nx[l] = buf.normal[e].x;
+      b.ny[l] = buf.normal[e].y;
+      b.nz[l] = buf.normal[e].z;
+      b.overlap[l] = buf.overlap[e];
+      b.vx[l] = p.v[i].x;
+      b.vy[l] = p.v[i].y;
+      b.vz[l] = p.v[i].z;
+      b.wx[l] = p.w[i].x;
+      b.wy[l] = p.w[i].y;
+      b.wz[l] = p.w[i].z;
+      b.r[l] = p.radius[i];
+      b.m[l] = p.mass[i];
+      if (!same) set_lane_coefficients(b, l, table(p.material[i], walls[cand.wall[e]].material));
+      b.sx[l] = xi[e].x;
+      b.sy[l] = xi[e].y;
+      b.sz[l] = xi[e].z;
     }
-    const geometry::Wall& wall = walls[cand.wall[e]];
-    const geometry::SurfacePoint sp = geometry::nearest(wall.shape, p.x[i]);
-    const double ri = p.radius[i];
-    Vec3 force, torque;
-    if (sp.distance >= ri) {
-      xi[e] = {};
-      // A hair less than the gap, for the distance's rounding.
-      if (buf.exact[cand.wall[e]]) {
-        buf.clear_at[e] = p.x[i];
-        buf.clearance[e] = (sp.distance - ri) * (1.0 - 1e-9);
-      }
-    } else {
-      buf.clearance[e] = 0.0;
-      // The wall is a partner of infinite radius and mass, at rest (PHYSICS.md section 1).
-      Kinematics kin;
-      kin.overlap = ri - sp.distance;
-      kin.normal = -sp.normal;
-      kin.v_rel = p.v[i];
-      kin.w_lever = p.w[i] * ri;
-      kin.w_rel = p.w[i];
-      kin.r_eff = ri;
-      kin.m_eff = p.mass[i];
-      const ContactForce c = hertz_mindlin(table(p.material[i], wall.material), kin, dt, xi[e]);
-      force = c.force;
-      torque = c.n_cross_ft * ri + c.rolling_torque;
-      ++contacts;
-      max_ratio = std::max(max_ratio, kin.overlap / (2.0 * ri));
-    }
-    if (parallel) {
-      buf.force[e] = force;
-      buf.torque[e] = torque;
-      buf.touching[e] = sp.distance < ri;
-    } else if (sp.distance < ri) {
-      p.f[i] += force;
-      p.t[i] += torque;
+    wall_law_on_lanes(b, m, dt, same);
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::uint32_t e = buf.contact[c0 + l];
+      xi[e] = {b.sx[l], b.sy[l], b.sz[l]};
+      buf.force[c0 + l] = {b.fx[l], b.fy[l], b.fz[l]};
+      buf.torque[c0 + l] = {b.tx[l], b.ty[l], b.tz[l]};
+      max_ratio = std::max(max_ratio, b.overlap[l] / (2.0 * b.r[l]));
     }
   }
-  // The same sums in the same order as on one thread: a particle may touch several walls.
-  for (std::size_t e = 0; parallel && e < nc; ++e) {
-    if (!buf.touching[e]) continue;
-    const std::uint32_t i = cand.particle[e];
-    p.f[i] += buf.force[e];
-    p.t[i] += buf.torque[e];
+
+  // Pass 3: the sums, in candidate order, on one thread: a particle may touch several walls
+  // (and wall contacts are few).
+  for (std::size_t c = 0; c < contacts; ++c) {
+    const std::uint32_t i = cand.particle[buf.contact[c]];
+    p.f[i] += buf.force[c];
+    p.t[i] += buf.torque[c];
   }
   return {contacts, max_ratio};
 }

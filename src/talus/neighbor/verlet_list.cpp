@@ -62,25 +62,30 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
         const double* const radius = p.radius.data();
         const double* const inv_mass = p.inv_mass.data();
         out.clear();
-        // Candidates j in items[ka .. kb), all at the same image shift.
+        std::size_t nf = 0;  // partners found for the row so far, in found[0 .. nf)
+        // Candidates j in items[ka .. kb), all at the same image shift. Each is written at
+        // the end of the found ones, which advances only if it is a partner: no branch on
+        // the outcome, which is as good as random.
         auto scan = [&](std::size_t i, std::uint32_t ka, std::uint32_t kb, std::uint8_t code) {
+          if (found.size() < nf + (kb - ka) + 1) found.resize(2 * (nf + (kb - ka) + 1));
+          std::uint64_t* const row = found.data();
           const Vec3 xi = x[i] - shifts[code];
           const double ri = radius[i] + skin;
           const bool i_fixed = inv_mass[i] == 0.0;
           for (std::uint32_t k = ka; k < kb; ++k) {
             const std::uint32_t j = cell_order ? k : items[k];
-            if (!cell_order && j <= i) continue;
-            if (i_fixed && inv_mass[j] == 0.0) continue;  // two fixed spheres
             const double cut = ri + radius[j];
-            if (core::norm2(x[j] - xi) < cut * cut)
-              found.push_back((static_cast<std::uint64_t>(j) << 8) | code);
+            const bool partner = core::norm2(x[j] - xi) < cut * cut && (cell_order || j > i) &&
+                                 !(i_fixed && inv_mass[j] == 0.0);  // two fixed spheres
+            row[nf] = (static_cast<std::uint64_t>(j) << 8) | code;
+            nf += partner;
           }
         };
         for (std::size_t i = lo; i < hi; ++i) {
           const Vec3 xi = x[i];
           const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
           const std::size_t own = grid_.index(c[0], c[1], c[2]);
-          found.clear();
+          nf = 0;
           // The 27 cells around as 9 rows along x, wrapped through the period where an axis
           // is periodic. Cells next to each other along x are next to each other in the grid,
           // so a row's cells hold one contiguous run of candidates (split where x wraps).
@@ -120,9 +125,10 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
           }
           // Partners in ascending order: the list, and so the force sums, do not depend on the
           // grid's layout. (In cell order they mostly come out sorted already.)
-          if (!std::is_sorted(found.begin(), found.end())) std::sort(found.begin(), found.end());
-          out.insert(out.end(), found.begin(), found.end());
-          first[i + 1] = static_cast<std::uint32_t>(found.size());  // the row's length, for now
+          const auto row_end = found.begin() + static_cast<std::ptrdiff_t>(nf);
+          if (!std::is_sorted(found.begin(), row_end)) std::sort(found.begin(), row_end);
+          out.insert(out.end(), found.begin(), row_end);
+          first[i + 1] = static_cast<std::uint32_t>(nf);  // the row's length, for now
         }
       });
   for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];

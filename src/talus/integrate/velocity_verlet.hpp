@@ -25,12 +25,24 @@ inline void half_kick(state::ParticleStore& p, double dt) {
   }
 }
 
-inline void drift(state::ParticleStore& p, double dt) {
+// The first half kick and the drift in one pass (each particle's state is read and written
+// once, not twice): the same arithmetic as half_kick then drift.
+inline void kick_drift(state::ParticleStore& p, double dt) {
+  const double h = 0.5 * dt;
   const std::size_t n = p.size();
   core::Vec3* const x = p.x.data();
-  const core::Vec3* const v = p.v.data();
+  core::Vec3* const v = p.v.data();
+  core::Vec3* const w = p.w.data();
+  const core::Vec3* const f = p.f.data();
+  const core::Vec3* const t = p.t.data();
+  const double* const inv_mass = p.inv_mass.data();
+  const double* const inv_inertia = p.inv_inertia.data();
 #pragma omp parallel for schedule(static) if (core::worth_a_team(n, 1024))
-  for (std::size_t i = 0; i < n; ++i) x[i] += v[i] * dt;
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] += f[i] * (h * inv_mass[i]);
+    w[i] += t[i] * (h * inv_inertia[i]);
+    x[i] += v[i] * dt;
+  }
 }
 
 }  // namespace talus::integrate

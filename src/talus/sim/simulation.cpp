@@ -272,8 +272,7 @@ void Simulation::step() {
   const double t_new = static_cast<double>(step_ + 1) * dt;
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
-    integrate::half_kick(particles_, dt);
-    integrate::drift(particles_, dt);
+    integrate::kick_drift(particles_, dt);
   }
   {
     // Updaters: a gate whose time has come is removed.

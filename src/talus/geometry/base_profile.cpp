@@ -24,7 +24,7 @@ BaseProfile BaseProfile::polyline(std::vector<std::pair<double, double>> points)
   return b;
 }
 
-double BaseProfile::elevation(double s) const {
+double BaseProfile::curved_elevation(double s) const {
   if (radius_ > 0.0) {
     const double x = std::clamp(s - mid_, -radius_, radius_);
     // Zero at both ends; sign_ = +1 dips in the middle (concave).

@@ -17,10 +17,14 @@ class BaseProfile {
   static BaseProfile polyline(std::vector<std::pair<double, double>> points);
 
   const std::string& kind() const { return kind_; }
-  double elevation(double s) const;
+  // A straight base answers inline: the exit check asks for every bead at every step.
+  double elevation(double s) const {
+    return radius_ <= 0.0 && points_.empty() ? 0.0 : curved_elevation(s);
+  }
   double slope(double s) const;  // db/ds
 
  private:
+  double curved_elevation(double s) const;
   std::string kind_ = "straight";
   double radius_ = 0.0;
   double sign_ = 0.0;

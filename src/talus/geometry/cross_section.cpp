@@ -90,11 +90,7 @@ double CrossSection::area_below(double h) const {
   return a;
 }
 
-double CrossSection::wall_height(double t) const {
-  if (radius_ > 0.0) {
-    const double tc = std::clamp(t, -radius_, radius_);
-    return radius_ - std::sqrt(radius_ * radius_ - tc * tc);
-  }
+double CrossSection::polyline_wall_height(double t) const {
   // The lowest wall point at this t among the polyline's segments.
   double best = depth_;
   for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {

@@ -3,6 +3,7 @@
 // with its lowest point at (0, 0) and its rim at height depth(). A semicircle is kept exact
 // (an arc, no facets); the other shapes are polylines from the left rim to the right rim.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,14 @@ class CrossSection {
   // Area of the section below height h (the wetted area of a flow h deep), m^2.
   double area_below(double h) const;
   // Height of the wall above the lowest point at transverse position t (the local base).
-  double wall_height(double t) const;
+  // (A semicircle answers inline: the exit check asks for every bead at every step.)
+  double wall_height(double t) const {
+    if (radius_ > 0.0) {
+      const double tc = t < -radius_ ? -radius_ : (t > radius_ ? radius_ : t);
+      return radius_ - std::sqrt(radius_ * radius_ - tc * tc);
+    }
+    return polyline_wall_height(t);
+  }
   // Whether a sphere of radius r at (t, n) is inside the section, clear of the wall by r.
   bool contains(double t, double n, double r) const;
 
@@ -47,6 +55,7 @@ class CrossSection {
   Point2 at_arc_length(double u) const;
 
  private:
+  double polyline_wall_height(double t) const;
   explicit CrossSection(std::string shape) : shape_(std::move(shape)) {}
   std::string shape_;
   double radius_ = 0.0;       // semicircle only

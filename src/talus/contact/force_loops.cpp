@@ -139,13 +139,42 @@ void set_lane_coefficients(L& b, std::size_t l, const state::PairCoefficients& c
   b.rolling[l] = c.rolling_friction;
 }
 
-// kSame: every lane has the coefficients `same` (one material pair in the whole table, the
-// usual case), which the gather then need not copy into each lane.
+// Lane l of three component arrays, from a vector.
+void put(double* x, double* y, double* z, std::size_t l, const Vec3& a) {
+  x[l] = a.x;
+  y[l] = a.y;
+  z[l] = a.z;
+}
+
+// The law on lanes [0, m) of a run of pair or wall contacts: kinematics(l) gives a lane's
+// contact, emit(l, kin, force) takes its result, and its spring is updated in place. kSame:
+// every lane has the coefficients `same` (one material pair in the whole table, the usual
+// case), which the gather then need not copy into each lane.
+template <bool kSame, class L, class Kin, class Emit>
+[[gnu::always_inline]] inline void law_over_lanes(L& b, std::size_t m, double dt,
+                                                  const state::PairCoefficients& same,
+                                                  Kin&& kinematics, Emit&& emit) {
+#pragma GCC ivdep
+  for (std::size_t l = 0; l < m; ++l) {
+    const Kinematics kin = kinematics(l);
+    state::PairCoefficients c = same;
+    if constexpr (!kSame) {
+      c.youngs_eff = b.youngs[l];
+      c.shear_eff = b.shear[l];
+      c.beta = b.beta[l];
+      c.friction = b.friction[l];
+      c.rolling_friction = b.rolling[l];
+    }
+    Vec3 xi{b.sx[l], b.sy[l], b.sz[l]};
+    emit(l, kin, hertz_mindlin(c, kin, dt, xi));
+    put(b.sx, b.sy, b.sz, l, xi);
+  }
+}
+
 template <bool kSame>
 [[gnu::always_inline]] inline void law_loop(Lanes& b, std::size_t m, double dt, const LawOut& out,
                                             const state::PairCoefficients& same) {
-#pragma GCC ivdep
-  for (std::size_t l = 0; l < m; ++l) {
+  const auto kinematics = [&b](std::size_t l) {
     const Vec3 d{b.dx[l], b.dy[l], b.dz[l]};
     const Vec3 wi{b.wix[l], b.wiy[l], b.wiz[l]};
     const Vec3 wj{b.wjx[l], b.wjy[l], b.wjz[l]};
@@ -159,33 +188,18 @@ template <bool kSame>
     kin.w_rel = wi - wj;
     kin.r_eff = harmonic(ri, rj);
     kin.m_eff = 1.0 / b.inv_mass[l];  // a fixed particle has 1/m = 0, like a wall
-    state::PairCoefficients c = same;
-    // Written out in each loop: behind a helper, GCC 12 vectorised only one of the loops.
-    if constexpr (!kSame) {
-      c.youngs_eff = b.youngs[l];
-      c.shear_eff = b.shear[l];
-      c.beta = b.beta[l];
-      c.friction = b.friction[l];
-      c.rolling_friction = b.rolling[l];
-    }
-    Vec3 xi{b.sx[l], b.sy[l], b.sz[l]};
-    const ContactForce f = hertz_mindlin(c, kin, dt, xi);
+    return kin;
+  };
+  const auto emit = [&b, &out](std::size_t l, const Kinematics& kin, const ContactForce& f) {
+    const double ri = b.ri[l], rj = b.rj[l];
     const Vec3 ti = f.n_cross_ft * ri + f.rolling_torque;
     const Vec3 tj = f.n_cross_ft * rj - f.rolling_torque;
-    out.fx[l] = f.force.x;
-    out.fy[l] = f.force.y;
-    out.fz[l] = f.force.z;
-    out.tix[l] = ti.x;
-    out.tiy[l] = ti.y;
-    out.tiz[l] = ti.z;
-    out.tjx[l] = tj.x;
-    out.tjy[l] = tj.y;
-    out.tjz[l] = tj.z;
-    b.sx[l] = xi.x;
-    b.sy[l] = xi.y;
-    b.sz[l] = xi.z;
+    put(out.fx, out.fy, out.fz, l, f.force);
+    put(out.tix, out.tiy, out.tiz, l, ti);
+    put(out.tjx, out.tjy, out.tjz, l, tj);
     b.ratio[l] = kin.overlap / (2.0 * std::min(ri, rj));
-  }
+  };
+  law_over_lanes<kSame>(b, m, dt, same, kinematics, emit);
 }
 
 TALUS_VECTOR_CLONES
@@ -215,8 +229,7 @@ struct WallLanes {
 template <bool kSame>
 [[gnu::always_inline]] inline void wall_law_loop(WallLanes& b, std::size_t m, double dt,
                                                  const state::PairCoefficients& same) {
-#pragma GCC ivdep
-  for (std::size_t l = 0; l < m; ++l) {
+  const auto kinematics = [&b](std::size_t l) {
     const Vec3 w{b.wx[l], b.wy[l], b.wz[l]};
     Kinematics kin;
     kin.overlap = b.overlap[l];
@@ -226,28 +239,14 @@ template <bool kSame>
     kin.w_rel = w;
     kin.r_eff = b.r[l];
     kin.m_eff = b.m[l];
-    state::PairCoefficients c = same;
-    // Written out in each loop: behind a helper, GCC 12 vectorised only one of the loops.
-    if constexpr (!kSame) {
-      c.youngs_eff = b.youngs[l];
-      c.shear_eff = b.shear[l];
-      c.beta = b.beta[l];
-      c.friction = b.friction[l];
-      c.rolling_friction = b.rolling[l];
-    }
-    Vec3 xi{b.sx[l], b.sy[l], b.sz[l]};
-    const ContactForce f = hertz_mindlin(c, kin, dt, xi);
+    return kin;
+  };
+  const auto emit = [&b](std::size_t l, const Kinematics&, const ContactForce& f) {
     const Vec3 t = f.n_cross_ft * b.r[l] + f.rolling_torque;
-    b.fx[l] = f.force.x;
-    b.fy[l] = f.force.y;
-    b.fz[l] = f.force.z;
-    b.tx[l] = t.x;
-    b.ty[l] = t.y;
-    b.tz[l] = t.z;
-    b.sx[l] = xi.x;
-    b.sy[l] = xi.y;
-    b.sz[l] = xi.z;
-  }
+    put(b.fx, b.fy, b.fz, l, f.force);
+    put(b.tx, b.ty, b.tz, l, t);
+  };
+  law_over_lanes<kSame>(b, m, dt, same, kinematics, emit);
 }
 
 TALUS_VECTOR_CLONES
@@ -297,25 +296,15 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
       const std::uint32_t i = list.owner[k], j = list.second[k];
       const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
       const Vec3 v = p.v[i] - p.v[j];
-      b.dx[l] = d.x;
-      b.dy[l] = d.y;
-      b.dz[l] = d.z;
-      b.vx[l] = v.x;
-      b.vy[l] = v.y;
-      b.vz[l] = v.z;
-      b.wix[l] = p.w[i].x;
-      b.wiy[l] = p.w[i].y;
-      b.wiz[l] = p.w[i].z;
-      b.wjx[l] = p.w[j].x;
-      b.wjy[l] = p.w[j].y;
-      b.wjz[l] = p.w[j].z;
+      put(b.dx, b.dy, b.dz, l, d);
+      put(b.vx, b.vy, b.vz, l, v);
+      put(b.wix, b.wiy, b.wiz, l, p.w[i]);
+      put(b.wjx, b.wjy, b.wjz, l, p.w[j]);
       b.ri[l] = p.radius[i];
       b.rj[l] = p.radius[j];
       b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
       if (!same) set_lane_coefficients(b, l, table(p.material[i], p.material[j]));
-      b.sx[l] = xi[k].x;
-      b.sy[l] = xi[k].y;
-      b.sz[l] = xi[k].z;
+      put(b.sx, b.sy, b.sz, l, xi[k]);
     }
     law_on_lanes(
         b, m, dt,
@@ -455,22 +444,14 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
     for (std::size_t l = 0; l < m; ++l) {
       const std::uint32_t e = buf.contact[c0 + l];
       const std::uint32_t i = cand.particle[e];
-      b.nx[l] = buf.normal[e].x;
-      b.ny[l] = buf.normal[e].y;
-      b.nz[l] = buf.normal[e].z;
+      put(b.nx, b.ny, b.nz, l, buf.normal[e]);
       b.overlap[l] = buf.overlap[e];
-      b.vx[l] = p.v[i].x;
-      b.vy[l] = p.v[i].y;
-      b.vz[l] = p.v[i].z;
-      b.wx[l] = p.w[i].x;
-      b.wy[l] = p.w[i].y;
-      b.wz[l] = p.w[i].z;
+      put(b.vx, b.vy, b.vz, l, p.v[i]);
+      put(b.wx, b.wy, b.wz, l, p.w[i]);
       b.r[l] = p.radius[i];
       b.m[l] = p.mass[i];
       if (!same) set_lane_coefficients(b, l, table(p.material[i], walls[cand.wall[e]].material));
-      b.sx[l] = xi[e].x;
-      b.sy[l] = xi[e].y;
-      b.sz[l] = xi[e].z;
+      put(b.sx, b.sy, b.sz, l, xi[e]);
     }
     wall_law_on_lanes(b, m, dt, same);
     for (std::size_t l = 0; l < m; ++l) {

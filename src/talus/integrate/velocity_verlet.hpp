@@ -8,39 +8,47 @@
 
 namespace talus::integrate {
 
-inline void half_kick(state::ParticleStore& p, double dt) {
-  const double h = 0.5 * dt;
-  const std::size_t n = p.size();
-  // Through local pointers, so that the compiler need not reload the arrays after each store.
-  core::Vec3* const v = p.v.data();
-  core::Vec3* const w = p.w.data();
-  const core::Vec3* const f = p.f.data();
-  const core::Vec3* const t = p.t.data();
-  const double* const inv_mass = p.inv_mass.data();
-  const double* const inv_inertia = p.inv_inertia.data();
-#pragma omp parallel for schedule(static) if (core::worth_a_team(n, 1024))
-  for (std::size_t i = 0; i < n; ++i) {
+// The arrays a half kick reads and writes, read through local pointers (so that the compiler
+// need not reload them after each store), and the kick of one particle.
+struct HalfKick {
+  HalfKick(state::ParticleStore& p, double dt)
+      : v(p.v.data()),
+        w(p.w.data()),
+        f(p.f.data()),
+        t(p.t.data()),
+        inv_mass(p.inv_mass.data()),
+        inv_inertia(p.inv_inertia.data()),
+        h(0.5 * dt) {}
+  void operator()(std::size_t i) const {
     v[i] += f[i] * (h * inv_mass[i]);
     w[i] += t[i] * (h * inv_inertia[i]);
   }
+  core::Vec3* v;
+  core::Vec3* w;
+  const core::Vec3* f;
+  const core::Vec3* t;
+  const double* inv_mass;
+  const double* inv_inertia;
+  double h;
+};
+
+inline void half_kick(state::ParticleStore& p, double dt) {
+  const std::size_t n = p.size();
+  const HalfKick kick(p, dt);
+#pragma omp parallel for schedule(static) if (core::worth_a_team(n, 1024))
+  for (std::size_t i = 0; i < n; ++i) kick(i);
 }
 
 // The first half kick and the drift in one pass (each particle's state is read and written
-// once, not twice): the same arithmetic as half_kick then drift.
+// once, not twice): the same arithmetic as a half kick and then a drift.
 inline void kick_drift(state::ParticleStore& p, double dt) {
-  const double h = 0.5 * dt;
   const std::size_t n = p.size();
+  const HalfKick kick(p, dt);
   core::Vec3* const x = p.x.data();
-  core::Vec3* const v = p.v.data();
-  core::Vec3* const w = p.w.data();
-  const core::Vec3* const f = p.f.data();
-  const core::Vec3* const t = p.t.data();
-  const double* const inv_mass = p.inv_mass.data();
-  const double* const inv_inertia = p.inv_inertia.data();
+  const core::Vec3* const v = p.v.data();
 #pragma omp parallel for schedule(static) if (core::worth_a_team(n, 1024))
   for (std::size_t i = 0; i < n; ++i) {
-    v[i] += f[i] * (h * inv_mass[i]);
-    w[i] += t[i] * (h * inv_inertia[i]);
+    kick(i);
     x[i] += v[i] * dt;
   }
 }

@@ -42,7 +42,7 @@ double BaseProfile::curved_elevation(double s) const {
   return points_.back().second;
 }
 
-double BaseProfile::slope(double s) const {
+double BaseProfile::curved_slope(double s) const {
   if (radius_ > 0.0) {
     const double x = std::clamp(s - mid_, -0.999 * radius_, 0.999 * radius_);
     return sign_ * x / std::sqrt(radius_ * radius_ - x * x);

@@ -21,10 +21,13 @@ class BaseProfile {
   double elevation(double s) const {
     return radius_ <= 0.0 && points_.empty() ? 0.0 : curved_elevation(s);
   }
-  double slope(double s) const;  // db/ds
+  double slope(double s) const {  // db/ds
+    return radius_ <= 0.0 && points_.empty() ? 0.0 : curved_slope(s);
+  }
 
  private:
   double curved_elevation(double s) const;
+  double curved_slope(double s) const;
   std::string kind_ = "straight";
   double radius_ = 0.0;
   double sign_ = 0.0;

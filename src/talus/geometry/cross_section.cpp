@@ -109,23 +109,7 @@ bool CrossSection::contains(double t, double n, double r) const {
   return nearest(t, n).distance >= r;
 }
 
-SectionPoint CrossSection::nearest(double t, double n) const {
-  if (radius_ > 0.0) {
-    // Lower half of the circle of radius R about (0, R); above the centre the nearest point
-    // is a rim point.
-    const double dt = t, dn = n - radius_;
-    double rho = length(dt, dn);
-    double ct, cn;  // unit direction from the centre
-    if (dn > 0.0 || rho == 0.0) {
-      ct = t >= 0.0 ? 1.0 : -1.0;
-      cn = 0.0;
-    } else {
-      ct = dt / rho;
-      cn = dn / rho;
-    }
-    const Point2 q{radius_ * ct, radius_ + radius_ * cn};
-    return {q, {-cn, ct}, length(t - q.t, n - q.n)};
-  }
+SectionPoint CrossSection::polyline_nearest(double t, double n) const {
   SectionPoint best;
   best.distance = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {

@@ -46,7 +46,26 @@ class CrossSection {
   // Whether a sphere of radius r at (t, n) is inside the section, clear of the wall by r.
   bool contains(double t, double n, double r) const;
 
-  SectionPoint nearest(double t, double n) const;
+  SectionPoint nearest(double t, double n) const {
+    if (radius_ > 0.0) {
+      // Lower half of the circle of radius R about (0, R); above the centre the nearest point
+      // is a rim point. (Inline: the chute's walls ask for every candidate at every step.)
+      const double dn = n - radius_;
+      const double rho = std::sqrt(t * t + dn * dn);
+      double ct, cn;  // unit direction from the centre
+      if (dn > 0.0 || rho == 0.0) {
+        ct = t >= 0.0 ? 1.0 : -1.0;
+        cn = 0.0;
+      } else {
+        ct = t / rho;
+        cn = dn / rho;
+      }
+      const Point2 q{radius_ * ct, radius_ + radius_ * cn};
+      const double qt = t - q.t, qn = n - q.n;
+      return {q, {-cn, ct}, std::sqrt(qt * qt + qn * qn)};
+    }
+    return polyline_nearest(t, n);
+  }
   // Points along the wall from rim to rim, for drawing.
   std::vector<Point2> outline(int arc_segments = 48) const;
   // Length of the wall from rim to rim, m.
@@ -56,6 +75,7 @@ class CrossSection {
 
  private:
   double polyline_wall_height(double t) const;
+  SectionPoint polyline_nearest(double t, double n) const;
   explicit CrossSection(std::string shape) : shape_(std::move(shape)) {}
   std::string shape_;
   double radius_ = 0.0;       // semicircle only

@@ -154,7 +154,7 @@ template <bool kSame, class L, class Kin, class Emit>
 [[gnu::always_inline]] inline void law_over_lanes(L& b, std::size_t m, double dt,
                                                   const state::PairCoefficients& same,
                                                   Kin&& kinematics, Emit&& emit) {
-#pragma GCC ivdep
+  TALUS_IVDEP
   for (std::size_t l = 0; l < m; ++l) {
     const Kinematics kin = kinematics(l);
     state::PairCoefficients c = same;

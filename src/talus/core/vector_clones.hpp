@@ -12,3 +12,11 @@
 #else
 #define TALUS_VECTOR_CLONES
 #endif
+
+// TALUS_IVDEP before a loop: its iterations do not depend on each other through memory (the
+// lanes' arrays do not overlap), so GCC need not guard the vector loop with overlap checks.
+#if defined(__GNUC__) && !defined(__clang__)
+#define TALUS_IVDEP _Pragma("GCC ivdep")
+#else
+#define TALUS_IVDEP
+#endif

@@ -214,7 +214,8 @@ void Simulation::check_state(double step_overlap) const {
   std::size_t out = 0;
 #pragma omp parallel for schedule(static) reduction(+ : out) if (domain && core::worth_a_team(p.size(), contact::kParallelMin))
   for (std::size_t i = 0; i < (domain ? p.size() : 0); ++i)
-    out += outside(i, 0) | outside(i, 1) | outside(i, 2);
+    out += static_cast<std::size_t>(outside(i, 0)) | static_cast<std::size_t>(outside(i, 1)) |
+           static_cast<std::size_t>(outside(i, 2));
   const bool all_inside = out == 0;
   for (std::size_t i = 0; !all_inside && i < p.size(); ++i) {
     for (int a = 0; a < 3; ++a) {

@@ -127,8 +127,6 @@ struct LawOut {
   double* __restrict tjz;
 };
 
-// The law on lanes [0, m), compiled for each vector width (core/vector_clones.hpp). Each
-// lane computes exactly what hertz_mindlin() computes for that contact on its own.
 // A lane's coefficients, filled in by the gather when they are not all the same.
 template <class L>
 void set_lane_coefficients(L& b, std::size_t l, const state::PairCoefficients& c) {
@@ -202,6 +200,8 @@ template <bool kSame>
   law_over_lanes<kSame>(b, m, dt, same, kinematics, emit);
 }
 
+// The law on lanes [0, m), compiled for each vector width (core/vector_clones.hpp). Each
+// lane computes exactly what hertz_mindlin() computes for that contact on its own.
 TALUS_VECTOR_CLONES
 void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out,
                   const state::PairCoefficients* same) {

@@ -283,40 +283,39 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   const std::size_t runs = (nc + Lanes::kSize - 1) / Lanes::kSize;
   const state::PairCoefficients* const same =
       table.materials().size() == 1 ? &table(0, 0) : nullptr;
-  double max_ratio = 0.0;
-#pragma omp parallel for schedule(static) \
-    reduction(max                         \
-              : max_ratio) if (core::worth_a_team(p.size(), kParallelMin))
-  for (std::size_t r = 0; r < runs; ++r) {
-    const std::size_t c0 = r * Lanes::kSize;
-    const std::size_t m = std::min(Lanes::kSize, nc - c0);
-    Lanes b;
-    for (std::size_t l = 0; l < m; ++l) {
-      const std::uint32_t k = buf.pair[c0 + l];
-      const std::uint32_t i = list.owner[k], j = list.second[k];
-      const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
-      const Vec3 v = p.v[i] - p.v[j];
-      put(b.dx, b.dy, b.dz, l, d);
-      put(b.vx, b.vy, b.vz, l, v);
-      put(b.wix, b.wiy, b.wiz, l, p.w[i]);
-      put(b.wjx, b.wjy, b.wjz, l, p.w[j]);
-      b.ri[l] = p.radius[i];
-      b.rj[l] = p.radius[j];
-      b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
-      if (!same) set_lane_coefficients(b, l, table(p.material[i], p.material[j]));
-      put(b.sx, b.sy, b.sz, l, xi[k]);
-    }
-    law_on_lanes(
-        b, m, dt,
-        {buf.force[0].data() + c0, buf.force[1].data() + c0, buf.force[2].data() + c0,
-         buf.torque_i[0].data() + c0, buf.torque_i[1].data() + c0, buf.torque_i[2].data() + c0,
-         buf.torque_j[0].data() + c0, buf.torque_j[1].data() + c0, buf.torque_j[2].data() + c0},
-        same);
-    for (std::size_t l = 0; l < m; ++l) {
-      xi[buf.pair[c0 + l]] = {b.sx[l], b.sy[l], b.sz[l]};
-      max_ratio = std::max(max_ratio, b.ratio[l]);
-    }
-  }
+  const double max_ratio =
+      core::max_over(runs, core::worth_a_team(p.size(), kParallelMin), [&](std::size_t r) {
+        const std::size_t c0 = r * Lanes::kSize;
+        const std::size_t m = std::min(Lanes::kSize, nc - c0);
+        Lanes b;
+        for (std::size_t l = 0; l < m; ++l) {
+          const std::uint32_t k = buf.pair[c0 + l];
+          const std::uint32_t i = list.owner[k], j = list.second[k];
+          const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
+          const Vec3 v = p.v[i] - p.v[j];
+          put(b.dx, b.dy, b.dz, l, d);
+          put(b.vx, b.vy, b.vz, l, v);
+          put(b.wix, b.wiy, b.wiz, l, p.w[i]);
+          put(b.wjx, b.wjy, b.wjz, l, p.w[j]);
+          b.ri[l] = p.radius[i];
+          b.rj[l] = p.radius[j];
+          b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
+          if (!same) set_lane_coefficients(b, l, table(p.material[i], p.material[j]));
+          put(b.sx, b.sy, b.sz, l, xi[k]);
+        }
+        law_on_lanes(
+            b, m, dt,
+            {buf.force[0].data() + c0, buf.force[1].data() + c0, buf.force[2].data() + c0,
+             buf.torque_i[0].data() + c0, buf.torque_i[1].data() + c0, buf.torque_i[2].data() + c0,
+             buf.torque_j[0].data() + c0, buf.torque_j[1].data() + c0, buf.torque_j[2].data() + c0},
+            same);
+        double run_max = 0.0;
+        for (std::size_t l = 0; l < m; ++l) {
+          xi[buf.pair[c0 + l]] = {b.sx[l], b.sy[l], b.sz[l]};
+          run_max = std::max(run_max, b.ratio[l]);
+        }
+        return run_max;
+      });
 
   // Pass 3: the sums, on each particle in contact order, as one thread adding up the
   // contacts one after the other would make them. Each thread sums into a contiguous block of
@@ -433,35 +432,35 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   const state::PairCoefficients* const same =
       table.materials().size() == 1 ? &table(0, 0) : nullptr;
   const std::size_t runs = (contacts + WallLanes::kSize - 1) / WallLanes::kSize;
-  double max_ratio = 0.0;
-#pragma omp parallel for schedule(static) \
-    reduction(max                         \
-              : max_ratio) if (core::worth_a_team(contacts, kParallelMin))
-  for (std::size_t r = 0; r < runs; ++r) {
-    const std::size_t c0 = r * WallLanes::kSize;
-    const std::size_t m = std::min(WallLanes::kSize, contacts - c0);
-    WallLanes b;
-    for (std::size_t l = 0; l < m; ++l) {
-      const std::uint32_t e = buf.contact[c0 + l];
-      const std::uint32_t i = cand.particle[e];
-      put(b.nx, b.ny, b.nz, l, buf.normal[e]);
-      b.overlap[l] = buf.overlap[e];
-      put(b.vx, b.vy, b.vz, l, p.v[i]);
-      put(b.wx, b.wy, b.wz, l, p.w[i]);
-      b.r[l] = p.radius[i];
-      b.m[l] = p.mass[i];
-      if (!same) set_lane_coefficients(b, l, table(p.material[i], walls[cand.wall[e]].material));
-      put(b.sx, b.sy, b.sz, l, xi[e]);
-    }
-    wall_law_on_lanes(b, m, dt, same);
-    for (std::size_t l = 0; l < m; ++l) {
-      const std::uint32_t e = buf.contact[c0 + l];
-      xi[e] = {b.sx[l], b.sy[l], b.sz[l]};
-      buf.force[c0 + l] = {b.fx[l], b.fy[l], b.fz[l]};
-      buf.torque[c0 + l] = {b.tx[l], b.ty[l], b.tz[l]};
-      max_ratio = std::max(max_ratio, b.overlap[l] / (2.0 * b.r[l]));
-    }
-  }
+  const double max_ratio =
+      core::max_over(runs, core::worth_a_team(contacts, kParallelMin), [&](std::size_t r) {
+        const std::size_t c0 = r * WallLanes::kSize;
+        const std::size_t m = std::min(WallLanes::kSize, contacts - c0);
+        WallLanes b;
+        for (std::size_t l = 0; l < m; ++l) {
+          const std::uint32_t e = buf.contact[c0 + l];
+          const std::uint32_t i = cand.particle[e];
+          put(b.nx, b.ny, b.nz, l, buf.normal[e]);
+          b.overlap[l] = buf.overlap[e];
+          put(b.vx, b.vy, b.vz, l, p.v[i]);
+          put(b.wx, b.wy, b.wz, l, p.w[i]);
+          b.r[l] = p.radius[i];
+          b.m[l] = p.mass[i];
+          if (!same)
+            set_lane_coefficients(b, l, table(p.material[i], walls[cand.wall[e]].material));
+          put(b.sx, b.sy, b.sz, l, xi[e]);
+        }
+        wall_law_on_lanes(b, m, dt, same);
+        double run_max = 0.0;
+        for (std::size_t l = 0; l < m; ++l) {
+          const std::uint32_t e = buf.contact[c0 + l];
+          xi[e] = {b.sx[l], b.sy[l], b.sz[l]};
+          buf.force[c0 + l] = {b.fx[l], b.fy[l], b.fz[l]};
+          buf.torque[c0 + l] = {b.tx[l], b.ty[l], b.tz[l]};
+          run_max = std::max(run_max, b.overlap[l] / (2.0 * b.r[l]));
+        }
+        return run_max;
+      });
 
   // Pass 3: the sums, in candidate order, on one thread: a particle may touch several walls
   // (and wall contacts are few).

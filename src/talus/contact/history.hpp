@@ -98,12 +98,13 @@ class SavedPairs {
     std::fill(xi.begin(), xi.end(), Vec3{});
     slots_.build(p);
     // Each saved pair has its own slot in the list: the entries are independent.
-#pragma omp parallel for schedule(static) if (core::worth_a_team(entries_.size(), 4096))
-    for (const Entry& e : entries_) {
+    const std::size_t n = entries_.size();
+    core::for_each_index(n, core::worth_a_team(n, 4096), [&](std::size_t s) {
+      const Entry& e = entries_[s];
       std::uint32_t a, b;
       if (!slots_.find(static_cast<std::uint32_t>(e.key >> 32), a) ||
           !slots_.find(static_cast<std::uint32_t>(e.key & 0xffffffffu), b))
-        continue;
+        return;
       // The list holds the pair in row min(a, b); in the stored orientation when the lower
       // id has the lower slot.
       const std::uint32_t row = std::min(a, b), partner = std::max(a, b);
@@ -112,7 +113,7 @@ class SavedPairs {
         xi[k] = a < b ? e.xi : -e.xi;
         break;
       }
-    }
+    });
   }
 
   std::size_t size() const { return entries_.size(); }

@@ -2,6 +2,7 @@
 // Work split into contiguous blocks, one per thread, whose results are joined in block order:
 // what makes a parallel pass give the same result on any thread count.
 
+#include <algorithm>
 #include <cstddef>
 
 #include <omp.h>
@@ -14,6 +15,46 @@ namespace talus::core {
 // step of the paper's chute runs some ten loops of a few microseconds each.
 inline bool worth_a_team(std::size_t n, std::size_t min) {
   return n >= min && omp_get_max_threads() > 1;
+}
+
+// Runs body(i) for every i in [0, n): on a team of threads when `on_team`, else as a plain
+// loop on this thread. Not a `parallel for` with an `if` clause: that still calls into
+// libgomp, which takes a futex system call per region even with the clause false (1.16 us a
+// region here, measured; at some ten regions a chute step, 6 % of a one-thread run).
+template <class Body>
+void for_each_index(std::size_t n, bool on_team, Body&& body) {
+  if (!on_team) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) body(i);
+}
+
+// The sum of term(i) over [0, n), as for_each_index runs it.
+template <class T, class Term>
+T sum_over(std::size_t n, bool on_team, Term&& term) {
+  T s{};
+  if (!on_team) {
+    for (std::size_t i = 0; i < n; ++i) s += term(i);
+    return s;
+  }
+#pragma omp parallel for schedule(static) reduction(+ : s)
+  for (std::size_t i = 0; i < n; ++i) s += term(i);
+  return s;
+}
+
+// The largest of term(i) over [0, n) and 0, as for_each_index runs it.
+template <class Term>
+double max_over(std::size_t n, bool on_team, Term&& term) {
+  double m = 0.0;
+  if (!on_team) {
+    for (std::size_t i = 0; i < n; ++i) m = std::max(m, term(i));
+    return m;
+  }
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (std::size_t i = 0; i < n; ++i) m = std::max(m, term(i));
+  return m;
 }
 
 // Runs body(block, lo, hi) on a team of up to `teams` threads, each on one contiguous block

@@ -35,8 +35,7 @@ struct HalfKick {
 inline void half_kick(state::ParticleStore& p, double dt) {
   const std::size_t n = p.size();
   const HalfKick kick(p, dt);
-#pragma omp parallel for schedule(static) if (core::worth_a_team(n, 1024))
-  for (std::size_t i = 0; i < n; ++i) kick(i);
+  core::for_each_index(n, core::worth_a_team(n, 1024), kick);
 }
 
 // The first half kick and the drift in one pass (each particle's state is read and written
@@ -46,11 +45,10 @@ inline void kick_drift(state::ParticleStore& p, double dt) {
   const HalfKick kick(p, dt);
   core::Vec3* const x = p.x.data();
   const core::Vec3* const v = p.v.data();
-#pragma omp parallel for schedule(static) if (core::worth_a_team(n, 1024))
-  for (std::size_t i = 0; i < n; ++i) {
+  core::for_each_index(n, core::worth_a_team(n, 1024), [&](std::size_t i) {
     kick(i);
     x[i] += v[i] * dt;
-  }
+  });
 }
 
 }  // namespace talus::integrate

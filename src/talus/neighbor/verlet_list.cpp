@@ -135,10 +135,10 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   second.resize(first[n]);
   owner.resize(first[n]);
   image.resize(first[n]);
-#pragma omp parallel for schedule(static) if (core::worth_a_team(n, kParallelBuildMin))
-  for (std::size_t i = 0; i < n; ++i)
+  core::for_each_index(n, core::worth_a_team(n, kParallelBuildMin), [&](std::size_t i) {
     std::fill(owner.begin() + first[i], owner.begin() + first[i + 1],
               static_cast<std::uint32_t>(i));
+  });
   for (std::size_t t = 0; t < blocks; ++t) {
     const std::size_t at = first[n * t / blocks];
     for (std::size_t k = 0; k < rows_[t].size(); ++k) {
@@ -165,9 +165,9 @@ bool moved_beyond(const std::vector<Vec3>& x, const std::vector<Vec3>& ref, doub
   const Vec3* const a = x.data();
   const Vec3* const b = ref.data();
   // A count rather than a short-circuit `or`, so that the loop has no branch and vectorises.
-  std::size_t over = 0;
-#pragma omp parallel for schedule(static) reduction(+ : over) if (core::worth_a_team(n, kParallelBuildMin))
-  for (std::size_t i = 0; i < n; ++i) over += core::norm2(a[i] - b[i]) > limit2;
+  const auto over = core::sum_over<std::size_t>(
+      n, core::worth_a_team(n, kParallelBuildMin),
+      [&](std::size_t i) { return static_cast<std::size_t>(core::norm2(a[i] - b[i]) > limit2); });
   return over > 0;
 }
 

@@ -69,14 +69,14 @@ void Simulation::build_lists() {
   pair_buffer_.reset(np, kNearSkinFraction * settings_.skin);
   pair_keys_.resize(np);
   pair_orientation_.resize(np);
-#pragma omp parallel for schedule(static) if (core::worth_a_team(np, contact::kParallelMin))
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
-      const std::uint32_t a = particles_.id[i], b = particles_.id[list_.second[k]];
-      pair_keys_[k] = contact::pair_key(a, b);
-      pair_orientation_[k] = contact::pair_orientation(a, b);
-    }
-  }
+  core::for_each_index(
+      particles_.size(), core::worth_a_team(np, contact::kParallelMin), [&](std::size_t i) {
+        for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
+          const std::uint32_t a = particles_.id[i], b = particles_.id[list_.second[k]];
+          pair_keys_[k] = contact::pair_key(a, b);
+          pair_orientation_[k] = contact::pair_orientation(a, b);
+        }
+      });
   wall_cand_.build(particles_, walls_, wall_active_, settings_.skin);
   wall_buffer_.reset(wall_cand_.size());
   wall_orientation_.assign(wall_cand_.size(), 1.0);
@@ -161,11 +161,10 @@ void Simulation::restore(core::ArchiveReader& in) {
 
 void Simulation::compute_forces(double spring_dt) {
   const std::size_t n = particles_.size();
-#pragma omp parallel for schedule(static) if (core::worth_a_team(n, contact::kParallelMin))
-  for (std::size_t i = 0; i < n; ++i) {
+  core::for_each_index(n, core::worth_a_team(n, contact::kParallelMin), [&](std::size_t i) {
     particles_.f[i] = settings_.gravity * particles_.mass[i];
     particles_.t[i] = {};
-  }
+  });
   contact::ContactStats pair, wall;
   {
     ScopedPhase timer(times_, Phase::kPairForces);
@@ -196,9 +195,9 @@ void Simulation::check_state(double step_overlap) const {
   };
   // Checked on all threads, as counts (no branch, so the loops vectorise); the first bad
   // particle is then found and named on one.
-  std::size_t bad = 0;
-#pragma omp parallel for schedule(static) reduction(+ : bad) if (core::worth_a_team(p.size(), contact::kParallelMin))
-  for (std::size_t i = 0; i < p.size(); ++i) bad += !finite(i);
+  const auto bad = core::sum_over<std::size_t>(
+      p.size(), core::worth_a_team(p.size(), contact::kParallelMin),
+      [&](std::size_t i) { return static_cast<std::size_t>(!finite(i)); });
   for (std::size_t i = 0; bad > 0 && i < p.size(); ++i) {
     if (!finite(i))
       throw core::SimulationError(fmt::format(
@@ -211,11 +210,12 @@ void Simulation::check_state(double step_overlap) const {
     return !settings_.box.periodic[a] &&
            (p.x[i][a] < settings_.domain_lo[a] || p.x[i][a] > settings_.domain_hi[a]);
   };
-  std::size_t out = 0;
-#pragma omp parallel for schedule(static) reduction(+ : out) if (domain && core::worth_a_team(p.size(), contact::kParallelMin))
-  for (std::size_t i = 0; i < (domain ? p.size() : 0); ++i)
-    out += static_cast<std::size_t>(outside(i, 0)) | static_cast<std::size_t>(outside(i, 1)) |
-           static_cast<std::size_t>(outside(i, 2));
+  const auto out = core::sum_over<std::size_t>(
+      domain ? p.size() : 0, core::worth_a_team(p.size(), contact::kParallelMin),
+      [&](std::size_t i) {
+        return static_cast<std::size_t>(outside(i, 0)) | static_cast<std::size_t>(outside(i, 1)) |
+               static_cast<std::size_t>(outside(i, 2));
+      });
   const bool all_inside = out == 0;
   for (std::size_t i = 0; !all_inside && i < p.size(); ++i) {
     for (int a = 0; a < 3; ++a) {

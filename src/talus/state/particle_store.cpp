@@ -37,8 +37,8 @@ void compact(std::vector<T>& a, const std::vector<char>& flag) {
 template <class T>
 void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
   tmp.resize(a.size());
-#pragma omp parallel for schedule(static) if (core::worth_a_team(a.size(), 4096))
-  for (std::size_t s = 0; s < a.size(); ++s) tmp[s] = a[order[s]];
+  core::for_each_index(a.size(), core::worth_a_team(a.size(), 4096),
+                       [&](std::size_t s) { tmp[s] = a[order[s]]; });
   a.swap(tmp);
 }
 }  // namespace

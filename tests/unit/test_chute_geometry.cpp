@@ -157,3 +157,57 @@ TEST(Chute, GravityFrameAndPlaces) {
   EXPECT_EQ(chute.classify({-0.01, 0.0, 0.01}, 0.001), geometry::Place::kBehindUpperEnd);
   EXPECT_NEAR(chute.height_above_base({0.5, 0.0, 0.01}), 0.01, 1e-15);
 }
+
+// inside_margin is how far a centre may move and stay inside (the exit check skips beads with
+// more margin than they can have moved). Against rays in 500 directions from random points:
+// no point along a ray within the margin is outside (the bound holds), and some point at 1.25
+// margins is (the bound is not loose: within the rims it is the exact distance).
+TEST(Chute, InsideMarginIsHowFarACentreMayMoveAndStayInside) {
+  const double r = 0.0015;
+  std::vector<Vec3> dirs;
+  const int nd = 500;
+  for (int k = 0; k < nd; ++k) {  // a Fibonacci sphere
+    const double z = 1.0 - 2.0 * (k + 0.5) / nd, rho = std::sqrt(1.0 - z * z);
+    const double phi = k * core::kPi * (3.0 - std::sqrt(5.0));
+    dirs.push_back({rho * std::cos(phi), rho * std::sin(phi), z});
+  }
+  for (const CrossSection& c :
+       {CrossSection::semicircle(0.075), CrossSection::rectangle(0.1, 0.05),
+        CrossSection::vee(30.0, 0.05), CrossSection::trapezoid(0.04, 20.0, 0.05)}) {
+    SCOPED_TRACE(c.shape());
+    geometry::ChuteSpec spec;
+    spec.length = 0.2;
+    spec.section = std::make_shared<CrossSection>(c);
+    spec.base = std::make_shared<geometry::BaseProfile>(geometry::BaseProfile::straight());
+    const geometry::Chute chute(spec);
+    const double hw = c.half_width(c.depth());
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int positive = 0;
+    for (int k = 0; k < 400; ++k) {
+      const Vec3 x{-2 * r + (spec.length + 4 * r) * u(rng), (hw + 2 * r) * (2 * u(rng) - 1),
+                   -2 * r + (c.depth() + 4 * r) * u(rng)};
+      const double m = chute.inside_margin(x, r);
+      if (m <= 0.0) continue;
+      ++positive;
+      ASSERT_EQ(chute.classify(x, r), geometry::Place::kInside);
+      bool out_beyond = false;
+      for (const Vec3& d : dirs) {
+        for (int j = 1; j <= 8; ++j)
+          ASSERT_EQ(chute.classify(x + d * (m * j / 8.0 * (1.0 - 1e-9)), r),
+                    geometry::Place::kInside)
+              << "at " << x.x << " " << x.y << " " << x.z << " margin " << m;
+        out_beyond =
+            out_beyond || chute.classify(x + d * (1.25 * m), r) != geometry::Place::kInside;
+      }
+      EXPECT_TRUE(out_beyond) << "margin " << m << " at " << x.x << " " << x.y << " " << x.z;
+    }
+    EXPECT_GT(positive, 100);
+  }
+  // On a curved base no bound is known: every bead is classified.
+  geometry::ChuteSpec spec;
+  spec.length = 1.0;
+  spec.section = std::make_shared<CrossSection>(CrossSection::semicircle(0.075));
+  spec.base = std::make_shared<geometry::BaseProfile>(geometry::BaseProfile::arc(2.0, true, 1.0));
+  EXPECT_EQ(geometry::Chute(spec).inside_margin({0.5, 0.0, 0.03}, r), 0.0);
+}

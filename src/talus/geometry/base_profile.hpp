@@ -17,6 +17,7 @@ class BaseProfile {
   static BaseProfile polyline(std::vector<std::pair<double, double>> points);
 
   const std::string& kind() const { return kind_; }
+  bool is_straight() const { return radius_ <= 0.0 && points_.empty(); }
   // A straight base answers inline: the exit check asks for every bead at every step.
   double elevation(double s) const {
     return radius_ <= 0.0 && points_.empty() ? 0.0 : curved_elevation(s);

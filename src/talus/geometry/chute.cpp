@@ -1,5 +1,6 @@
 #include "talus/geometry/chute.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "talus/core/constants.hpp"
@@ -52,6 +53,22 @@ Place Chute::classify(const core::Vec3& x, double radius) const {
     return n >= c.depth() ? Place::kOverRim : Place::kThroughWall;
   if (n < c.wall_height(x.y) - radius) return Place::kThroughWall;
   return Place::kInside;
+}
+
+double Chute::inside_margin(const core::Vec3& x, double radius) const {
+  if (!spec_.base->is_straight() || classify(x, radius) != Place::kInside) return 0.0;
+  if (std::fabs(x.y) > rim_half_width_) return 0.0;
+  // Inside is the intersection of -r <= s <= L, |t| <= rim half width + r and
+  // n >= wall height(t) - r; the distance to its outside is the least distance to the outside
+  // of one of them. On a straight base the last one is a cylinder along s, and its outside lies
+  // below the wall (rim to rim, and level beyond the rims) moved down by r: the distance to
+  // it is the distance from (t, n + r) to the wall, as long as |t| is within the rims (else
+  // the level part beyond a rim may be nearer than the wall).
+  const double to_ends = std::min(x.x + radius, spec_.length - x.x);
+  const double to_side = rim_half_width_ + radius - std::fabs(x.y);
+  const double n = x.z - spec_.base->elevation(x.x);
+  const double to_wall = spec_.section->nearest(x.y, n + radius).distance;
+  return std::max(0.0, std::min({to_ends, to_side, to_wall}));
 }
 
 core::Vec3 Chute::world_s() const {

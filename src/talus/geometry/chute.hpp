@@ -43,6 +43,11 @@ class Chute {
   // Height above the local wall, along n, of a point.
   double height_above_base(const core::Vec3& x) const;
   Place classify(const core::Vec3& x, double radius) const;
+  // How far the centre of a sphere at x may move, in any direction, and still be classified
+  // kInside: a lower bound, 0 when x is not inside, and 0 wherever no cheap bound is known
+  // (a curved base, or beside the section beyond its rim). The exit check classifies only
+  // the spheres that may have gone that far.
+  double inside_margin(const core::Vec3& x, double radius) const;
 
   // Unit vectors of the chute frame's s and n axes in the world (x horizontal, z up), for
   // ballistic flight after the exit.

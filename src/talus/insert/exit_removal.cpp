@@ -15,9 +15,9 @@ void ExitRemoval::update(sim::Simulation& sim) {
   const double L = chute_.spec().length;
   const double dt = sim.settings().time_step;
   flag_.assign(p.size(), 0);
+  choose_watched(sim);
   bool any = false;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.is_fixed(i)) continue;
+  for (const std::uint32_t i : watched_) {
     const geometry::Place place = chute_.classify(p.x[i], p.radius[i]);
     if (place == geometry::Place::kInside) continue;
     if (place == geometry::Place::kPastExit) {
@@ -61,7 +61,32 @@ void ExitRemoval::update(sim::Simulation& sim) {
     flag_[i] = 1;
     any = true;
   }
-  if (any) sim.remove_particles(flag_);
+  if (any) {
+    sim.remove_particles(flag_);
+    watched_at_build_ = kNoBuild;
+  }
+}
+
+void ExitRemoval::choose_watched(const sim::Simulation& sim) {
+  const auto& p = sim.particles();
+  const auto& ref = sim.neighbor_list().positions_at_build();
+  const std::size_t build = sim.neighbor_builds();
+  if (build == watched_at_build_) return;
+  watched_.clear();
+  // Between two builds of the list every bead stays within half the skin of where it was at
+  // the first (the list is rebuilt, before this is asked, at the step a bead goes further).
+  // A bead with more margin than that cannot leave the inside before the next build. Without
+  // the list's positions for these very beads (none built yet, or beads since removed), all
+  // are watched for this step alone.
+  const bool fresh = ref.size() == p.size();
+  const double reach = 0.5 * sim.settings().skin;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fixed(i)) continue;
+    // A hair more than half the skin, for the rounding of margins and displacements.
+    if (fresh && chute_.inside_margin(ref[i], p.radius[i]) * (1.0 - 1e-9) > reach) continue;
+    watched_.push_back(static_cast<std::uint32_t>(i));
+  }
+  watched_at_build_ = fresh ? build : kNoBuild;
 }
 
 void ExitRemoval::save(core::ArchiveWriter& out) const {
@@ -73,6 +98,7 @@ void ExitRemoval::save(core::ArchiveWriter& out) const {
 }
 
 void ExitRemoval::restore(core::ArchiveReader& in) {
+  watched_at_build_ = kNoBuild;
   in.expect_section("exit");
   in.get(release_time_);
   in.get_vector(records_);

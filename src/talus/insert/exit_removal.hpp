@@ -51,6 +51,12 @@ class ExitRemoval : public sim::Updater {
   std::vector<Escape> escapes_;
   std::vector<std::uint32_t> recorded_ids_;  // past the exit, recorded, not yet removed
   std::vector<char> flag_;
+  // The beads to classify until the neighbour list is next built: those that may have left
+  // the inside since, which between builds every bead has moved less than half the skin.
+  std::vector<std::uint32_t> watched_;
+  std::size_t watched_at_build_ = kNoBuild;
+  static constexpr std::size_t kNoBuild = ~std::size_t{0};
+  void choose_watched(const sim::Simulation& sim);
 };
 
 }  // namespace talus::insert

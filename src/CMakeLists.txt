@@ -18,6 +18,7 @@ add_library(talus_lib STATIC
   talus/sweep/sweep_runner.cpp
   talus/sweep/sweep_table.cpp
   talus/sweep/sweep.cpp
+  talus/integrate/velocity_verlet.cpp
   talus/neighbor/cell_grid.cpp
   talus/neighbor/verlet_list.cpp
   talus/neighbor/wall_candidates.cpp

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <limits>
 #include <map>
 #include <numeric>
 #include <random>
@@ -12,6 +13,7 @@
 
 #include "support.hpp"
 #include "talus/contact/history.hpp"
+#include "talus/integrate/velocity_verlet.hpp"
 #include "talus/neighbor/periodic_box.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 
@@ -119,6 +121,40 @@ sim::Simulation agitated_box(int n_side, std::uint32_t seed, std::size_t reorder
 }
 
 }  // namespace
+
+// The list is good while no particle is more than half the skin from where it was at the
+// build. Most steps the rebuild test answers from a bound on the drift (DriftBound) without
+// looking at the particles: after every step of an agitated box, no particle is beyond.
+TEST(VerletList, NoParticleEverStraysBeyondHalfTheSkin) {
+  sim::Simulation s = agitated_box(8, 7);
+  double worst = 0.0;
+  for (int step = 0; step < 2000; ++step) {
+    s.step();
+    const auto& x = s.particles().x;
+    const auto& ref = s.neighbor_list().positions_at_build();
+    ASSERT_EQ(x.size(), ref.size());
+    for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, core::norm(x[i] - ref[i]));
+    ASSERT_LE(worst, 0.5 * s.settings().skin) << "at step " << step;
+  }
+  // Not trivially: the particles came close to the limit, and the list was rebuilt often.
+  EXPECT_GT(worst, 0.45 * s.settings().skin);
+  EXPECT_GT(s.neighbor_builds(), 20u);
+}
+
+TEST(LargestNorm2, IsTheLargestSquaredLengthOrNaN) {
+  std::vector<Vec3> v(1001);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  double want = 0.0;
+  for (Vec3& a : v) {
+    a = {u(rng), u(rng), u(rng)};
+    want = std::max(want, core::norm2(a));
+  }
+  EXPECT_EQ(integrate::largest_norm2(v), want);
+  EXPECT_EQ(integrate::largest_norm2({}), 0.0);
+  v[500].y = -std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(integrate::largest_norm2(v)));
+}
 
 TEST(VerletList, NeverMissesAContactAcrossManyRebuilds) {
   sim::Simulation s = agitated_box(8, 7);

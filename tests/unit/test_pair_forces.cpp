@@ -178,7 +178,9 @@ TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {
 TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
   // A loose heap whose beads random-walk for many steps without a list rebuild: the loop that
   // looks only at the pairs found near (and at all of them when some bead has moved half the
-  // near skin) gives, step by step, the forces and springs of a loop over every listed pair.
+  // near skin) gives, step by step, the forces and springs of a loop over every listed pair:
+  // both when it measures how far the beads have moved and when it is told a bound on each
+  // step's drift instead (then it measures only once the bounds add up to the limit).
   state::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
   table.set(0, 0, {0.9, 0.3, 0.05});
   std::mt19937 rng(5);
@@ -195,30 +197,44 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
   const double skin = 1e-3;
   neighbor::VerletList list;
   list.build(p, skin);
-  std::vector<Vec3> xi_near(list.pair_count()), xi_all(list.pair_count());
-  contact::PairBuffer near, all;
+  std::vector<Vec3> xi_near(list.pair_count()), xi_all(list.pair_count()),
+      xi_bounded(list.pair_count());
+  contact::PairBuffer near, all, bounded;
   near.reset(list.pair_count(), 0.2 * skin);
+  bounded.reset(list.pair_count(), 0.2 * skin);
   all.reset(list.pair_count(), 0.0);  // no near skin: every pair at every step
   const double dt = 1e-5;
   std::size_t contact_steps = 0;
   // Each bead drifts its own way by up to 5 um a step, so that pairs close in steadily.
   std::vector<Vec3> drift(p.size());
-  for (Vec3& d : drift) d = Vec3{u(rng), u(rng), u(rng)} * 2.9e-6;
+  double step_bound = 0.0;
+  for (Vec3& d : drift) {
+    d = Vec3{u(rng), u(rng), u(rng)} * 2.9e-6;
+    step_bound = std::max(step_bound, core::norm(d));
+  }
   std::size_t full_passes = 0;
   for (int step = 0; step < 200 && !list.needs_rebuild(p); ++step) {
     for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += drift[i];
     const std::vector<std::uint32_t> near_before = near.near;
+    for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
+    const auto bounded_got =
+        contact::pair_forces(p, list, table, xi_bounded, bounded, dt, nullptr, step_bound);
+    const std::vector<Vec3> bounded_f = p.f, bounded_t = p.t;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
     const auto got = contact::pair_forces(p, list, table, xi_near, near, dt);
     const std::vector<Vec3> f = p.f, t = p.t;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
     const auto want = contact::pair_forces(p, list, table, xi_all, all, dt);
     ASSERT_EQ(got.contacts, want.contacts) << "step " << step;
+    ASSERT_EQ(bounded_got.contacts, want.contacts) << "step " << step;
     for (std::size_t i = 0; i < p.size(); ++i) {
       ASSERT_EQ(f[i], p.f[i]) << "step " << step << " slot " << i;
       ASSERT_EQ(t[i], p.t[i]) << "step " << step << " slot " << i;
+      ASSERT_EQ(bounded_f[i], p.f[i]) << "step " << step << " slot " << i;
+      ASSERT_EQ(bounded_t[i], p.t[i]) << "step " << step << " slot " << i;
     }
     ASSERT_EQ(xi_near, xi_all) << "step " << step;
+    ASSERT_EQ(xi_bounded, xi_all) << "step " << step;
     ASSERT_LT(near.near.size(), list.pair_count()) << "step " << step;
     contact_steps += want.contacts;
     full_passes += near.near != near_before;

@@ -28,6 +28,7 @@ Vec3 separation(const state::ParticleStore& p, const neighbor::VerletList& list,
 // never were, or the particles changed).
 bool near_pairs_stale(const state::ParticleStore& p, const PairBuffer& buf, double limit) {
   if (!buf.near_fresh || buf.near_at.size() != p.size()) return true;
+  if (buf.near_drift.surely_within(limit)) return false;
   return neighbor::moved_beyond(p.x, buf.near_at, limit);
 }
 
@@ -268,6 +269,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   if (near_pairs_stale(p, buf, 0.499 * buf.near_skin)) {
     find_contacts<kPeriodic, true>(p, list, xi, buf, shifts);
     buf.near_at = p.x;
+    buf.near_drift.reset();
     buf.near_fresh = true;
   } else {
     find_contacts<kPeriodic, false>(p, list, xi, buf, shifts);
@@ -284,7 +286,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   const state::PairCoefficients* const same =
       table.materials().size() == 1 ? &table(0, 0) : nullptr;
   const double max_ratio =
-      core::max_over(runs, core::worth_a_team(p.size(), kParallelMin), [&](std::size_t r) {
+      core::max_over<double>(runs, core::worth_a_team(p.size(), kParallelMin), [&](std::size_t r) {
         const std::size_t c0 = r * Lanes::kSize;
         const std::size_t m = std::min(Lanes::kSize, nc - c0);
         Lanes b;
@@ -376,7 +378,8 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
 
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
-                         double dt, const std::array<Vec3, 27>* shifts) {
+                         double dt, const std::array<Vec3, 27>* shifts, double moved) {
+  buf.near_drift.add(moved);
   return shifts ? pair_loop<true>(p, list, table, xi, buf, dt, shifts)
                 : pair_loop<false>(p, list, table, xi, buf, dt, nullptr);
 }
@@ -433,7 +436,7 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
       table.materials().size() == 1 ? &table(0, 0) : nullptr;
   const std::size_t runs = (contacts + WallLanes::kSize - 1) / WallLanes::kSize;
   const double max_ratio =
-      core::max_over(runs, core::worth_a_team(contacts, kParallelMin), [&](std::size_t r) {
+      core::max_over<double>(runs, core::worth_a_team(contacts, kParallelMin), [&](std::size_t r) {
         const std::size_t c0 = r * WallLanes::kSize;
         const std::size_t m = std::min(WallLanes::kSize, contacts - c0);
         WallLanes b;

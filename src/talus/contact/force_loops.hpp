@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -54,6 +55,7 @@ struct PairBuffer {
   std::vector<std::uint32_t> near;
   std::vector<Vec3> near_at;
   bool near_fresh = false;
+  neighbor::DriftBound near_drift;  // since near_at (pair_forces' `moved`)
   // Per contact: the listed pair, then the law's results, one array per component (the law
   // writes them a vector register at a time).
   std::vector<std::uint32_t> pair;
@@ -70,6 +72,7 @@ struct PairBuffer {
     near_skin = near_pair_skin;
     touching.assign(n, 1);
     near_fresh = false;
+    near_drift.forget();
   }
 };
 
@@ -103,10 +106,13 @@ struct ContactStats {
 // Forces between particles. xi is the pair history, parallel to the list's pairs; a pair
 // that is not touching has its spring reset to zero (the contact opened). `shifts` are the
 // periodic image shifts by image code (all zero without periodic axes). `buf` must be reset
-// whenever the list is rebuilt.
+// whenever the list is rebuilt. `moved`: how far any particle may have moved since the last
+// call with this buffer, which spares a pass over the particles to tell whether the near
+// pairs are still good (infinity: unknown).
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
-                         double dt, const std::array<Vec3, 27>* shifts = nullptr);
+                         double dt, const std::array<Vec3, 27>* shifts = nullptr,
+                         double moved = std::numeric_limits<double>::infinity());
 
 // Forces between particles and walls; xi parallel to the candidates.
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,

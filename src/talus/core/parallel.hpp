@@ -44,10 +44,10 @@ T sum_over(std::size_t n, bool on_team, Term&& term) {
   return s;
 }
 
-// The largest of term(i) over [0, n) and 0, as for_each_index runs it.
-template <class Term>
-double max_over(std::size_t n, bool on_team, Term&& term) {
-  double m = 0.0;
+// The largest of term(i) over [0, n) and T{}, as for_each_index runs it.
+template <class T, class Term>
+T max_over(std::size_t n, bool on_team, Term&& term) {
+  T m{};
   if (!on_team) {
     for (std::size_t i = 0; i < n; ++i) m = std::max(m, term(i));
     return m;

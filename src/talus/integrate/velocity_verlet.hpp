@@ -3,6 +3,8 @@
 // old forces, a drift, new forces, and a second half kick. Spheres only, so the angular
 // velocity is kicked with the scalar inverse inertia 1 / (2/5 m R^2).
 
+#include <span>
+
 #include "talus/core/parallel.hpp"
 #include "talus/state/particle_store.hpp"
 
@@ -50,5 +52,9 @@ inline void kick_drift(state::ParticleStore& p, double dt) {
     x[i] += v[i] * dt;
   });
 }
+
+// The largest |v|^2 (0 for none): after a drift by dt, no particle has moved further than
+// its square root times dt. (A NaN velocity gives a NaN.)
+double largest_norm2(std::span<const core::Vec3> v);
 
 }  // namespace talus::integrate

@@ -20,6 +20,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   skin_ = skin;
   ++builds_;
   x_at_build_ = p.x;
+  drift_.reset();
   first.assign(n + 1, 0);
   second.clear();
   owner.clear();
@@ -156,6 +157,7 @@ double VerletList::cutoff(const state::ParticleStore& p, double skin) {
 
 bool VerletList::needs_rebuild(const state::ParticleStore& p) const {
   if (p.size() != x_at_build_.size()) return true;
+  if (drift_.surely_within(0.5 * skin_)) return false;
   return moved_beyond(p.x, x_at_build_, 0.5 * skin_);
 }
 

@@ -7,12 +7,31 @@
 // count. It stays valid until some particle has moved more than half the skin since the build.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "talus/neighbor/cell_grid.hpp"
 #include "talus/state/particle_store.hpp"
 
 namespace talus::neighbor {
+
+// A bound on how far any particle has moved since some reference positions: the sum over
+// the steps since of the largest step, |v|max dt. While it is well under a limit, no particle
+// can be beyond it, and the exact test (moved_beyond, a pass over all particles) is not
+// needed; its answer decides once the bound comes near. "Well under" is 0.9 of the limit: the
+// positions' rounding adds at most an ulp of a coordinate a step, which for coordinates
+// within 1000 m would take 10^8 steps to fill the tenth left of a 0.1 mm limit.
+// The bound starts unknown (infinite), as after anything that moves particles otherwise.
+class DriftBound {
+ public:
+  void reset() { moved_ = 0.0; }  // at the reference positions
+  void forget() { moved_ = std::numeric_limits<double>::infinity(); }
+  void add(double step) { moved_ += step; }
+  bool surely_within(double limit) const { return moved_ <= 0.9 * limit; }
+
+ private:
+  double moved_ = std::numeric_limits<double>::infinity();
+};
 
 // Below this many particles the list is built on one thread.
 inline constexpr std::size_t kParallelBuildMin = 4096;
@@ -21,6 +40,11 @@ class VerletList {
  public:
   void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {});
   bool needs_rebuild(const state::ParticleStore& p) const;
+  // Every particle has moved at most `step` since the last call (a drift step).
+  void moved_at_most(double step) { drift_.add(step); }
+  // The particles are no longer where the drift bound thinks (the list was built from other
+  // positions than theirs): needs_rebuild measures until the next build.
+  void forget_drift() { drift_.forget(); }
   // The largest pair cut-off, 2 R_max + skin: the width of the grid's cells. Particles put in
   // the cell order of a grid of this width (CellGrid::items) are searched on half the stencil.
   static double cutoff(const state::ParticleStore& p, double skin);
@@ -40,6 +64,7 @@ class VerletList {
  private:
   double skin_ = 0.0;
   std::vector<state::Vec3> x_at_build_;
+  DriftBound drift_;  // since the build
   CellGrid grid_;
   std::vector<std::vector<std::uint64_t>> found_;  // per thread: one row's partners
   std::vector<std::vector<std::uint64_t>> rows_;   // per thread: its block of rows

@@ -146,6 +146,7 @@ void Simulation::restore(core::ArchiveReader& in) {
     std::swap(particles_.x, x_ref);
     build_lists();
     std::swap(particles_.x, x_ref);
+    list_.forget_drift();
     if (pair_keys_ != keys || wall_cand_.key != cand_key)
       throw core::ArchiveError("the contact lists do not rebuild as saved");
   } else {
@@ -169,7 +170,8 @@ void Simulation::compute_forces(double spring_dt) {
   {
     ScopedPhase timer(times_, Phase::kPairForces);
     pair = contact::pair_forces(particles_, list_, table_, pair_xi_, pair_buffer_, spring_dt,
-                                settings_.box.any() ? &shifts_ : nullptr);
+                                settings_.box.any() ? &shifts_ : nullptr, drift_);
+    drift_ = std::numeric_limits<double>::infinity();
   }
   {
     ScopedPhase timer(times_, Phase::kWallForces);
@@ -273,7 +275,12 @@ void Simulation::step() {
   const double t_new = static_cast<double>(step_ + 1) * dt;
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
+    // No particle moved further than the fastest did: the neighbour and near-pair tests
+    // need no pass over the particles until these bounds add up to their limits.
     integrate::kick_drift(particles_, dt);
+    const double moved = std::sqrt(integrate::largest_norm2(particles_.v)) * dt;
+    list_.moved_at_most(moved);
+    drift_ = moved;
   }
   {
     // Updaters: a gate whose time has come is removed.

@@ -4,6 +4,7 @@
 // and the explicit updaters (add, remove) change it.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "talus/core/archive.hpp"
@@ -138,6 +139,9 @@ class Simulation {
   bool topology_changed_ = true;
   std::size_t contacts_ = 0;
   double max_overlap_ratio_ = 0.0;
+  // How far any particle moved in this step's drift (for the pair loop's near pairs);
+  // infinity once used, or when unknown.
+  double drift_ = std::numeric_limits<double>::infinity();
   PhaseTimes times_;
 };
 

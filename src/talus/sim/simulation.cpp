@@ -4,10 +4,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "talus/core/error.hpp"
+#include "talus/core/vector_clones.hpp"
 
 #include "talus/integrate/velocity_verlet.hpp"
 
@@ -181,8 +184,30 @@ void Simulation::compute_forces(double spring_dt) {
   contacts_ = pair.contacts + wall.contacts;
   const double step_overlap = std::max(pair.max_overlap_ratio, wall.max_overlap_ratio);
   max_overlap_ratio_ = std::max(max_overlap_ratio_, step_overlap);
+  // The checks of the state the step made count with the integration.
+  ScopedPhase timer(times_, Phase::kIntegrate);
   check_state(step_overlap);
 }
+
+namespace {
+
+// Of the particles in [a, b): how many have a non-finite position, velocity or force (low 32
+// bits) and how many are outside [lo, hi] along some axis (high 32 bits). One sum is finite
+// exactly when all its terms are (barring overflow, also caught), and a finite s is the one
+// with s - s == 0. No branch: the loop vectorises.
+TALUS_VECTOR_CLONES std::uint64_t count_bad_state(const Vec3* x, const Vec3* v, const Vec3* f,
+                                                  std::size_t a, std::size_t b, Vec3 lo, Vec3 hi) {
+  std::uint64_t non_finite = 0, outside = 0;
+  for (std::size_t i = a; i < b; ++i) {
+    const double s = x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z + f[i].x + f[i].y + f[i].z;
+    non_finite += !(s - s == 0.0);
+    outside += (x[i].x < lo.x) + (x[i].x > hi.x) + (x[i].y < lo.y) + (x[i].y > hi.y) +
+               (x[i].z < lo.z) + (x[i].z > hi.z);
+  }
+  return non_finite | outside << 32;
+}
+
+}  // namespace
 
 void Simulation::check_state(double step_overlap) const {
   const auto& p = particles_;
@@ -195,40 +220,38 @@ void Simulation::check_state(double step_overlap) const {
     return std::isfinite(p.x[i].x + p.x[i].y + p.x[i].z + p.v[i].x + p.v[i].y + p.v[i].z +
                          p.f[i].x + p.f[i].y + p.f[i].z);
   };
-  // Checked on all threads, as counts (no branch, so the loops vectorise); the first bad
-  // particle is then found and named on one.
-  const auto bad = core::sum_over<std::size_t>(
-      p.size(), core::worth_a_team(p.size(), contact::kParallelMin),
-      [&](std::size_t i) { return static_cast<std::size_t>(!finite(i)); });
-  for (std::size_t i = 0; bad > 0 && i < p.size(); ++i) {
+  const bool domain = !(settings_.domain_lo == settings_.domain_hi);
+  // Checked on all threads, as counts in one vectorised pass; the first bad particle is then
+  // found and named on one.
+  Vec3 lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    const bool checked = domain && !settings_.box.periodic[a];
+    lo[a] = checked ? settings_.domain_lo[a] : -std::numeric_limits<double>::infinity();
+    hi[a] = checked ? settings_.domain_hi[a] : std::numeric_limits<double>::infinity();
+  }
+  const int teams = core::worth_a_team(p.size(), contact::kParallelMin) ? omp_get_max_threads() : 1;
+  std::atomic<std::uint64_t> counts{0};
+  core::in_blocks(p.size(), teams, [&](std::size_t, std::size_t a, std::size_t b) {
+    counts += count_bad_state(p.x.data(), p.v.data(), p.f.data(), a, b, lo, hi);
+  });
+  const bool bad = (counts & 0xffffffffu) != 0;
+  for (std::size_t i = 0; bad && i < p.size(); ++i) {
     if (!finite(i))
       throw core::SimulationError(fmt::format(
           "t = {:.9g} s: particle {} has a non-finite position, velocity or force (at {}, velocity "
           "({:.3g}, {:.3g}, {:.3g}) m/s)",
           t, p.id[i], where(p.x[i]), p.v[i].x, p.v[i].y, p.v[i].z));
   }
-  const bool domain = !(settings_.domain_lo == settings_.domain_hi);
-  auto outside = [&](std::size_t i, int a) {
-    return !settings_.box.periodic[a] &&
-           (p.x[i][a] < settings_.domain_lo[a] || p.x[i][a] > settings_.domain_hi[a]);
-  };
-  const auto out = core::sum_over<std::size_t>(
-      domain ? p.size() : 0, core::worth_a_team(p.size(), contact::kParallelMin),
-      [&](std::size_t i) {
-        return static_cast<std::size_t>(outside(i, 0)) | static_cast<std::size_t>(outside(i, 1)) |
-               static_cast<std::size_t>(outside(i, 2));
-      });
-  const bool all_inside = out == 0;
+  auto outside = [&](std::size_t i, int a) { return p.x[i][a] < lo[a] || p.x[i][a] > hi[a]; };
+  const bool all_inside = (counts >> 32) == 0;
   for (std::size_t i = 0; !all_inside && i < p.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
-      const double lo = settings_.domain_lo[a];
-      const double hi = settings_.domain_hi[a];
       if (outside(i, a))
         throw core::SimulationError(fmt::format(
             "t = {:.9g} s: particle {} left the domain at {} ({} outside [{:.6g}, {:.6g}] m, "
             "simulation.domain), velocity ({:.3g}, {:.3g}, {:.3g}) m/s: it passed through a "
             "wall or was flung off",
-            t, p.id[i], where(p.x[i]), "xyz"[a], lo, hi, p.v[i].x, p.v[i].y, p.v[i].z));
+            t, p.id[i], where(p.x[i]), "xyz"[a], lo[a], hi[a], p.v[i].x, p.v[i].y, p.v[i].z));
     }
   }
   if (step_overlap <= settings_.max_overlap) return;

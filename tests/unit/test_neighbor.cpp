@@ -141,19 +141,35 @@ TEST(VerletList, NoParticleEverStraysBeyondHalfTheSkin) {
   EXPECT_GT(s.neighbor_builds(), 20u);
 }
 
-TEST(LargestNorm2, IsTheLargestSquaredLengthOrNaN) {
-  std::vector<Vec3> v(1001);
+// What bounds the drift: kick_drift's largest |v|^2, on one thread and on several, with a NaN
+// velocity (which must not pass for a small one).
+TEST(KickDrift, ReturnsTheLargestSquaredSpeedItDriftedWith) {
+  state::ParticleStore p;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-2.0, 2.0);
-  double want = 0.0;
-  for (Vec3& a : v) {
-    a = {u(rng), u(rng), u(rng)};
-    want = std::max(want, core::norm2(a));
+  for (int k = 0; k < 5001; ++k) {
+    state::ParticleInit in;
+    in.radius = 1e-3;
+    in.velocity = {u(rng), u(rng), u(rng)};
+    p.add(in, 2500.0);
+    p.f.back() = Vec3{u(rng), u(rng), u(rng)} * 1e-3;
   }
-  EXPECT_EQ(integrate::largest_norm2(v), want);
-  EXPECT_EQ(integrate::largest_norm2({}), 0.0);
-  v[500].y = -std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(std::isnan(integrate::largest_norm2(v)));
+  const int threads = omp_get_max_threads();
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    state::ParticleStore q = p;
+    const double got = integrate::kick_drift(q, 1e-5);
+    double want = 0.0;
+    for (const Vec3& v : q.v) want = std::max(want, core::norm2(v));
+    EXPECT_EQ(got, want) << t << " threads";
+    EXPECT_GT(want, 3.0);
+    q.v[2500].y = -std::numeric_limits<double>::quiet_NaN();
+    q.f[2500] = {};
+    EXPECT_TRUE(std::isnan(integrate::kick_drift(q, 1e-5))) << t << " threads";
+  }
+  omp_set_num_threads(threads);
+  state::ParticleStore none;
+  EXPECT_EQ(integrate::kick_drift(none, 1e-5), 0.0);
 }
 
 TEST(VerletList, NeverMissesAContactAcrossManyRebuilds) {

@@ -1,22 +1,67 @@
 #include "talus/integrate/velocity_verlet.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <vector>
+
+#include <omp.h>
 
 #include "talus/core/vector_clones.hpp"
 
 namespace talus::integrate {
 
-// The maximum is taken over the bits: doubles >= 0 are ordered as the signed 64-bit integers
-// they read as (a NaN, its sign bit cleared, reads as beyond all of them and comes back a
-// NaN), and an integer maximum vectorises where a double one, with its NaN rules, does not.
-TALUS_VECTOR_CLONES double largest_norm2(std::span<const core::Vec3> v) {
+namespace {
+
+// The kicks run over blocks of particles, each block in a function compiled for the wide
+// vector units (TALUS_VECTOR_CLONES): the loops are streams over the particle arrays.
+constexpr std::size_t kTeamMin = 1024;
+
+int teams_for(std::size_t n) { return core::worth_a_team(n, kTeamMin) ? omp_get_max_threads() : 1; }
+
+// |v|^2 as the bits of a double >= 0, which are ordered as the signed 64-bit integers they
+// read as (a NaN, its sign bit cleared, reads as beyond all of them and comes back a NaN):
+// an integer maximum vectorises where a double one, with its NaN rules, does not.
+std::int64_t norm2_bits(const core::Vec3& u) {
+  return std::bit_cast<std::int64_t>(core::norm2(u)) & INT64_MAX;
+}
+
+TALUS_VECTOR_CLONES void kick_block(const HalfKick& kick, std::size_t lo, std::size_t hi) {
+  // TALUS_IVDEP: the particle arrays do not overlap.
+  TALUS_IVDEP
+  for (std::size_t i = lo; i < hi; ++i) kick(i);
+}
+
+TALUS_VECTOR_CLONES std::int64_t kick_drift_block(const HalfKick& kick, core::Vec3* x, double dt,
+                                                  std::size_t lo, std::size_t hi) {
   std::int64_t most = 0;
-  for (const core::Vec3& u : v) {
-    const std::int64_t b = std::bit_cast<std::int64_t>(core::norm2(u)) & INT64_MAX;
+  TALUS_IVDEP
+  for (std::size_t i = lo; i < hi; ++i) {
+    kick(i);
+    x[i] += kick.v[i] * dt;
+    const std::int64_t b = norm2_bits(kick.v[i]);
     most = b > most ? b : most;
   }
-  return std::bit_cast<double>(most);
+  return most;
+}
+
+}  // namespace
+
+void half_kick(state::ParticleStore& p, double dt) {
+  const HalfKick kick(p, dt);
+  core::in_blocks(p.size(), teams_for(p.size()),
+                  [&](std::size_t, std::size_t lo, std::size_t hi) { kick_block(kick, lo, hi); });
+}
+
+double kick_drift(state::ParticleStore& p, double dt) {
+  const HalfKick kick(p, dt);
+  const int teams = teams_for(p.size());
+  std::int64_t block_most[64] = {};
+  const std::size_t blocks = core::in_blocks(
+      p.size(), std::min(teams, 64), [&](std::size_t t, std::size_t lo, std::size_t hi) {
+        block_most[t] = kick_drift_block(kick, p.x.data(), dt, lo, hi);
+      });
+  return std::bit_cast<double>(*std::max_element(block_most, block_most + blocks));
 }
 
 }  // namespace talus::integrate

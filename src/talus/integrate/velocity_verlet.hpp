@@ -3,8 +3,6 @@
 // old forces, a drift, new forces, and a second half kick. Spheres only, so the angular
 // velocity is kicked with the scalar inverse inertia 1 / (2/5 m R^2).
 
-#include <span>
-
 #include "talus/core/parallel.hpp"
 #include "talus/state/particle_store.hpp"
 
@@ -34,27 +32,12 @@ struct HalfKick {
   double h;
 };
 
-inline void half_kick(state::ParticleStore& p, double dt) {
-  const std::size_t n = p.size();
-  const HalfKick kick(p, dt);
-  core::for_each_index(n, core::worth_a_team(n, 1024), kick);
-}
+void half_kick(state::ParticleStore& p, double dt);
 
 // The first half kick and the drift in one pass (each particle's state is read and written
-// once, not twice): the same arithmetic as a half kick and then a drift.
-inline void kick_drift(state::ParticleStore& p, double dt) {
-  const std::size_t n = p.size();
-  const HalfKick kick(p, dt);
-  core::Vec3* const x = p.x.data();
-  const core::Vec3* const v = p.v.data();
-  core::for_each_index(n, core::worth_a_team(n, 1024), [&](std::size_t i) {
-    kick(i);
-    x[i] += v[i] * dt;
-  });
-}
-
-// The largest |v|^2 (0 for none): after a drift by dt, no particle has moved further than
-// its square root times dt. (A NaN velocity gives a NaN.)
-double largest_norm2(std::span<const core::Vec3> v);
+// once, not twice): the same arithmetic as a half kick and then a drift. Returns the largest
+// |v|^2 drifted with (0 for no particles, a NaN for a NaN velocity): no particle moved
+// further than its square root times dt.
+double kick_drift(state::ParticleStore& p, double dt);
 
 }  // namespace talus::integrate

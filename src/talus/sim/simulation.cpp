@@ -300,8 +300,7 @@ void Simulation::step() {
     ScopedPhase timer(times_, Phase::kIntegrate);
     // No particle moved further than the fastest did: the neighbour and near-pair tests
     // need no pass over the particles until these bounds add up to their limits.
-    integrate::kick_drift(particles_, dt);
-    const double moved = std::sqrt(integrate::largest_norm2(particles_.v)) * dt;
+    const double moved = std::sqrt(integrate::kick_drift(particles_, dt)) * dt;
     list_.moved_at_most(moved);
     drift_ = moved;
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
-#include <vector>
 
 #include <omp.h>
 
@@ -26,8 +25,9 @@ std::int64_t norm2_bits(const core::Vec3& u) {
   return std::bit_cast<std::int64_t>(core::norm2(u)) & INT64_MAX;
 }
 
+// (TALUS_IVDEP: the particle arrays do not overlap, so GCC need not guard the vector loops
+// with overlap checks, which for this many arrays it gives up on.)
 TALUS_VECTOR_CLONES void kick_block(const HalfKick& kick, std::size_t lo, std::size_t hi) {
-  // TALUS_IVDEP: the particle arrays do not overlap.
   TALUS_IVDEP
   for (std::size_t i = lo; i < hi; ++i) kick(i);
 }
@@ -56,7 +56,7 @@ void half_kick(state::ParticleStore& p, double dt) {
 double kick_drift(state::ParticleStore& p, double dt) {
   const HalfKick kick(p, dt);
   const int teams = teams_for(p.size());
-  std::int64_t block_most[64] = {};
+  std::int64_t block_most[64] = {};  // per block (64 threads at the most here)
   const std::size_t blocks = core::in_blocks(
       p.size(), std::min(teams, 64), [&](std::size_t t, std::size_t lo, std::size_t hi) {
         block_most[t] = kick_drift_block(kick, p.x.data(), dt, lo, hi);

@@ -82,47 +82,67 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
             nf += partner;
           }
         };
+        // The runs of candidate cells of the particle's cell: the same for every particle of
+        // one cell (in cell order, all but the start of the own cell's run, which is the
+        // particle after it), so found once per cell.
+        struct CellRun {
+          std::size_t ca, cb;
+          std::uint8_t code;
+        };
+        CellRun cell_runs[27];
+        std::size_t n_runs = 0;
+        std::size_t runs_of = ~std::size_t{0};  // the cell they are for
         for (std::size_t i = lo; i < hi; ++i) {
           const Vec3 xi = x[i];
           const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
           const std::size_t own = grid_.index(c[0], c[1], c[2]);
           nf = 0;
-          // The 27 cells around as 9 rows along x, wrapped through the period where an axis
-          // is periodic. Cells next to each other along x are next to each other in the grid,
-          // so a row's cells hold one contiguous run of candidates (split where x wraps).
-          for (int dz = -1; dz <= 1; ++dz) {
-            for (int dy = -1; dy <= 1; ++dy) {
-              int cell[3] = {0, c[1] + dy, c[2] + dz}, shift[3] = {0, 0, 0};
-              bool inside = true;
-              for (int a = 1; a < 3; ++a) {
-                if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
-                  if (!box.periodic[a]) inside = false;
-                  shift[a] = cell[a] < 0 ? -1 : 1;
-                  cell[a] -= shift[a] * grid_.dim(a);
+          if (own != runs_of) {
+            runs_of = own;
+            n_runs = 0;
+            // The 27 cells around as 9 rows along x, wrapped through the period where an
+            // axis is periodic. Cells next to each other along x are next to each other in the
+            // grid, so a row's cells hold one contiguous run of candidates (split where x
+            // wraps).
+            for (int dz = -1; dz <= 1; ++dz) {
+              for (int dy = -1; dy <= 1; ++dy) {
+                int cell[3] = {0, c[1] + dy, c[2] + dz}, shift[3] = {0, 0, 0};
+                bool inside = true;
+                for (int a = 1; a < 3; ++a) {
+                  if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
+                    if (!box.periodic[a]) inside = false;
+                    shift[a] = cell[a] < 0 ? -1 : 1;
+                    cell[a] -= shift[a] * grid_.dim(a);
+                  }
                 }
-              }
-              if (!inside) continue;
-              const std::size_t row = grid_.index(0, cell[1], cell[2]);
-              // Cells [xa, xb] of the row without a shift along x, and the wrapped ones.
-              const int xa = std::max(c[0] - 1, 0), xb = std::min(c[0] + 1, nx - 1);
-              struct Run {
-                int a, b, sx;
-              } runs[3] = {{xa, xb, 0}, {nx - 1, nx - 1, -1}, {0, 0, 1}};
-              const bool wrap_lo = c[0] == 0 && box.periodic[0];
-              const bool wrap_hi = c[0] == nx - 1 && box.periodic[0];
-              for (int r = 0; r < 3; ++r) {
-                if ((r == 1 && !wrap_lo) || (r == 2 && !wrap_hi)) continue;
-                std::size_t ca = row + runs[r].a;
-                const std::size_t cb = row + runs[r].b;
-                if (cell_order) {
-                  if (cb < own) continue;
-                  ca = std::max(ca, own);
+                if (!inside) continue;
+                const std::size_t row = grid_.index(0, cell[1], cell[2]);
+                // Cells [xa, xb] of the row without a shift along x, and the wrapped ones.
+                const int xa = std::max(c[0] - 1, 0), xb = std::min(c[0] + 1, nx - 1);
+                struct Run {
+                  int a, b, sx;
+                } runs[3] = {{xa, xb, 0}, {nx - 1, nx - 1, -1}, {0, 0, 1}};
+                const bool wrap_lo = c[0] == 0 && box.periodic[0];
+                const bool wrap_hi = c[0] == nx - 1 && box.periodic[0];
+                for (int r = 0; r < 3; ++r) {
+                  if ((r == 1 && !wrap_lo) || (r == 2 && !wrap_hi)) continue;
+                  std::size_t ca = row + runs[r].a;
+                  const std::size_t cb = row + runs[r].b;
+                  if (cell_order) {
+                    if (cb < own) continue;
+                    ca = std::max(ca, own);
+                  }
+                  cell_runs[n_runs++] = {ca, cb,
+                                         PeriodicBox::image_code(runs[r].sx, shift[1], shift[2])};
                 }
-                std::uint32_t ka = start[ca];
-                if (cell_order && ca == own) ka = static_cast<std::uint32_t>(i + 1);
-                scan(i, ka, start[cb + 1], PeriodicBox::image_code(runs[r].sx, shift[1], shift[2]));
               }
             }
+          }
+          for (std::size_t r = 0; r < n_runs; ++r) {
+            const CellRun& run = cell_runs[r];
+            const std::uint32_t ka =
+                cell_order && run.ca == own ? static_cast<std::uint32_t>(i + 1) : start[run.ca];
+            scan(i, ka, start[run.cb + 1], run.code);
           }
           // Partners in ascending order: the list, and so the force sums, do not depend on the
           // grid's layout. (In cell order they mostly come out sorted already.)

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <omp.h>
-
 #include "talus/contact/hertz_mindlin.hpp"
 #include "talus/contact/mixing.hpp"
 #include "talus/core/parallel.hpp"
@@ -49,7 +47,7 @@ template <bool kPeriodic, bool kAll>
 void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& list,
                    std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts) {
   const std::size_t n = kAll ? list.pair_count() : buf.near.size();
-  const int teams = p.size() >= kParallelMin ? omp_get_max_threads() : 1;
+  const int teams = core::team_for(p.size(), kParallelMin);
   buf.found.resize(static_cast<std::size_t>(teams));
   buf.near_found.resize(static_cast<std::size_t>(teams));
   const double near_skin = buf.near_skin;
@@ -136,6 +134,12 @@ void set_lane_coefficients(L& b, std::size_t l, const state::PairCoefficients& c
   b.beta[l] = c.beta;
   b.friction[l] = c.friction;
   b.rolling[l] = c.rolling_friction;
+}
+
+// The coefficients every contact has when the table holds one material (the usual case, in
+// which the gathers need not copy coefficients into each lane); else null.
+const state::PairCoefficients* only_coefficients(const state::PairTable& table) {
+  return table.materials().size() == 1 ? &table(0, 0) : nullptr;
 }
 
 // Lane l of three component arrays, from a vector.
@@ -283,8 +287,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   // equal shares balance the threads; and each contact's result is the same whichever run
   // and thread it falls in.
   const std::size_t runs = (nc + Lanes::kSize - 1) / Lanes::kSize;
-  const state::PairCoefficients* const same =
-      table.materials().size() == 1 ? &table(0, 0) : nullptr;
+  const state::PairCoefficients* const same = only_coefficients(table);
   const double max_ratio =
       core::max_over<double>(runs, core::worth_a_team(p.size(), kParallelMin), [&](std::size_t r) {
         const std::size_t c0 = r * Lanes::kSize;
@@ -326,7 +329,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   // particle, since a pair's owner comes before its second particle, and the contacts are in
   // the order of their owners.
   const std::size_t n = p.size();
-  const int teams = n >= kParallelMin ? omp_get_max_threads() : 1;
+  const int teams = core::team_for(n, kParallelMin);
   std::vector<std::size_t>& from = buf.block_contacts;  // per block: its first contact
   from.resize(static_cast<std::size_t>(teams) + 1);
   core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
@@ -396,7 +399,7 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   buf.overlap.resize(nc);
 
   // Pass 1: the touching candidates, in candidate order, with their overlap and normal.
-  const int teams = core::worth_a_team(nc, kParallelMin) ? omp_get_max_threads() : 1;
+  const int teams = core::team_for(nc, kParallelMin);
   buf.found.resize(static_cast<std::size_t>(teams));
   const std::size_t blocks =
       core::in_blocks(nc, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
@@ -432,8 +435,7 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   buf.torque.resize(contacts);
 
   // Pass 2: the law, a run of lanes at a time (see pair_loop).
-  const state::PairCoefficients* const same =
-      table.materials().size() == 1 ? &table(0, 0) : nullptr;
+  const state::PairCoefficients* const same = only_coefficients(table);
   const std::size_t runs = (contacts + WallLanes::kSize - 1) / WallLanes::kSize;
   const double max_ratio =
       core::max_over<double>(runs, core::worth_a_team(contacts, kParallelMin), [&](std::size_t r) {

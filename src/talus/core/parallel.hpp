@@ -17,6 +17,12 @@ inline bool worth_a_team(std::size_t n, std::size_t min) {
   return n >= min && omp_get_max_threads() > 1;
 }
 
+// How many threads a block-wise pass over n items gets (in_blocks): all of them when it is
+// worth a team, else 1.
+inline int team_for(std::size_t n, std::size_t min) {
+  return worth_a_team(n, min) ? omp_get_max_threads() : 1;
+}
+
 // Runs body(i) for every i in [0, n): on a team of threads when `on_team`, else as a plain
 // loop on this thread. Not a `parallel for` with an `if` clause: that still calls into
 // libgomp, which takes a futex system call per region even with the clause false (1.16 us a

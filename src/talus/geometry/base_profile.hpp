@@ -18,12 +18,11 @@ class BaseProfile {
 
   const std::string& kind() const { return kind_; }
   bool is_straight() const { return radius_ <= 0.0 && points_.empty(); }
-  // A straight base answers inline: the exit check asks for every bead at every step.
-  double elevation(double s) const {
-    return radius_ <= 0.0 && points_.empty() ? 0.0 : curved_elevation(s);
-  }
+  // A straight base answers inline: the wall's nearest point asks for every touching bead
+  // at every step.
+  double elevation(double s) const { return is_straight() ? 0.0 : curved_elevation(s); }
   double slope(double s) const {  // db/ds
-    return radius_ <= 0.0 && points_.empty() ? 0.0 : curved_slope(s);
+    return is_straight() ? 0.0 : curved_slope(s);
   }
 
  private:

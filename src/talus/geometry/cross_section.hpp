@@ -35,7 +35,7 @@ class CrossSection {
   // Area of the section below height h (the wetted area of a flow h deep), m^2.
   double area_below(double h) const;
   // Height of the wall above the lowest point at transverse position t (the local base).
-  // (A semicircle answers inline: the exit check asks for every bead at every step.)
+  // (A semicircle answers inline: the exit check asks for every watched bead at every step.)
   double wall_height(double t) const {
     if (radius_ > 0.0) {
       const double tc = t < -radius_ ? -radius_ : (t > radius_ ? radius_ : t);

@@ -4,8 +4,6 @@
 #include <bit>
 #include <cstdint>
 
-#include <omp.h>
-
 #include "talus/core/vector_clones.hpp"
 
 namespace talus::integrate {
@@ -15,8 +13,6 @@ namespace {
 // The kicks run over blocks of particles, each block in a function compiled for the wide
 // vector units (TALUS_VECTOR_CLONES): the loops are streams over the particle arrays.
 constexpr std::size_t kTeamMin = 1024;
-
-int teams_for(std::size_t n) { return core::worth_a_team(n, kTeamMin) ? omp_get_max_threads() : 1; }
 
 // |v|^2 as the bits of a double >= 0, which are ordered as the signed 64-bit integers they
 // read as (a NaN, its sign bit cleared, reads as beyond all of them and comes back a NaN):
@@ -49,13 +45,13 @@ TALUS_VECTOR_CLONES std::int64_t kick_drift_block(const HalfKick& kick, core::Ve
 
 void half_kick(state::ParticleStore& p, double dt) {
   const HalfKick kick(p, dt);
-  core::in_blocks(p.size(), teams_for(p.size()),
+  core::in_blocks(p.size(), core::team_for(p.size(), kTeamMin),
                   [&](std::size_t, std::size_t lo, std::size_t hi) { kick_block(kick, lo, hi); });
 }
 
 double kick_drift(state::ParticleStore& p, double dt) {
   const HalfKick kick(p, dt);
-  const int teams = teams_for(p.size());
+  const int teams = core::team_for(p.size(), kTeamMin);
   std::int64_t block_most[64] = {};  // per block (64 threads at the most here)
   const std::size_t blocks = core::in_blocks(
       p.size(), std::min(teams, 64), [&](std::size_t t, std::size_t lo, std::size_t hi) {

@@ -6,8 +6,6 @@
 
 #include <limits>
 
-#include <omp.h>
-
 #include "talus/core/error.hpp"
 #include "talus/core/parallel.hpp"
 
@@ -52,7 +50,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   // Rows are independent: each thread finds those of a contiguous block of particles into
   // its own buffer, and the blocks are joined in order, so the list is the same for any
   // thread count.
-  const int teams = n >= kParallelBuildMin ? omp_get_max_threads() : 1;
+  const int teams = core::team_for(n, kParallelBuildMin);
   found_.resize(static_cast<std::size_t>(teams));
   rows_.resize(static_cast<std::size_t>(teams));
   const std::size_t blocks =

@@ -1,5 +1,4 @@
 #include "talus/sim/simulation.hpp"
-#include "talus/core/parallel.hpp"
 
 #include <fmt/format.h>
 
@@ -10,8 +9,8 @@
 #include <string>
 
 #include "talus/core/error.hpp"
+#include "talus/core/parallel.hpp"
 #include "talus/core/vector_clones.hpp"
-
 #include "talus/integrate/velocity_verlet.hpp"
 
 namespace talus::sim {
@@ -163,7 +162,7 @@ void Simulation::restore(core::ArchiveReader& in) {
   list_.set_builds(builds);
 }
 
-void Simulation::compute_forces(double spring_dt) {
+void Simulation::compute_forces(double spring_dt, double moved) {
   const std::size_t n = particles_.size();
   core::for_each_index(n, core::worth_a_team(n, contact::kParallelMin), [&](std::size_t i) {
     particles_.f[i] = settings_.gravity * particles_.mass[i];
@@ -173,8 +172,7 @@ void Simulation::compute_forces(double spring_dt) {
   {
     ScopedPhase timer(times_, Phase::kPairForces);
     pair = contact::pair_forces(particles_, list_, table_, pair_xi_, pair_buffer_, spring_dt,
-                                settings_.box.any() ? &shifts_ : nullptr, drift_);
-    drift_ = std::numeric_limits<double>::infinity();
+                                settings_.box.any() ? &shifts_ : nullptr, moved);
   }
   {
     ScopedPhase timer(times_, Phase::kWallForces);
@@ -215,11 +213,6 @@ void Simulation::check_state(double step_overlap) const {
   auto where = [](const Vec3& x) {
     return fmt::format("({:.6g}, {:.6g}, {:.6g}) m", x.x, x.y, x.z);
   };
-  // One sum is finite exactly when all its terms are (barring overflow, also caught).
-  auto finite = [&p](std::size_t i) {
-    return std::isfinite(p.x[i].x + p.x[i].y + p.x[i].z + p.v[i].x + p.v[i].y + p.v[i].z +
-                         p.f[i].x + p.f[i].y + p.f[i].z);
-  };
   const bool domain = !(settings_.domain_lo == settings_.domain_hi);
   // Checked on all threads, as counts in one vectorised pass; the first bad particle is then
   // found and named on one.
@@ -229,14 +222,18 @@ void Simulation::check_state(double step_overlap) const {
     lo[a] = checked ? settings_.domain_lo[a] : -std::numeric_limits<double>::infinity();
     hi[a] = checked ? settings_.domain_hi[a] : std::numeric_limits<double>::infinity();
   }
-  const int teams = core::worth_a_team(p.size(), contact::kParallelMin) ? omp_get_max_threads() : 1;
+  const int teams = core::team_for(p.size(), contact::kParallelMin);
   std::atomic<std::uint64_t> counts{0};
   core::in_blocks(p.size(), teams, [&](std::size_t, std::size_t a, std::size_t b) {
     counts += count_bad_state(p.x.data(), p.v.data(), p.f.data(), a, b, lo, hi);
   });
+  // One particle's counts, to name the first bad one.
+  auto one = [&](std::size_t i) {
+    return count_bad_state(p.x.data(), p.v.data(), p.f.data(), i, i + 1, lo, hi);
+  };
   const bool bad = (counts & 0xffffffffu) != 0;
   for (std::size_t i = 0; bad && i < p.size(); ++i) {
-    if (!finite(i))
+    if ((one(i) & 0xffffffffu) != 0)
       throw core::SimulationError(fmt::format(
           "t = {:.9g} s: particle {} has a non-finite position, velocity or force (at {}, velocity "
           "({:.3g}, {:.3g}, {:.3g}) m/s)",
@@ -288,7 +285,7 @@ void Simulation::check_state(double step_overlap) const {
 
 void Simulation::prepare() {
   rebuild_neighbors();
-  compute_forces(0.0);
+  compute_forces(0.0, std::numeric_limits<double>::infinity());
   prepared_ = true;
 }
 
@@ -296,13 +293,13 @@ void Simulation::step() {
   if (!prepared_) prepare();
   const double dt = settings_.time_step;
   const double t_new = static_cast<double>(step_ + 1) * dt;
+  // No particle moved further than the fastest did: the neighbour and near-pair tests need
+  // no pass over the particles until these bounds add up to their limits.
+  double moved = 0.0;
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
-    // No particle moved further than the fastest did: the neighbour and near-pair tests
-    // need no pass over the particles until these bounds add up to their limits.
-    const double moved = std::sqrt(integrate::kick_drift(particles_, dt)) * dt;
+    moved = std::sqrt(integrate::kick_drift(particles_, dt)) * dt;
     list_.moved_at_most(moved);
-    drift_ = moved;
   }
   {
     // Updaters: a gate whose time has come is removed.
@@ -315,7 +312,7 @@ void Simulation::step() {
     ScopedPhase timer(times_, Phase::kNeighbor);
     if (topology_changed_ || list_.needs_rebuild(particles_)) rebuild_neighbors();
   }
-  compute_forces(dt);
+  compute_forces(dt, moved);
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
     integrate::half_kick(particles_, dt);

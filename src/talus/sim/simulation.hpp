@@ -4,7 +4,6 @@
 // and the explicit updaters (add, remove) change it.
 
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 #include "talus/core/archive.hpp"
@@ -108,7 +107,8 @@ class Simulation {
  private:
   void build_lists();
   void reorder_particles();
-  void compute_forces(double spring_dt);
+  // `moved`: how far any particle may have moved since the last call (infinity: unknown).
+  void compute_forces(double spring_dt, double moved);
   // Throws SimulationError, naming the particle(s), position and time, on a non-finite
   // position, velocity or force, or on an overlap beyond settings_.max_overlap.
   void check_state(double step_overlap) const;
@@ -139,9 +139,6 @@ class Simulation {
   bool topology_changed_ = true;
   std::size_t contacts_ = 0;
   double max_overlap_ratio_ = 0.0;
-  // How far any particle moved in this step's drift (for the pair loop's near pairs);
-  // infinity once used, or when unknown.
-  double drift_ = std::numeric_limits<double>::infinity();
   PhaseTimes times_;
 };
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "talus/contact/hertz_mindlin.hpp"
 #include "talus/contact/mixing.hpp"
 #include "talus/core/parallel.hpp"
@@ -30,71 +32,80 @@ bool near_pairs_stale(const state::ParticleStore& p, const PairBuffer& buf, doub
   return neighbor::moved_beyond(p.x, buf.near_at, limit);
 }
 
-// Pass 1: the touching pairs, in list order, into buf.pair. One flat loop, with no branch on
-// the outcome (which is as good as random, and mispredicted would cost more than the test
-// itself): each pair is written at the end of the found ones, and the count advances only if
-// it touches. Each thread scans an equal share and the shares are joined in order. The
-// arrays are read through local pointers: the byte-sized `touching` store may alias
-// anything, and would otherwise make the compiler reload every address.
+// A thread's work in the pair loop, in units of a near pair scanned in pass 1: a contact in
+// passes 2 and 3 costs about three (5 ns against 17 ns, measured on the dense periodic case).
+constexpr std::size_t kContactWeight = 3;
+
+// Pass 1, over the pairs owned by particles [lo, hi): the touching ones, in list order, into
+// the thread's share. One flat loop, with no branch on the outcome (which is as good as random,
+// and mispredicted would cost more than the test itself): each pair is written at the end of
+// the found ones, and the count advances only if it touches. The arrays are read through
+// local pointers: the byte-sized `touching` store may alias anything, and would otherwise
+// make the compiler reload every address.
 //
 // kAll: over every listed pair, also finding the near pairs (gap under buf.near_skin, in
-// list order) into buf.near. Otherwise over the near pairs only: a listed pair that was not
+// list order) into the share. Otherwise over the near pairs only: a listed pair that was not
 // near cannot touch before some particle has moved half the near skin, and then pair_loop
 // looks at all of them again. A pair that is not looked at is not touching, and its spring
 // was zeroed when it was last looked at, so the contacts and springs are exactly those of a
 // pass over every pair.
 template <bool kPeriodic, bool kAll>
 void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& list,
-                   std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts) {
-  const std::size_t n = kAll ? list.pair_count() : buf.near.size();
-  const int teams = core::team_for(p.size(), kParallelMin);
-  buf.found.resize(static_cast<std::size_t>(teams));
-  buf.near_found.resize(static_cast<std::size_t>(teams));
-  const double near_skin = buf.near_skin;
-  const std::size_t blocks =
-      core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
-        // Room for every pair to touch (or be near), and one more write.
-        ScratchRow& out = buf.found[t];
-        ScratchRow& near_out = buf.near_found[t];
-        out.room(hi - lo + 1);
-        if constexpr (kAll) near_out.room(hi - lo + 1);
-        std::uint32_t* const pair_out = out.data.data();
-        std::uint32_t* const near_pair_out = near_out.data.data();
-        const std::uint32_t* const near = buf.near.data();
-        const Vec3* const x = p.x.data();
-        const double* const radius = p.radius.data();
-        const std::uint32_t* const owner = list.owner.data();
-        const std::uint32_t* const second = list.second.data();
-        const std::uint8_t* const image = list.image.data();
-        std::uint8_t* const touching = buf.touching.data();
-        Vec3* const spring = xi.data();
-        std::size_t found = 0, near_found = 0;
-        for (std::size_t e = lo; e < hi; ++e) {
-          const std::uint32_t k = kAll ? static_cast<std::uint32_t>(e) : near[e];
-          const std::uint32_t i = owner[k], j = second[k];
-          Vec3 d = x[j] - x[i];
-          if constexpr (kPeriodic) d += (*shifts)[image[k]];
-          const double cut = radius[i] + radius[j];
-          const double d2 = core::norm2(d);
-          const std::uint8_t touch = d2 < cut * cut;
-          pair_out[found] = k;
-          found += touch;
-          if constexpr (kAll) {
-            near_pair_out[near_found] = k;
-            near_found += d2 < (cut + near_skin) * (cut + near_skin);
-          }
-          if (touching[k] > touch) spring[k] = {};  // the contact opened (rare: predicted)
-          touching[k] = touch;
-        }
-        out.size = found;
-        near_out.size = near_found;
-      });
-  buf.pair.clear();
-  for (std::size_t t = 0; t < blocks; ++t) buf.found[t].append_to(buf.pair);
-  if constexpr (kAll) {
-    buf.near.clear();
-    for (std::size_t t = 0; t < blocks; ++t) buf.near_found[t].append_to(buf.near);
+                   std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts,
+                   std::size_t lo, std::size_t hi, ContactShare& share) {
+  const std::uint32_t* const owner = list.owner.data();
+  const std::uint32_t* const near = buf.near.data();
+  // The pairs owned by [lo, hi): a range of the list, or of the near pairs (in list order).
+  std::size_t begin = list.first[lo], end = list.first[hi];
+  if constexpr (!kAll) {
+    auto before = [&](std::size_t row) {
+      return static_cast<std::size_t>(
+          std::partition_point(buf.near.begin(), buf.near.end(),
+                               [&](std::uint32_t k) { return owner[k] < row; }) -
+          buf.near.begin());
+    };
+    begin = before(lo);
+    end = before(hi);
   }
+  // Room for every pair to touch (or be near), and one more write.
+  share.pair.room(end - begin + 1);
+  share.cross.room(end - begin + 1);
+  if constexpr (kAll) share.near.room(end - begin + 1);
+  std::uint32_t* const pair_out = share.pair.data.data();
+  std::uint32_t* const cross_out = share.cross.data.data();
+  std::uint32_t* const near_pair_out = share.near.data.data();
+  const Vec3* const x = p.x.data();
+  const double* const radius = p.radius.data();
+  const std::uint32_t* const second = list.second.data();
+  const std::uint8_t* const image = list.image.data();
+  std::uint8_t* const touching = buf.touching.data();
+  Vec3* const spring = xi.data();
+  const double near_skin = buf.near_skin;
+  const auto last = static_cast<std::uint32_t>(hi);
+  std::size_t found = 0, crossing = 0, near_found = 0;
+  for (std::size_t e = begin; e < end; ++e) {
+    const std::uint32_t k = kAll ? static_cast<std::uint32_t>(e) : near[e];
+    const std::uint32_t i = owner[k], j = second[k];
+    Vec3 d = x[j] - x[i];
+    if constexpr (kPeriodic) d += (*shifts)[image[k]];
+    const double cut = radius[i] + radius[j];
+    const double d2 = core::norm2(d);
+    const std::uint8_t touch = d2 < cut * cut;
+    cross_out[crossing] = static_cast<std::uint32_t>(found);
+    crossing += touch & (j >= last);
+    pair_out[found] = k;
+    found += touch;
+    if constexpr (kAll) {
+      near_pair_out[near_found] = k;
+      near_found += d2 < (cut + near_skin) * (cut + near_skin);
+    }
+    if (touching[k] > touch) spring[k] = {};  // the contact opened (rare: predicted)
+    touching[k] = touch;
+  }
+  share.pair.size = found;
+  share.cross.size = crossing;
+  share.work = (end - begin) + kContactWeight * found;
+  share.near.size = near_found;
 }
 
 // Up to kSize contacts' inputs to the law, gathered from the particles by slot, one array
@@ -263,6 +274,158 @@ void wall_law_on_lanes(WallLanes& b, std::size_t m, double dt,
     wall_law_loop<false>(b, m, dt, {});
 }
 
+// Pass 2, over a share's contacts: the contact law, a run of Lanes::kSize contacts at a
+// time: gather their inputs, apply the law to all of them at once, put the springs back.
+// Each contact's result is the same whichever run and thread it falls in. Returns the deepest
+// overlap ratio.
+template <bool kPeriodic>
+double apply_law(const state::ParticleStore& p, const neighbor::VerletList& list,
+                 const state::PairTable& table, std::span<Vec3> xi, double dt,
+                 const std::array<Vec3, 27>* shifts, ContactShare& share) {
+  const std::size_t nc = share.pair.size;
+  for (std::vector<double>& column : share.law)
+    if (column.size() < nc) column.resize(nc);
+  const std::uint32_t* const pair = share.pair.data.data();
+  const state::PairCoefficients* const same = only_coefficients(table);
+  double most = 0.0;
+  for (std::size_t c0 = 0; c0 < nc; c0 += Lanes::kSize) {
+    const std::size_t m = std::min(Lanes::kSize, nc - c0);
+    Lanes b;
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::uint32_t k = pair[c0 + l];
+      const std::uint32_t i = list.owner[k], j = list.second[k];
+      const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
+      const Vec3 v = p.v[i] - p.v[j];
+      put(b.dx, b.dy, b.dz, l, d);
+      put(b.vx, b.vy, b.vz, l, v);
+      put(b.wix, b.wiy, b.wiz, l, p.w[i]);
+      put(b.wjx, b.wjy, b.wjz, l, p.w[j]);
+      b.ri[l] = p.radius[i];
+      b.rj[l] = p.radius[j];
+      b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
+      if (!same) set_lane_coefficients(b, l, table(p.material[i], p.material[j]));
+      put(b.sx, b.sy, b.sz, l, xi[k]);
+    }
+    auto at = [&](std::size_t col) { return share.law[col].data() + c0; };
+    law_on_lanes(b, m, dt, {at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7), at(8)}, same);
+    for (std::size_t l = 0; l < m; ++l) {
+      xi[pair[c0 + l]] = {b.sx[l], b.sy[l], b.sz[l]};
+      most = std::max(most, b.ratio[l]);
+    }
+  }
+  return most;
+}
+
+// Pass 3, for particles [lo, hi), given every share of the blocks before this one: their
+// sums, in contact order, as one thread adding up the contacts one after the other would make
+// them. First what the contacts of earlier blocks give its particles (those contacts' second
+// particle is here: they are in the earlier shares' `cross`), then its own contacts. That is
+// contact order for every particle, since a pair's owner comes before its second particle,
+// and the contacts are in the order of their owners.
+void sum_forces(state::ParticleStore& p, const neighbor::VerletList& list,
+                std::span<const ContactShare> earlier, const ContactShare& own, std::size_t lo,
+                std::size_t hi) {
+  // Local pointers: the compiler cannot tell that the sums do not move the arrays.
+  const std::uint32_t* const owner = list.owner.data();
+  const std::uint32_t* const second = list.second.data();
+  Vec3* const f = p.f.data();
+  Vec3* const tq = p.t.data();
+  auto force = [](const ContactShare& s, std::size_t c) {
+    return Vec3{s.law[0][c], s.law[1][c], s.law[2][c]};
+  };
+  auto torque_i = [](const ContactShare& s, std::size_t c) {
+    return Vec3{s.law[3][c], s.law[4][c], s.law[5][c]};
+  };
+  auto torque_j = [](const ContactShare& s, std::size_t c) {
+    return Vec3{s.law[6][c], s.law[7][c], s.law[8][c]};
+  };
+  for (const ContactShare& s : earlier) {
+    for (std::size_t x = 0; x < s.cross.size; ++x) {
+      const std::size_t c = s.cross.data[x];
+      const std::uint32_t j = second[s.pair.data[c]];
+      if (j >= lo && j < hi) {
+        f[j] -= force(s, c);
+        tq[j] += torque_j(s, c);
+      }
+    }
+  }
+  const std::uint32_t* const pair = own.pair.data.data();
+  for (std::size_t c = 0; c < own.pair.size; ++c) {
+    const std::uint32_t i = owner[pair[c]], j = second[pair[c]];
+    const Vec3 fc = force(own, c);
+    f[i] += fc;
+    tq[i] += torque_i(own, c);
+    if (j < hi) {
+      f[j] -= fc;
+      tq[j] += torque_j(own, c);
+    }
+  }
+}
+
+// How fast each thread did its work, in seconds per unit, folded into a running average
+// over some sixteen calls. One call's figure counts at most twice or half the average: a
+// thread descheduled for a moment must not shift the blocks for long.
+void time_threads(std::span<const ContactShare> shares, std::vector<double>& unit_cost) {
+  if (unit_cost.size() != shares.size()) unit_cost.assign(shares.size(), 0.0);
+  for (std::size_t u = 0; u < shares.size(); ++u) {
+    if (shares[u].work == 0) continue;
+    const double c = shares[u].busy / static_cast<double>(shares[u].work);
+    double& avg = unit_cost[u];
+    avg = avg == 0.0 ? c : avg + (std::clamp(c, 0.5 * avg, 2.0 * avg) - avg) / 16.0;
+  }
+}
+
+// Where the next call's blocks of particles start, so that each thread takes as long: block
+// t holds a share of this call's work (its near pairs, and its contacts by kContactWeight) in
+// proportion to its thread's speed. Equal blocks of particles would not balance the threads:
+// the contacts are where the packing is dense (in space-filling-curve order, the bottom of a
+// bed first), and on a shared machine one core may run slower than the other for minutes.
+// The splits are particle indices, which the blocks are made of: a reorder or a removal in
+// between makes the split less even, never wrong, since any split gives the same forces.
+void plan_blocks(const neighbor::VerletList& list, PairBuffer& buf, std::size_t blocks,
+                 std::size_t n) {
+  const std::span<const ContactShare> shares(buf.shares.data(), blocks);
+  time_threads(shares, buf.unit_cost);
+  const std::uint32_t* const owner = list.owner.data();
+  auto owned_below = [owner](const std::uint32_t* a, std::size_t size, std::size_t q) {
+    return static_cast<std::size_t>(
+        std::partition_point(a, a + size, [&](std::uint32_t k) { return owner[k] < q; }) - a);
+  };
+  // The work of the pairs and contacts owned by particles [0, q).
+  auto work_below = [&](std::size_t q) {
+    std::size_t w = owned_below(buf.near.data(), buf.near.size(), q);
+    for (const ContactShare& s : shares)
+      w += kContactWeight * owned_below(s.pair.data.data(), s.pair.size, q);
+    return w;
+  };
+  // Each thread's speed, 1 / unit cost; all the same until every thread has been timed.
+  const bool timed = std::ranges::all_of(buf.unit_cost, [](double c) { return c > 0.0; });
+  std::vector<double>& speed = buf.speed;
+  speed.assign(blocks, 1.0);
+  if (timed)
+    for (std::size_t u = 0; u < blocks; ++u) speed[u] = 1.0 / buf.unit_cost[u];
+  double all_speed = 0.0;
+  for (double v : speed) all_speed += v;
+  const double total = static_cast<double>(work_below(n));
+  buf.next_start.assign(blocks + 1, n);
+  buf.next_start[0] = 0;
+  double faster = 0.0;  // the speeds of the threads before t
+  for (std::size_t t = 1; t < blocks; ++t) {
+    faster += speed[t - 1];
+    // The first particle below which the work reaches the blocks before t's share.
+    const auto target = static_cast<std::size_t>(total * faster / all_speed);
+    std::size_t lo = buf.next_start[t - 1], hi = n;
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (work_below(mid) < target)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    buf.next_start[t] = lo;
+  }
+}
+
 template <bool kPeriodic>
 ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list,
                        const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
@@ -270,111 +433,54 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   if (buf.touching.size() != list.pair_count()) buf.reset(list.pair_count(), buf.near_skin);
   // The near pairs are good while every particle has moved less than half the near skin
   // (a hair less, for rounding) since they were found.
-  if (near_pairs_stale(p, buf, 0.499 * buf.near_skin)) {
-    find_contacts<kPeriodic, true>(p, list, xi, buf, shifts);
+  const bool all = near_pairs_stale(p, buf, 0.499 * buf.near_skin);
+  const std::size_t n = p.size();
+  const int teams = core::team_for(n, kParallelMin);
+  if (buf.shares.size() < static_cast<std::size_t>(teams))
+    buf.shares.resize(static_cast<std::size_t>(teams));
+  const std::span<ContactShare> shares(buf.shares);
+  // The blocks of particles hold equal shares of the last call's contacts, or before there
+  // is one, of the pairs: equal blocks of particles would not balance the threads, since the
+  // contacts are where the packing is dense (particles in space-filling-curve order: the
+  // bottom of a bed first). Any split gives the same forces.
+  const bool hinted = buf.next_start.size() == static_cast<std::size_t>(teams) + 1;
+  auto start = [&](std::size_t t, std::size_t nt) -> std::size_t {
+    if (hinted && nt == static_cast<std::size_t>(teams)) return std::min(buf.next_start[t], n);
+    const std::size_t target = list.pair_count() * t / nt;
+    return static_cast<std::size_t>(std::lower_bound(list.first.begin(), list.first.end(), target) -
+                                    list.first.begin());
+  };
+  // Each thread: its block's contacts and their law, then (once every share is complete)
+  // its particles' sums.
+  const std::size_t blocks =
+      core::in_blocks_from(n, teams, start, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+        ContactShare& own = shares[t];
+        const double began = omp_get_wtime();
+        if (all)
+          find_contacts<kPeriodic, true>(p, list, xi, buf, shifts, lo, hi, own);
+        else
+          find_contacts<kPeriodic, false>(p, list, xi, buf, shifts, lo, hi, own);
+        own.max_ratio = apply_law<kPeriodic>(p, list, table, xi, dt, shifts, own);
+        const double waits = omp_get_wtime();
+#pragma omp barrier
+        const double resumes = omp_get_wtime();
+        sum_forces(p, list, shares.first(t), own, lo, hi);
+        own.busy = (waits - began) + (omp_get_wtime() - resumes);
+      });
+  if (all) {
+    buf.near.clear();
+    for (std::size_t t = 0; t < blocks; ++t) shares[t].near.append_to(buf.near);
     buf.near_at = p.x;
     buf.near_drift.reset();
     buf.near_fresh = true;
-  } else {
-    find_contacts<kPeriodic, false>(p, list, xi, buf, shifts);
   }
-  const std::size_t nc = buf.pair.size();
-  for (auto* column : {&buf.force, &buf.torque_i, &buf.torque_j})
-    for (std::vector<double>& v : *column) v.resize(nc);
-
-  // Pass 2: the contact law, a run of Lanes::kSize contacts at a time: gather their inputs,
-  // apply the law to all of them at once, put the springs back. Every run costs the same, so
-  // equal shares balance the threads; and each contact's result is the same whichever run
-  // and thread it falls in.
-  const std::size_t runs = (nc + Lanes::kSize - 1) / Lanes::kSize;
-  const state::PairCoefficients* const same = only_coefficients(table);
-  const double max_ratio =
-      core::max_over<double>(runs, core::worth_a_team(p.size(), kParallelMin), [&](std::size_t r) {
-        const std::size_t c0 = r * Lanes::kSize;
-        const std::size_t m = std::min(Lanes::kSize, nc - c0);
-        Lanes b;
-        for (std::size_t l = 0; l < m; ++l) {
-          const std::uint32_t k = buf.pair[c0 + l];
-          const std::uint32_t i = list.owner[k], j = list.second[k];
-          const Vec3 d = separation<kPeriodic>(p, list, i, k, shifts);
-          const Vec3 v = p.v[i] - p.v[j];
-          put(b.dx, b.dy, b.dz, l, d);
-          put(b.vx, b.vy, b.vz, l, v);
-          put(b.wix, b.wiy, b.wiz, l, p.w[i]);
-          put(b.wjx, b.wjy, b.wjz, l, p.w[j]);
-          b.ri[l] = p.radius[i];
-          b.rj[l] = p.radius[j];
-          b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
-          if (!same) set_lane_coefficients(b, l, table(p.material[i], p.material[j]));
-          put(b.sx, b.sy, b.sz, l, xi[k]);
-        }
-        law_on_lanes(
-            b, m, dt,
-            {buf.force[0].data() + c0, buf.force[1].data() + c0, buf.force[2].data() + c0,
-             buf.torque_i[0].data() + c0, buf.torque_i[1].data() + c0, buf.torque_i[2].data() + c0,
-             buf.torque_j[0].data() + c0, buf.torque_j[1].data() + c0, buf.torque_j[2].data() + c0},
-            same);
-        double run_max = 0.0;
-        for (std::size_t l = 0; l < m; ++l) {
-          xi[buf.pair[c0 + l]] = {b.sx[l], b.sy[l], b.sz[l]};
-          run_max = std::max(run_max, b.ratio[l]);
-        }
-        return run_max;
-      });
-
-  // Pass 3: the sums, on each particle in contact order, as one thread adding up the
-  // contacts one after the other would make them. Each thread sums into a contiguous block of
-  // particles: first what contacts owned by earlier blocks give its particles (their second
-  // particle is in this block), then its own contacts. That is contact order for every
-  // particle, since a pair's owner comes before its second particle, and the contacts are in
-  // the order of their owners.
-  const std::size_t n = p.size();
-  const int teams = core::team_for(n, kParallelMin);
-  std::vector<std::size_t>& from = buf.block_contacts;  // per block: its first contact
-  from.resize(static_cast<std::size_t>(teams) + 1);
-  core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
-    // Local pointers: the compiler cannot tell that the sums do not move the arrays.
-    const std::uint32_t* const pair = buf.pair.data();
-    const std::uint32_t* const owner = list.owner.data();
-    const std::uint32_t* const second = list.second.data();
-    const double *const fx = buf.force[0].data(), *const fy = buf.force[1].data(),
-                        *const fz = buf.force[2].data();
-    const double *const tix = buf.torque_i[0].data(), *const tiy = buf.torque_i[1].data(),
-                        *const tiz = buf.torque_i[2].data();
-    const double *const tjx = buf.torque_j[0].data(), *const tjy = buf.torque_j[1].data(),
-                        *const tjz = buf.torque_j[2].data();
-    Vec3* const f = p.f.data();
-    Vec3* const tq = p.t.data();
-    // The block's contacts: those whose owner is in [lo, hi).
-    std::size_t a = 0, b = nc;
-    while (a < b) {
-      const std::size_t mid = (a + b) / 2;
-      if (owner[pair[mid]] < lo)
-        a = mid + 1;
-      else
-        b = mid;
-    }
-    from[t] = a;
-#pragma omp barrier
-    const std::size_t end = hi == n ? nc : from[t + 1];
-    for (std::size_t c = 0; c < a; ++c) {
-      const std::uint32_t j = second[pair[c]];
-      if (j >= lo && j < hi) {
-        f[j] -= Vec3{fx[c], fy[c], fz[c]};
-        tq[j] += Vec3{tjx[c], tjy[c], tjz[c]};
-      }
-    }
-    for (std::size_t c = a; c < end; ++c) {
-      const std::uint32_t i = owner[pair[c]], j = second[pair[c]];
-      f[i] += Vec3{fx[c], fy[c], fz[c]};
-      tq[i] += Vec3{tix[c], tiy[c], tiz[c]};
-      if (j < hi) {
-        f[j] -= Vec3{fx[c], fy[c], fz[c]};
-        tq[j] += Vec3{tjx[c], tjy[c], tjz[c]};
-      }
-    }
-  });
-  return {nc, max_ratio};
+  ContactStats stats;
+  for (std::size_t t = 0; t < blocks; ++t) {
+    stats.contacts += shares[t].pair.size;
+    stats.max_overlap_ratio = std::max(stats.max_overlap_ratio, shares[t].max_ratio);
+  }
+  plan_blocks(list, buf, blocks, n);
+  return stats;
 }
 
 }  // namespace

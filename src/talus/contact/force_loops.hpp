@@ -34,12 +34,31 @@ struct ScratchRow {
   }
 };
 
+// One thread's share of the pair loop: the contacts owned by its block of particles, and the
+// law's results for them. Aligned to a cache line, so that threads filling their shares do
+// not share a line.
+struct alignas(64) ContactShare {
+  ScratchRow pair;   // per contact: the listed pair, in list order
+  ScratchRow cross;  // the contacts (positions in `pair`) whose second particle is beyond the block
+  ScratchRow near;   // on a pass over every pair: the near pairs found
+  // Per contact: the force on i, the torque on i, the torque on j, one array per component
+  // (the law writes them a vector register at a time); room kept between steps.
+  std::array<std::vector<double>, 9> law;
+  double max_ratio = 0.0;
+  // The work done (in the units of the cost model in force_loops.cpp), and how long the
+  // thread took for it, not counting the wait for the others.
+  std::size_t work = 0;
+  double busy = 0.0;  // s
+};
+
 // The pair loop's working arrays. Each step first finds the touching pairs (a cheap pass
 // over the list: with a skin of 1 mm only about one listed pair in five touches), then applies
 // the contact law to those alone, in one dense loop of equal-cost iterations, then adds the
 // results to the particles in contact order. The order of the contacts is the list's, and
 // every particle's sum is made in that order (by blocks of particles, one per thread), so
-// forces do not depend on the thread count.
+// forces do not depend on the thread count. Each thread does all three for its own block of
+// particles, in one parallel region: it reads and writes its own particles' lines, and no
+// thread waits for a join between the passes.
 //
 // The first pass looks only at the near pairs, those listed pairs less than `near_skin` apart,
 // found in a pass over all of them when some particle has moved half the near skin since
@@ -55,17 +74,12 @@ struct PairBuffer {
   std::vector<std::uint32_t> near;
   std::vector<Vec3> near_at;
   bool near_fresh = false;
-  neighbor::DriftBound near_drift;  // since near_at (pair_forces' `moved`)
-  // Per contact: the listed pair, then the law's results, one array per component (the law
-  // writes them a vector register at a time).
-  std::vector<std::uint32_t> pair;
-  std::array<std::vector<double>, 3> force;     // on i
-  std::array<std::vector<double>, 3> torque_i;  // on i
-  std::array<std::vector<double>, 3> torque_j;  // on j
-  // Per thread: the contacts (and near pairs) found in its share, joined in order; and the
-  // first contact of its block of particles, for the sums.
-  std::vector<ScratchRow> found, near_found;
-  std::vector<std::size_t> block_contacts;
+  neighbor::DriftBound near_drift;   // since near_at (pair_forces' `moved`)
+  std::vector<ContactShare> shares;  // per thread
+  // Per block, and one past the last: the particle it starts at in the next call; and per
+  // thread, its seconds per unit of work (a running average) and its speed.
+  std::vector<std::size_t> next_start;
+  std::vector<double> unit_cost, speed;
   // For a freshly built list of n pairs: every spring may be nonzero until the first pass,
   // and the near pairs are to be found.
   void reset(std::size_t n, double near_pair_skin) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 
 #include <omp.h>
 
@@ -64,10 +65,11 @@ T max_over(std::size_t n, bool on_team, Term&& term) {
 }
 
 // Runs body(block, lo, hi) on a team of up to `teams` threads, each on one contiguous block
-// [lo, hi) of [0, n), split evenly. Returns how many blocks there were (OpenMP may give
-// fewer threads than asked for): per-block results 0 .. blocks-1 are then joined in order.
-template <class Body>
-std::size_t in_blocks(std::size_t n, int teams, Body&& body) {
+// [lo, hi) of [0, n): block t of nt starts at start(t, nt), which must be 0 for t = 0, n for
+// t = nt, and not decrease with t. Returns how many blocks there were (OpenMP may give fewer
+// threads than asked for): per-block results 0 .. blocks-1 are then joined in order.
+template <class Start, class Body>
+std::size_t in_blocks_from(std::size_t n, int teams, Start&& start, Body&& body) {
   if (teams <= 1) {
     // One block, on this thread: even a team of one costs microseconds to start, and the
     // chute's loops take only tens of them.
@@ -79,11 +81,18 @@ std::size_t in_blocks(std::size_t n, int teams, Body&& body) {
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-#pragma omp single
-    blocks = nt;
-    body(t, n * t / nt, n * (t + 1) / nt);
+    if (t == 0) blocks = nt;  // read after the region
+    body(t, t == 0 ? 0 : start(t, nt), t + 1 == nt ? n : start(t + 1, nt));
   }
   return blocks;
+}
+
+// The same, split into blocks of equal size.
+template <class Body>
+std::size_t in_blocks(std::size_t n, int teams, Body&& body) {
+  return in_blocks_from(
+      n, teams, [n](std::size_t t, std::size_t nt) { return n * t / nt; },
+      std::forward<Body>(body));
 }
 
 }  // namespace talus::core

@@ -2,10 +2,12 @@
 // contacts into lanes and applies the law to many at once in vector registers (on a CPU that
 // has them), and must still give every contact the bits the scalar law gives it.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <random>
+#include <string>
 #include <vector>
 
 #include "talus/contact/force_loops.hpp"
@@ -91,21 +93,31 @@ static void expect_the_bits_of_the_law_alone(const state::PairTable& table) {
   EXPECT_GT(want.sliding, 100);
   EXPECT_GT(want.sticking, 100);
   EXPECT_GT(want.rolling, 100);
-  // On one thread and shared among several (the sums then made by blocks of particles).
+  // On one thread and shared among several (each thread then takes a block of particles),
+  // with the blocks the loop chooses at first (equal shares of the pairs) and with blocks as
+  // uneven as a thread's measured speed could make them, some empty.
   const int threads = omp_get_max_threads();
+  const std::size_t n = p.size();
+  const std::vector<std::vector<std::size_t>> splits = {{},        {0, 0, n},    {0, n, n},
+                                                        {0, 1, n}, {0, 7, 8, n}, {0, 0, n - 1, n}};
   for (int t : {1, 2, 3}) {
     omp_set_num_threads(t);
-    for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
-    std::vector<Vec3> springs = xi;
-    contact::PairBuffer buf;
-    const contact::ContactStats stats = contact::pair_forces(p, list, table, springs, buf, dt);
-    ASSERT_GT(stats.contacts, 1000u);  // many runs of lanes, and a part-filled last one
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      ASSERT_EQ(p.f[i], want.f[i]) << t << " threads, force on slot " << i;
-      ASSERT_EQ(p.t[i], want.t[i]) << t << " threads, torque on slot " << i;
+    for (const std::vector<std::size_t>& split : splits) {
+      if (!split.empty() && split.size() != static_cast<std::size_t>(t) + 1) continue;
+      for (std::size_t i = 0; i < n; ++i) p.f[i] = p.t[i] = {};
+      std::vector<Vec3> springs = xi;
+      contact::PairBuffer buf;
+      buf.next_start = split;
+      const contact::ContactStats stats = contact::pair_forces(p, list, table, springs, buf, dt);
+      ASSERT_GT(stats.contacts, 1000u);  // many runs of lanes, and a part-filled last one
+      const std::string on = fmt::format("{} threads, blocks from {}", t, fmt::join(split, " "));
+      for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(p.f[i], want.f[i]) << on << ", force on slot " << i;
+        ASSERT_EQ(p.t[i], want.t[i]) << on << ", torque on slot " << i;
+      }
+      for (std::size_t k = 0; k < xi.size(); ++k)
+        ASSERT_EQ(springs[k], want.xi[k]) << on << ", spring " << k;
     }
-    for (std::size_t k = 0; k < xi.size(); ++k)
-      ASSERT_EQ(springs[k], want.xi[k]) << t << " threads, spring " << k;
   }
   omp_set_num_threads(threads);
 }

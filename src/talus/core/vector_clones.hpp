@@ -5,20 +5,12 @@
 // x86-64 and uses the widest vectors there. The build turns off floating-point contraction
 // (-ffp-contract=off), so the clones give the same bits as the baseline: a fused multiply-add
 // would round differently.
-//
-// TALUS_STREAM_CLONES is the same without AVX-512, for loops that stream over the particles'
-// Vec3 arrays (the kicks, the state check). There AVX-512 spends its time unpacking xyz
-// triples, and on the 2-core development machine its clones ran the kicks slower on one
-// thread (126 against 115 us a step, 21,089 particles) and hardly faster on two (104 against
-// 66 us). The contact law, on lanes of plain arrays, is twice as fast with AVX-512.
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
 #define TALUS_VECTOR_CLONES \
   __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#define TALUS_STREAM_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define TALUS_VECTOR_CLONES
-#define TALUS_STREAM_CLONES
 #endif
 
 // TALUS_IVDEP before a loop: its iterations do not depend on each other through memory (the

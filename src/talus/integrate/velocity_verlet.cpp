@@ -10,8 +10,8 @@ namespace talus::integrate {
 
 namespace {
 
-// The kicks run over blocks of particles, each block in a function compiled for the vector
-// units (TALUS_STREAM_CLONES): the loops are streams over the particle arrays.
+// The kicks run over blocks of particles, each block in a function compiled for the wide
+// vector units (TALUS_VECTOR_CLONES): the loops are streams over the particle arrays.
 constexpr std::size_t kTeamMin = 1024;
 
 // |v|^2 as the bits of a double >= 0, which are ordered as the signed 64-bit integers they
@@ -23,12 +23,12 @@ std::int64_t norm2_bits(const core::Vec3& u) {
 
 // (TALUS_IVDEP: the particle arrays do not overlap, so GCC need not guard the vector loops
 // with overlap checks, which for this many arrays it gives up on.)
-TALUS_STREAM_CLONES void kick_block(const HalfKick& kick, std::size_t lo, std::size_t hi) {
+TALUS_VECTOR_CLONES void kick_block(const HalfKick& kick, std::size_t lo, std::size_t hi) {
   TALUS_IVDEP
   for (std::size_t i = lo; i < hi; ++i) kick(i);
 }
 
-TALUS_STREAM_CLONES std::int64_t kick_drift_block(const HalfKick& kick, core::Vec3* x, double dt,
+TALUS_VECTOR_CLONES std::int64_t kick_drift_block(const HalfKick& kick, core::Vec3* x, double dt,
                                                   std::size_t lo, std::size_t hi) {
   std::int64_t most = 0;
   TALUS_IVDEP

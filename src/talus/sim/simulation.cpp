@@ -193,7 +193,7 @@ namespace {
 // bits) and how many are outside [lo, hi] along some axis (high 32 bits). One sum is finite
 // exactly when all its terms are (barring overflow, also caught), and a finite s is the one
 // with s - s == 0. No branch: the loop vectorises.
-TALUS_STREAM_CLONES std::uint64_t count_bad_state(const Vec3* x, const Vec3* v, const Vec3* f,
+TALUS_VECTOR_CLONES std::uint64_t count_bad_state(const Vec3* x, const Vec3* v, const Vec3* f,
                                                   std::size_t a, std::size_t b, Vec3 lo, Vec3 hi) {
   std::uint64_t non_finite = 0, outside = 0;
   for (std::size_t i = a; i < b; ++i) {

@@ -49,7 +49,10 @@ constexpr std::size_t kContactWeight = 3;
 // looks at all of them again. A pair that is not looked at is not touching, and its spring
 // was zeroed when it was last looked at, so the contacts and springs are exactly those of a
 // pass over every pair.
-template <bool kPeriodic, bool kAll>
+//
+// kLast: the block is the last (or only) one, whose contacts reach no later block: no
+// `cross` list to keep, which on one thread would cost the pass 3 % for nothing.
+template <bool kPeriodic, bool kAll, bool kLast>
 void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& list,
                    std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts,
                    std::size_t lo, std::size_t hi, ContactShare& share) {
@@ -91,8 +94,10 @@ void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& li
     const double cut = radius[i] + radius[j];
     const double d2 = core::norm2(d);
     const std::uint8_t touch = d2 < cut * cut;
-    cross_out[crossing] = static_cast<std::uint32_t>(found);
-    crossing += touch & (j >= last);
+    if constexpr (!kLast) {
+      cross_out[crossing] = static_cast<std::uint32_t>(found);
+      crossing += touch & (j >= last);
+    }
     pair_out[found] = k;
     found += touch;
     if constexpr (kAll) {
@@ -456,10 +461,15 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
       core::in_blocks_from(n, teams, start, [&](std::size_t t, std::size_t lo, std::size_t hi) {
         ContactShare& own = shares[t];
         const double began = omp_get_wtime();
-        if (all)
-          find_contacts<kPeriodic, true>(p, list, xi, buf, shifts, lo, hi, own);
+        const bool last_block = hi == n;
+        if (all && last_block)
+          find_contacts<kPeriodic, true, true>(p, list, xi, buf, shifts, lo, hi, own);
+        else if (all)
+          find_contacts<kPeriodic, true, false>(p, list, xi, buf, shifts, lo, hi, own);
+        else if (last_block)
+          find_contacts<kPeriodic, false, true>(p, list, xi, buf, shifts, lo, hi, own);
         else
-          find_contacts<kPeriodic, false>(p, list, xi, buf, shifts, lo, hi, own);
+          find_contacts<kPeriodic, false, false>(p, list, xi, buf, shifts, lo, hi, own);
         own.max_ratio = apply_law<kPeriodic>(p, list, table, xi, dt, shifts, own);
         const double waits = omp_get_wtime();
 #pragma omp barrier

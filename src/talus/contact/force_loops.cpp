@@ -51,7 +51,7 @@ constexpr std::size_t kContactWeight = 3;
 // pass over every pair.
 //
 // kLast: the block is the last (or only) one, whose contacts reach no later block: no
-// `cross` list to keep, which on one thread would cost the pass 3 % for nothing.
+// `cross` list to keep (on one thread it cost the pair phase some 5 % for nothing).
 template <bool kPeriodic, bool kAll, bool kLast>
 void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& list,
                    std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts,
@@ -389,6 +389,8 @@ void time_threads(std::span<const ContactShare> shares, std::vector<double>& uni
 // between makes the split less even, never wrong, since any split gives the same forces.
 void plan_blocks(const neighbor::VerletList& list, PairBuffer& buf, std::size_t blocks,
                  std::size_t n) {
+  buf.next_start.clear();
+  if (blocks <= 1) return;  // one thread: nothing to balance
   const std::span<const ContactShare> shares(buf.shares.data(), blocks);
   time_threads(shares, buf.unit_cost);
   const std::uint32_t* const owner = list.owner.data();
@@ -444,10 +446,8 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
   if (buf.shares.size() < static_cast<std::size_t>(teams))
     buf.shares.resize(static_cast<std::size_t>(teams));
   const std::span<ContactShare> shares(buf.shares);
-  // The blocks of particles hold equal shares of the last call's contacts, or before there
-  // is one, of the pairs: equal blocks of particles would not balance the threads, since the
-  // contacts are where the packing is dense (particles in space-filling-curve order: the
-  // bottom of a bed first). Any split gives the same forces.
+  // The blocks of particles start where plan_blocks put them after the last call (equal
+  // times for the threads); before it has, at equal shares of the listed pairs.
   const bool hinted = buf.next_start.size() == static_cast<std::size_t>(teams) + 1;
   auto start = [&](std::size_t t, std::size_t nt) -> std::size_t {
     if (hinted && nt == static_cast<std::size_t>(teams)) return std::min(buf.next_start[t], n);

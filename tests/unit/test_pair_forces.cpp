@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -29,8 +30,10 @@ struct Expected {
 // Forces, torques and springs as one contact at a time through hertz_mindlin(), added in the
 // list's order (the order the pair loop promises).
 Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList& list,
-                       const state::PairTable& table, std::vector<Vec3> xi, double dt) {
+                       const state::PairTable& table, std::vector<Vec3> xi, double dt,
+                       Vec3 gravity) {
   Expected e{std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()), {}};
+  for (std::size_t i = 0; i < p.size(); ++i) e.f[i] = gravity * p.mass[i];
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const std::uint32_t i = list.owner[k], j = list.second[k];
     const Vec3 d = p.x[j] - p.x[i];
@@ -88,7 +91,8 @@ static void expect_the_bits_of_the_law_alone(const state::PairTable& table) {
   std::vector<Vec3> xi(list.pair_count());
   for (Vec3& s : xi) s = Vec3{u(rng), u(rng), u(rng)} * (u(rng) > 0.0 ? 1e-4 : 1e-7);
   const double dt = 1e-5;
-  const Expected want = one_at_a_time(p, list, table, xi, dt);
+  const Vec3 gravity{4.905, 0.0, -8.495709};
+  const Expected want = one_at_a_time(p, list, table, xi, dt, gravity);
 
   EXPECT_GT(want.sliding, 100);
   EXPECT_GT(want.sticking, 100);
@@ -104,11 +108,14 @@ static void expect_the_bits_of_the_law_alone(const state::PairTable& table) {
     omp_set_num_threads(t);
     for (const std::vector<std::size_t>& split : splits) {
       if (!split.empty() && split.size() != static_cast<std::size_t>(t) + 1) continue;
-      for (std::size_t i = 0; i < n; ++i) p.f[i] = p.t[i] = {};
+      // Whatever the arrays held is overwritten.
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      for (std::size_t i = 0; i < n; ++i) p.f[i] = p.t[i] = {nan, nan, nan};
       std::vector<Vec3> springs = xi;
       contact::PairBuffer buf;
       buf.next_start = split;
-      const contact::ContactStats stats = contact::pair_forces(p, list, table, springs, buf, dt);
+      const contact::ContactStats stats =
+          contact::pair_forces(p, list, table, springs, buf, dt, gravity);
       ASSERT_GT(stats.contacts, 1000u);  // many runs of lanes, and a part-filled last one
       const std::string on = fmt::format("{} threads, blocks from {}", t, fmt::join(split, " "));
       for (std::size_t i = 0; i < n; ++i) {
@@ -230,13 +237,13 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
     const std::vector<std::uint32_t> near_before = near.near;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
     const auto bounded_got =
-        contact::pair_forces(p, list, table, xi_bounded, bounded, dt, nullptr, step_bound);
+        contact::pair_forces(p, list, table, xi_bounded, bounded, dt, {}, nullptr, step_bound);
     const std::vector<Vec3> bounded_f = p.f, bounded_t = p.t;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
-    const auto got = contact::pair_forces(p, list, table, xi_near, near, dt);
+    const auto got = contact::pair_forces(p, list, table, xi_near, near, dt, {});
     const std::vector<Vec3> f = p.f, t = p.t;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
-    const auto want = contact::pair_forces(p, list, table, xi_all, all, dt);
+    const auto want = contact::pair_forces(p, list, table, xi_all, all, dt, {});
     ASSERT_EQ(got.contacts, want.contacts) << "step " << step;
     ASSERT_EQ(bounded_got.contacts, want.contacts) << "step " << step;
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -326,15 +326,22 @@ double apply_law(const state::ParticleStore& p, const neighbor::VerletList& list
 // them. First what the contacts of earlier blocks give its particles (those contacts' second
 // particle is here: they are in the earlier shares' `cross`), then its own contacts. That is
 // contact order for every particle, since a pair's owner comes before its second particle,
-// and the contacts are in the order of their owners.
+// and the contacts are in the order of their owners. The sums start from the body force
+// m g and no torque: this is the one pass that writes every particle's force, so the step
+// needs no pass of its own to clear them.
 void sum_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                 std::span<const ContactShare> earlier, const ContactShare& own, std::size_t lo,
-                std::size_t hi) {
+                std::size_t hi, Vec3 gravity) {
   // Local pointers: the compiler cannot tell that the sums do not move the arrays.
   const std::uint32_t* const owner = list.owner.data();
   const std::uint32_t* const second = list.second.data();
   Vec3* const f = p.f.data();
   Vec3* const tq = p.t.data();
+  const double* const mass = p.mass.data();
+  for (std::size_t i = lo; i < hi; ++i) {
+    f[i] = gravity * mass[i];
+    tq[i] = {};
+  }
   auto force = [](const ContactShare& s, std::size_t c) {
     return Vec3{s.law[0][c], s.law[1][c], s.law[2][c]};
   };
@@ -436,7 +443,7 @@ void plan_blocks(const neighbor::VerletList& list, PairBuffer& buf, std::size_t 
 template <bool kPeriodic>
 ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list,
                        const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
-                       double dt, const std::array<Vec3, 27>* shifts) {
+                       double dt, const std::array<Vec3, 27>* shifts, Vec3 gravity) {
   if (buf.touching.size() != list.pair_count()) buf.reset(list.pair_count(), buf.near_skin);
   // The near pairs are good while every particle has moved less than half the near skin
   // (a hair less, for rounding) since they were found.
@@ -474,7 +481,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
         const double waits = omp_get_wtime();
 #pragma omp barrier
         const double resumes = omp_get_wtime();
-        sum_forces(p, list, shares.first(t), own, lo, hi);
+        sum_forces(p, list, shares.first(t), own, lo, hi, gravity);
         own.busy = (waits - began) + (omp_get_wtime() - resumes);
       });
   if (all) {
@@ -497,10 +504,11 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
 
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
-                         double dt, const std::array<Vec3, 27>* shifts, double moved) {
+                         double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts,
+                         double moved) {
   buf.near_drift.add(moved);
-  return shifts ? pair_loop<true>(p, list, table, xi, buf, dt, shifts)
-                : pair_loop<false>(p, list, table, xi, buf, dt, nullptr);
+  return shifts ? pair_loop<true>(p, list, table, xi, buf, dt, shifts, gravity)
+                : pair_loop<false>(p, list, table, xi, buf, dt, nullptr, gravity);
 }
 
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,

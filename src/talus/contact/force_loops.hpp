@@ -117,15 +117,16 @@ struct ContactStats {
   double max_overlap_ratio = 0.0;  // deepest overlap / smaller diameter
 };
 
-// Forces between particles. xi is the pair history, parallel to the list's pairs; a pair
-// that is not touching has its spring reset to zero (the contact opened). `shifts` are the
+// Every particle's force and torque: its weight m g plus the forces between particles (the
+// arrays are overwritten, not added to). xi is the pair history, parallel to the list's pairs; a
+// pair that is not touching has its spring reset to zero (the contact opened). `shifts` are the
 // periodic image shifts by image code (all zero without periodic axes). `buf` must be reset
 // whenever the list is rebuilt. `moved`: how far any particle may have moved since the last
 // call with this buffer, which spares a pass over the particles to tell whether the near
 // pairs are still good (infinity: unknown).
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
-                         double dt, const std::array<Vec3, 27>* shifts = nullptr,
+                         double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts = nullptr,
                          double moved = std::numeric_limits<double>::infinity());
 
 // Forces between particles and walls; xi parallel to the candidates.

@@ -163,16 +163,11 @@ void Simulation::restore(core::ArchiveReader& in) {
 }
 
 void Simulation::compute_forces(double spring_dt, double moved) {
-  const std::size_t n = particles_.size();
-  core::for_each_index(n, core::worth_a_team(n, contact::kParallelMin), [&](std::size_t i) {
-    particles_.f[i] = settings_.gravity * particles_.mass[i];
-    particles_.t[i] = {};
-  });
   contact::ContactStats pair, wall;
   {
     ScopedPhase timer(times_, Phase::kPairForces);
     pair = contact::pair_forces(particles_, list_, table_, pair_xi_, pair_buffer_, spring_dt,
-                                settings_.box.any() ? &shifts_ : nullptr, moved);
+                                settings_.gravity, settings_.box.any() ? &shifts_ : nullptr, moved);
   }
   {
     ScopedPhase timer(times_, Phase::kWallForces);

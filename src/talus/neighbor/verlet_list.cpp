@@ -51,12 +51,11 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   // its own buffer, and the blocks are joined in order, so the list is the same for any
   // thread count.
   const int teams = core::team_for(n, kParallelBuildMin);
-  found_.resize(static_cast<std::size_t>(teams));
   rows_.resize(static_cast<std::size_t>(teams));
   const std::size_t blocks =
       core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
-        std::vector<std::uint64_t>& found = found_[t];  // (j << 8) | image, for sorting by j
-        std::vector<std::uint64_t>& out = rows_[t];
+        std::vector<std::uint64_t>& found = rows_[t].found;
+        std::vector<std::uint64_t>& out = rows_[t].out;
         const Vec3* const x = p.x.data();
         const double* const radius = p.radius.data();
         const double* const inv_mass = p.inv_mass.data();
@@ -160,9 +159,10 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   });
   for (std::size_t t = 0; t < blocks; ++t) {
     const std::size_t at = first[n * t / blocks];
-    for (std::size_t k = 0; k < rows_[t].size(); ++k) {
-      second[at + k] = static_cast<std::uint32_t>(rows_[t][k] >> 8);
-      image[at + k] = static_cast<std::uint8_t>(rows_[t][k] & 0xff);
+    const std::vector<std::uint64_t>& rows = rows_[t].out;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      second[at + k] = static_cast<std::uint32_t>(rows[k] >> 8);
+      image[at + k] = static_cast<std::uint8_t>(rows[k] & 0xff);
     }
   }
 }

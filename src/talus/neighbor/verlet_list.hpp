@@ -66,8 +66,13 @@ class VerletList {
   std::vector<state::Vec3> x_at_build_;
   DriftBound drift_;  // since the build
   CellGrid grid_;
-  std::vector<std::vector<std::uint64_t>> found_;  // per thread: one row's partners
-  std::vector<std::vector<std::uint64_t>> rows_;   // per thread: its block of rows
+  // One thread's buffers, a cache line to themselves: the vectors' ends move at every row,
+  // and two threads writing one line would pass it back and forth between their cores.
+  struct alignas(64) Rows {
+    std::vector<std::uint64_t> found;  // one row's partners, (j << 8) | image
+    std::vector<std::uint64_t> out;    // the thread's block of rows
+  };
+  std::vector<Rows> rows_;  // per thread
   std::size_t builds_ = 0;
 };
 

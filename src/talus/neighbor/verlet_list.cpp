@@ -17,13 +17,18 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   const std::size_t n = p.size();
   skin_ = skin;
   ++builds_;
-  x_at_build_ = p.x;
   drift_.reset();
-  first.assign(n + 1, 0);
-  second.clear();
-  owner.clear();
-  image.clear();
-  if (n == 0) return;
+  // Sized, not cleared: the threads fill them, each its own block (a cleared vector would be
+  // zeroed whole again on one thread).
+  x_at_build_.resize(n);
+  first.resize(n + 1);
+  first[0] = 0;
+  if (n == 0) {
+    second.clear();
+    owner.clear();
+    image.clear();
+    return;
+  }
 
   // The grid covers only the particles' bounding box (the box along periodic axes); a cell is
   // at least one cut-off wide.
@@ -48,123 +53,130 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   for (std::size_t k = 0; k < n && cell_order; ++k) cell_order = items[k] == k;
   const int nx = grid_.dim(0);
   // Rows are independent: each thread finds those of a contiguous block of particles into
-  // its own buffer, and the blocks are joined in order, so the list is the same for any
-  // thread count.
+  // its own buffer, and once all are found puts its block in place after the blocks before
+  // it, so the list is the same for any thread count. Each thread writes only its own block's
+  // part of the list and of the positions at the build.
   const int teams = core::team_for(n, kParallelBuildMin);
   rows_.resize(static_cast<std::size_t>(teams));
-  const std::size_t blocks =
-      core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
-        std::vector<std::uint64_t>& found = rows_[t].found;
-        std::vector<std::uint64_t>& out = rows_[t].out;
-        const Vec3* const x = p.x.data();
-        const double* const radius = p.radius.data();
-        const double* const inv_mass = p.inv_mass.data();
-        out.clear();
-        std::size_t nf = 0;  // partners found for the row so far, in found[0 .. nf)
-        // Candidates j in items[ka .. kb), all at the same image shift. Each is written at
-        // the end of the found ones, which advances only if it is a partner: no branch on
-        // the outcome, which is as good as random.
-        auto scan = [&](std::size_t i, std::uint32_t ka, std::uint32_t kb, std::uint8_t code) {
-          if (found.size() < nf + (kb - ka) + 1) found.resize(2 * (nf + (kb - ka) + 1));
-          std::uint64_t* const row = found.data();
-          const Vec3 xi = x[i] - shifts[code];
-          const double ri = radius[i] + skin;
-          const bool i_fixed = inv_mass[i] == 0.0;
-          for (std::uint32_t k = ka; k < kb; ++k) {
-            const std::uint32_t j = cell_order ? k : items[k];
-            const double cut = ri + radius[j];
-            const bool partner = core::norm2(x[j] - xi) < cut * cut && (cell_order || j > i) &&
-                                 !(i_fixed && inv_mass[j] == 0.0);  // two fixed spheres
-            row[nf] = (static_cast<std::uint64_t>(j) << 8) | code;
-            nf += partner;
-          }
-        };
-        // The runs of candidate cells of the particle's cell: the same for every particle of
-        // one cell (in cell order, all but the start of the own cell's run, which is the
-        // particle after it), so found once per cell.
-        struct CellRun {
-          std::size_t ca, cb;
-          std::uint8_t code;
-        };
-        CellRun cell_runs[27];
-        std::size_t n_runs = 0;
-        std::size_t runs_of = ~std::size_t{0};  // the cell they are for
-        for (std::size_t i = lo; i < hi; ++i) {
-          const Vec3 xi = x[i];
-          const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
-          const std::size_t own = grid_.index(c[0], c[1], c[2]);
-          nf = 0;
-          if (own != runs_of) {
-            runs_of = own;
-            n_runs = 0;
-            // The 27 cells around as 9 rows along x, wrapped through the period where an
-            // axis is periodic. Cells next to each other along x are next to each other in the
-            // grid, so a row's cells hold one contiguous run of candidates (split where x
-            // wraps).
-            for (int dz = -1; dz <= 1; ++dz) {
-              for (int dy = -1; dy <= 1; ++dy) {
-                int cell[3] = {0, c[1] + dy, c[2] + dz}, shift[3] = {0, 0, 0};
-                bool inside = true;
-                for (int a = 1; a < 3; ++a) {
-                  if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
-                    if (!box.periodic[a]) inside = false;
-                    shift[a] = cell[a] < 0 ? -1 : 1;
-                    cell[a] -= shift[a] * grid_.dim(a);
-                  }
-                }
-                if (!inside) continue;
-                const std::size_t row = grid_.index(0, cell[1], cell[2]);
-                // Cells [xa, xb] of the row without a shift along x, and the wrapped ones.
-                const int xa = std::max(c[0] - 1, 0), xb = std::min(c[0] + 1, nx - 1);
-                struct Run {
-                  int a, b, sx;
-                } runs[3] = {{xa, xb, 0}, {nx - 1, nx - 1, -1}, {0, 0, 1}};
-                const bool wrap_lo = c[0] == 0 && box.periodic[0];
-                const bool wrap_hi = c[0] == nx - 1 && box.periodic[0];
-                for (int r = 0; r < 3; ++r) {
-                  if ((r == 1 && !wrap_lo) || (r == 2 && !wrap_hi)) continue;
-                  std::size_t ca = row + runs[r].a;
-                  const std::size_t cb = row + runs[r].b;
-                  if (cell_order) {
-                    if (cb < own) continue;
-                    ca = std::max(ca, own);
-                  }
-                  cell_runs[n_runs++] = {ca, cb,
-                                         PeriodicBox::image_code(runs[r].sx, shift[1], shift[2])};
-                }
+  for (Rows& r : rows_) r.out.clear();  // a block OpenMP does not start adds no rows
+  core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+    std::vector<std::uint64_t>& found = rows_[t].found;
+    std::vector<std::uint64_t>& out = rows_[t].out;
+    const Vec3* const x = p.x.data();
+    const double* const radius = p.radius.data();
+    const double* const inv_mass = p.inv_mass.data();
+    std::size_t nf = 0;  // partners found for the row so far, in found[0 .. nf)
+    // Candidates j in items[ka .. kb), all at the same image shift. Each is written at
+    // the end of the found ones, which advances only if it is a partner: no branch on
+    // the outcome, which is as good as random.
+    auto scan = [&](std::size_t i, std::uint32_t ka, std::uint32_t kb, std::uint8_t code) {
+      if (found.size() < nf + (kb - ka) + 1) found.resize(2 * (nf + (kb - ka) + 1));
+      std::uint64_t* const row = found.data();
+      const Vec3 xi = x[i] - shifts[code];
+      const double ri = radius[i] + skin;
+      const bool i_fixed = inv_mass[i] == 0.0;
+      for (std::uint32_t k = ka; k < kb; ++k) {
+        const std::uint32_t j = cell_order ? k : items[k];
+        const double cut = ri + radius[j];
+        const bool partner = core::norm2(x[j] - xi) < cut * cut && (cell_order || j > i) &&
+                             !(i_fixed && inv_mass[j] == 0.0);  // two fixed spheres
+        row[nf] = (static_cast<std::uint64_t>(j) << 8) | code;
+        nf += partner;
+      }
+    };
+    // The runs of candidate cells of the particle's cell: the same for every particle of
+    // one cell (in cell order, all but the start of the own cell's run, which is the
+    // particle after it), so found once per cell.
+    struct CellRun {
+      std::size_t ca, cb;
+      std::uint8_t code;
+    };
+    CellRun cell_runs[27];
+    std::size_t n_runs = 0;
+    std::size_t runs_of = ~std::size_t{0};  // the cell they are for
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Vec3 xi = x[i];
+      const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
+      const std::size_t own = grid_.index(c[0], c[1], c[2]);
+      nf = 0;
+      if (own != runs_of) {
+        runs_of = own;
+        n_runs = 0;
+        // The 27 cells around as 9 rows along x, wrapped through the period where an
+        // axis is periodic. Cells next to each other along x are next to each other in the
+        // grid, so a row's cells hold one contiguous run of candidates (split where x
+        // wraps).
+        for (int dz = -1; dz <= 1; ++dz) {
+          for (int dy = -1; dy <= 1; ++dy) {
+            int cell[3] = {0, c[1] + dy, c[2] + dz}, shift[3] = {0, 0, 0};
+            bool inside = true;
+            for (int a = 1; a < 3; ++a) {
+              if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
+                if (!box.periodic[a]) inside = false;
+                shift[a] = cell[a] < 0 ? -1 : 1;
+                cell[a] -= shift[a] * grid_.dim(a);
               }
             }
+            if (!inside) continue;
+            const std::size_t row = grid_.index(0, cell[1], cell[2]);
+            // Cells [xa, xb] of the row without a shift along x, and the wrapped ones.
+            const int xa = std::max(c[0] - 1, 0), xb = std::min(c[0] + 1, nx - 1);
+            struct Run {
+              int a, b, sx;
+            } runs[3] = {{xa, xb, 0}, {nx - 1, nx - 1, -1}, {0, 0, 1}};
+            const bool wrap_lo = c[0] == 0 && box.periodic[0];
+            const bool wrap_hi = c[0] == nx - 1 && box.periodic[0];
+            for (int r = 0; r < 3; ++r) {
+              if ((r == 1 && !wrap_lo) || (r == 2 && !wrap_hi)) continue;
+              std::size_t ca = row + runs[r].a;
+              const std::size_t cb = row + runs[r].b;
+              if (cell_order) {
+                if (cb < own) continue;
+                ca = std::max(ca, own);
+              }
+              cell_runs[n_runs++] = {ca, cb,
+                                     PeriodicBox::image_code(runs[r].sx, shift[1], shift[2])};
+            }
           }
-          for (std::size_t r = 0; r < n_runs; ++r) {
-            const CellRun& run = cell_runs[r];
-            const std::uint32_t ka =
-                cell_order && run.ca == own ? static_cast<std::uint32_t>(i + 1) : start[run.ca];
-            scan(i, ka, start[run.cb + 1], run.code);
-          }
-          // Partners in ascending order: the list, and so the force sums, do not depend on the
-          // grid's layout. (In cell order they mostly come out sorted already.)
-          const auto row_end = found.begin() + static_cast<std::ptrdiff_t>(nf);
-          if (!std::is_sorted(found.begin(), row_end)) std::sort(found.begin(), row_end);
-          out.insert(out.end(), found.begin(), row_end);
-          first[i + 1] = static_cast<std::uint32_t>(nf);  // the row's length, for now
         }
-      });
-  for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
-  second.resize(first[n]);
-  owner.resize(first[n]);
-  image.resize(first[n]);
-  core::for_each_index(n, core::worth_a_team(n, kParallelBuildMin), [&](std::size_t i) {
-    std::fill(owner.begin() + first[i], owner.begin() + first[i + 1],
-              static_cast<std::uint32_t>(i));
-  });
-  for (std::size_t t = 0; t < blocks; ++t) {
-    const std::size_t at = first[n * t / blocks];
-    const std::vector<std::uint64_t>& rows = rows_[t].out;
-    for (std::size_t k = 0; k < rows.size(); ++k) {
-      second[at + k] = static_cast<std::uint32_t>(rows[k] >> 8);
-      image[at + k] = static_cast<std::uint8_t>(rows[k] & 0xff);
+      }
+      for (std::size_t r = 0; r < n_runs; ++r) {
+        const CellRun& run = cell_runs[r];
+        const std::uint32_t ka =
+            cell_order && run.ca == own ? static_cast<std::uint32_t>(i + 1) : start[run.ca];
+        scan(i, ka, start[run.cb + 1], run.code);
+      }
+      // Partners in ascending order: the list, and so the force sums, do not depend on the
+      // grid's layout. (In cell order they mostly come out sorted already.)
+      const auto row_end = found.begin() + static_cast<std::ptrdiff_t>(nf);
+      if (!std::is_sorted(found.begin(), row_end)) std::sort(found.begin(), row_end);
+      out.insert(out.end(), found.begin(), row_end);
+      first[i + 1] = static_cast<std::uint32_t>(nf);  // the row's length, for now
     }
-  }
+    std::copy(x + lo, x + hi, x_at_build_.begin() + static_cast<std::ptrdiff_t>(lo));
+#pragma omp barrier
+    if (t == 0) {
+      std::size_t pairs = 0;
+      for (const Rows& r : rows_) pairs += r.out.size();
+      second.resize(pairs);
+      owner.resize(pairs);
+      image.resize(pairs);
+    }
+#pragma omp barrier
+    std::size_t at = 0;  // where the block's pairs start: after the blocks before it
+    for (std::size_t u = 0; u < t; ++u) at += rows_[u].out.size();
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      second[at + k] = static_cast<std::uint32_t>(out[k] >> 8);
+      image[at + k] = static_cast<std::uint8_t>(out[k] & 0xff);
+    }
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t end = at + first[i + 1];
+      std::fill(owner.begin() + static_cast<std::ptrdiff_t>(at),
+                owner.begin() + static_cast<std::ptrdiff_t>(end), static_cast<std::uint32_t>(i));
+      first[i + 1] = static_cast<std::uint32_t>(end);
+      at = end;
+    }
+  });
 }
 
 double VerletList::cutoff(const state::ParticleStore& p, double skin) {

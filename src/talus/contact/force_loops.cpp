@@ -528,12 +528,24 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   const std::size_t blocks =
       core::in_blocks(nc, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
         ScratchRow& out = buf.found[t];
-        out.room(hi - lo);
-        std::size_t found = 0;
+        out.room(hi - lo + 1);
+        std::uint32_t* const list = out.data.data();
+        // First the candidates not known to be still clear of their wall (the others get no
+        // force, and their springs were zeroed when they were found clear), with no branch
+        // on the outcome, which is as good as random: each is written at the end of the list,
+        // which advances only if it is to be looked at.
+        std::size_t looks = 0;
         for (std::size_t e = lo; e < hi; ++e) {
           const std::uint32_t i = cand.particle[e];
-          // Still clear of the wall: no force, and the spring was zeroed when found clear.
-          if (core::norm2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]) continue;
+          list[looks] = static_cast<std::uint32_t>(e);
+          looks += !(core::norm2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]);
+        }
+        // Then their nearest points; the touching ones are kept in the same list, in place
+        // (the q-th looked at is read before the found-th written, found <= q).
+        std::size_t found = 0;
+        for (std::size_t q = 0; q < looks; ++q) {
+          const std::uint32_t e = list[q];
+          const std::uint32_t i = cand.particle[e];
           const geometry::SurfacePoint sp = geometry::nearest(walls[cand.wall[e]].shape, p.x[i]);
           const double ri = p.radius[i];
           if (sp.distance >= ri) {
@@ -548,7 +560,7 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
           buf.clearance[e] = 0.0;
           buf.overlap[e] = ri - sp.distance;
           buf.normal[e] = -sp.normal;
-          out.data[found++] = static_cast<std::uint32_t>(e);
+          list[found++] = e;
         }
         out.size = found;
       });

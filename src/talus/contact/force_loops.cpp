@@ -326,22 +326,15 @@ double apply_law(const state::ParticleStore& p, const neighbor::VerletList& list
 // them. First what the contacts of earlier blocks give its particles (those contacts' second
 // particle is here: they are in the earlier shares' `cross`), then its own contacts. That is
 // contact order for every particle, since a pair's owner comes before its second particle,
-// and the contacts are in the order of their owners. The sums start from the body force
-// m g and no torque: this is the one pass that writes every particle's force, so the step
-// needs no pass of its own to clear them.
+// and the contacts are in the order of their owners. The sums start from start_forces.
 void sum_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                 std::span<const ContactShare> earlier, const ContactShare& own, std::size_t lo,
-                std::size_t hi, Vec3 gravity) {
+                std::size_t hi) {
   // Local pointers: the compiler cannot tell that the sums do not move the arrays.
   const std::uint32_t* const owner = list.owner.data();
   const std::uint32_t* const second = list.second.data();
   Vec3* const f = p.f.data();
   Vec3* const tq = p.t.data();
-  const double* const mass = p.mass.data();
-  for (std::size_t i = lo; i < hi; ++i) {
-    f[i] = gravity * mass[i];
-    tq[i] = {};
-  }
   auto force = [](const ContactShare& s, std::size_t c) {
     return Vec3{s.law[0][c], s.law[1][c], s.law[2][c]};
   };
@@ -371,6 +364,19 @@ void sum_forces(state::ParticleStore& p, const neighbor::VerletList& list,
       f[j] -= fc;
       tq[j] += torque_j(own, c);
     }
+  }
+}
+
+// The body force m g and no torque on particles [lo, hi), where their sums start: the pair
+// loop is the one pass that writes every particle's force, so the step needs no pass of its
+// own to clear them.
+void start_forces(state::ParticleStore& p, std::size_t lo, std::size_t hi, Vec3 gravity) {
+  Vec3* const f = p.f.data();
+  Vec3* const tq = p.t.data();
+  const double* const mass = p.mass.data();
+  for (std::size_t i = lo; i < hi; ++i) {
+    f[i] = gravity * mass[i];
+    tq[i] = {};
   }
 }
 
@@ -478,10 +484,13 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
         else
           find_contacts<kPeriodic, false, false>(p, list, xi, buf, shifts, lo, hi, own);
         own.max_ratio = apply_law<kPeriodic>(p, list, table, xi, dt, shifts, own);
+        // Before the wait, not after it: the sums take the longer on the block with more
+        // particles, and the blocks are planned on the whole work.
+        start_forces(p, lo, hi, gravity);
         const double waits = omp_get_wtime();
 #pragma omp barrier
         const double resumes = omp_get_wtime();
-        sum_forces(p, list, shares.first(t), own, lo, hi, gravity);
+        sum_forces(p, list, shares.first(t), own, lo, hi);
         own.busy = (waits - began) + (omp_get_wtime() - resumes);
       });
   if (all) {

@@ -261,6 +261,68 @@ TEST(ContactHistory, SurvivesRemovalOfOtherParticles) {
   EXPECT_GT(kept, 5u);
 }
 
+// A removal keeps the lists: no rebuild, the list the one a build from the same positions
+// makes of the particles left, the springs of the pairs left in place, the wall candidates
+// renumbered, and no contact missed in the steps after (beads leave the paper's chute at
+// thousands of steps).
+TEST(ContactHistory, ARemovalKeepsTheListsWithoutARebuild) {
+  sim::Simulation s = agitated_box(6, 13, 1);
+  for (int step = 0; step < 20000; ++step) s.step();
+  const std::size_t builds = s.neighbor_builds();
+  const auto before = history_by_key(s);
+  std::map<std::uint64_t, Vec3> walls_before;
+  for (std::size_t e = 0; e < s.wall_candidates().size(); ++e)
+    walls_before[s.wall_candidates().key[e]] = s.wall_history()[e];
+  std::vector<char> flag(s.particles().size());
+  for (std::size_t i = 0; i < flag.size(); ++i) flag[i] = s.particles().id[i] % 3 == 1;
+  const auto& slot_after = s.remove_particles(flag);
+  ASSERT_EQ(slot_after.size(), flag.size());
+  EXPECT_EQ(s.neighbor_builds(), builds);
+  // The list as built from the positions it was built from.
+  state::ParticleStore at_build = s.particles();
+  at_build.x = s.neighbor_list().positions_at_build();
+  neighbor::VerletList fresh;
+  fresh.build(at_build, s.settings().skin);
+  const neighbor::VerletList& kept = s.neighbor_list();
+  EXPECT_EQ(kept.first, fresh.first);
+  EXPECT_EQ(kept.second, fresh.second);
+  EXPECT_EQ(kept.owner, fresh.owner);
+  EXPECT_EQ(kept.image, fresh.image);
+  // The springs of the pairs left, and of the candidates left, where they were.
+  std::size_t springs = 0;
+  const auto after = history_by_key(s);
+  for (const auto& [key, xi] : before) {
+    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
+    if (a % 3 != 1 && b % 3 != 1) {
+      ASSERT_TRUE(after.count(key));
+      EXPECT_EQ(after.at(key), xi);
+      ++springs;
+    } else {
+      EXPECT_FALSE(after.count(key));
+    }
+  }
+  EXPECT_GT(springs, 5u);
+  std::size_t wall_springs = 0;
+  for (std::size_t e = 0; e < s.wall_candidates().size(); ++e) {
+    const std::uint32_t i = s.wall_candidates().particle[e];
+    ASSERT_LT(i, s.particles().size());
+    EXPECT_NE(s.particles().id[i] % 3, 1u);
+    const std::uint64_t key = s.wall_candidates().key[e];
+    EXPECT_EQ(key & 0xffffffffu, s.particles().id[i]);
+    EXPECT_EQ(s.wall_history()[e], walls_before.at(key));
+    wall_springs += !(s.wall_history()[e] == Vec3{});
+  }
+  EXPECT_GT(wall_springs, 0u);
+  // And every contact listed in the steps after.
+  for (int step = 0; step < 500; ++step) {
+    s.step();
+    const PairSet in_list = listed(s.particles(), s.neighbor_list());
+    for (const auto& pr : touching(s.particles()))
+      ASSERT_TRUE(in_list.count(pr))
+          << "pair " << pr.first << "-" << pr.second << " at step " << step;
+  }
+}
+
 TEST(ContactHistory, DroppedWhenTheContactOpens) {
   // Two spheres in an oblique glancing contact: the spring loads while touching and is zero
   // from the step the contact opens.

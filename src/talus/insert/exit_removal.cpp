@@ -62,8 +62,14 @@ void ExitRemoval::update(sim::Simulation& sim) {
     any = true;
   }
   if (any) {
-    sim.remove_particles(flag_);
-    watched_at_build_ = kNoBuild;
+    // The watched beads keep their places in the list (a bead keeps its margin while the
+    // list holds); the removed ones leave it.
+    const std::vector<std::uint32_t>& slot_after = sim.remove_particles(flag_);
+    std::size_t out = 0;
+    for (const std::uint32_t i : watched_) {
+      if (slot_after[i] != state::ParticleStore::kRemoved) watched_[out++] = slot_after[i];
+    }
+    watched_.resize(out);
   }
 }
 

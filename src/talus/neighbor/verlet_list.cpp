@@ -179,6 +179,37 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   });
 }
 
+void VerletList::remove_particles(std::span<const std::uint32_t> slot_after,
+                                  std::vector<std::uint32_t>& kept) {
+  constexpr std::uint32_t kRemoved = state::ParticleStore::kRemoved;
+  kept.clear();
+  // In place: row i moves to a slot no later than i, and pair k to a position no later than k.
+  std::size_t n_left = 0;
+  std::uint32_t k_out = 0;
+  for (std::size_t i = 0; i < slot_after.size(); ++i) {
+    const std::uint32_t row_begin = first[i], row_end = first[i + 1];
+    if (slot_after[i] == kRemoved) continue;
+    first[n_left] = k_out;
+    x_at_build_[n_left] = x_at_build_[i];
+    for (std::uint32_t k = row_begin; k < row_end; ++k) {
+      const std::uint32_t j = slot_after[second[k]];
+      if (j == kRemoved) continue;
+      second[k_out] = j;
+      owner[k_out] = static_cast<std::uint32_t>(n_left);
+      image[k_out] = image[k];
+      kept.push_back(k);
+      ++k_out;
+    }
+    ++n_left;
+  }
+  first[n_left] = k_out;
+  first.resize(n_left + 1);
+  x_at_build_.resize(n_left);
+  second.resize(k_out);
+  owner.resize(k_out);
+  image.resize(k_out);
+}
+
 double VerletList::cutoff(const state::ParticleStore& p, double skin) {
   double r_max = 0.0;
   for (double r : p.radius) r_max = std::max(r_max, r);

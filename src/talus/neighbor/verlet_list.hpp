@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "talus/neighbor/cell_grid.hpp"
@@ -40,6 +41,13 @@ class VerletList {
  public:
   void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {});
   bool needs_rebuild(const state::ParticleStore& p) const;
+  // For particles removed (state::ParticleStore::slots_after_removal: each slot's new slot):
+  // drops their rows and pairs and renumbers the rest. The list is then the one a build from
+  // the same positions would make of the particles left, in the same order, and holds as long
+  // as it would have. `kept`: per pair left, its index before, for the arrays parallel to
+  // the pairs.
+  void remove_particles(std::span<const std::uint32_t> slot_after,
+                        std::vector<std::uint32_t>& kept);
   // Every particle has moved at most `step` since the last call (a drift step).
   void moved_at_most(double step) { drift_.add(step); }
   // The particles are no longer where the drift bound thinks (the list was built from other

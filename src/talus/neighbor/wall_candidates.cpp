@@ -23,4 +23,22 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
   }
 }
 
+void WallCandidates::remove_particles(std::span<const std::uint32_t> slot_after,
+                                      std::vector<std::uint32_t>& kept) {
+  kept.clear();
+  std::size_t out = 0;
+  for (std::size_t e = 0; e < particle.size(); ++e) {
+    const std::uint32_t i = slot_after[particle[e]];
+    if (i == state::ParticleStore::kRemoved) continue;
+    particle[out] = i;
+    wall[out] = wall[e];
+    key[out] = key[e];
+    kept.push_back(static_cast<std::uint32_t>(e));
+    ++out;
+  }
+  particle.resize(out);
+  wall.resize(out);
+  key.resize(out);
+}
+
 }  // namespace talus::neighbor

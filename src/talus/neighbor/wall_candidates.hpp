@@ -3,6 +3,7 @@
 // the skin of the wall, found at each neighbour rebuild. Removed walls are left out.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "talus/geometry/wall.hpp"
@@ -18,6 +19,10 @@ struct WallCandidates {
   std::size_t size() const { return particle.size(); }
   void build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
              const std::vector<char>& wall_active, double skin);
+  // For particles removed (as VerletList::remove_particles): drops their candidates and
+  // renumbers the rest; `kept` gets each remaining candidate's index before.
+  void remove_particles(std::span<const std::uint32_t> slot_after,
+                        std::vector<std::uint32_t>& kept);
 };
 
 }  // namespace talus::neighbor

@@ -27,11 +27,41 @@ std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
   return particles_.add(p, table_.materials()[p.material].density);
 }
 
-void Simulation::remove_particles(const std::vector<char>& flag) {
-  // Springs are keyed by id, so saving before the removal and rebuilding after it keeps
-  // every surviving contact.
+namespace {
+
+// a[q] = a[kept[q]] for each q (kept increasing): an array parallel to a list that lost some
+// of its entries.
+template <class T>
+void keep_entries(std::vector<T>& a, const std::vector<std::uint32_t>& kept) {
+  for (std::size_t q = 0; q < kept.size(); ++q) a[q] = a[kept[q]];
+  a.resize(kept.size());
+}
+
+}  // namespace
+
+const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector<char>& flag) {
+  slot_after_ = state::ParticleStore::slots_after_removal(flag);
   particles_.remove_flagged(flag);
-  topology_changed_ = true;
+  if (!prepared_ || topology_changed_) {
+    // The lists are rebuilt at the next step anyway; springs are keyed by id, so saving
+    // before the removal and rebuilding after it keeps every surviving contact.
+    topology_changed_ = true;
+    return slot_after_;
+  }
+  // The lists, less the removed particles, are still good for the others: no rebuild (in the
+  // paper's chute, beads leave at the exit at some 5000 steps, and each removal would
+  // otherwise cost a rebuild of the lists). Springs and keys follow their pairs.
+  list_.remove_particles(slot_after_, kept_);
+  keep_entries(pair_xi_, kept_);
+  keep_entries(pair_keys_, kept_);
+  keep_entries(pair_orientation_, kept_);
+  pair_buffer_.reset(list_.pair_count(), kNearSkinFraction * settings_.skin);
+  pair_buffer_.next_start.clear();
+  wall_cand_.remove_particles(slot_after_, kept_);
+  keep_entries(wall_xi_, kept_);
+  keep_entries(wall_orientation_, kept_);
+  wall_buffer_.reset(wall_cand_.size());
+  return slot_after_;
 }
 
 void Simulation::deactivate_wall(std::size_t w) {

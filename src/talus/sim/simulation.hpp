@@ -61,8 +61,10 @@ class Simulation {
   Simulation(state::PairTable table, std::vector<geometry::Wall> walls, Settings settings);
 
   std::uint32_t add_particle(const state::ParticleInit& p);
-  // Removes the particles whose flag is set; their contact history goes with them.
-  void remove_particles(const std::vector<char>& flag);
+  // Removes the particles whose flag is set; their contact history goes with them. Returns
+  // each slot's slot after (state::ParticleStore::slots_after_removal), for whoever keeps
+  // particles by slot.
+  const std::vector<std::uint32_t>& remove_particles(const std::vector<char>& flag);
 
   // Removes a wall from the next step on (a gate opening).
   void deactivate_wall(std::size_t w);
@@ -113,6 +115,8 @@ class Simulation {
   // position, velocity or force, or on an overlap beyond settings_.max_overlap.
   void check_state(double step_overlap) const;
 
+  std::vector<std::uint32_t> slot_after_;  // of the last removal
+  std::vector<std::uint32_t> kept_;        // scratch: the pairs or candidates a removal keeps
   state::PairTable table_;
   std::vector<geometry::Wall> walls_;
   std::vector<char> wall_active_;

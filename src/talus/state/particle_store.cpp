@@ -74,6 +74,13 @@ void ParticleStore::remove_flagged(const std::vector<char>& flag) {
   each_array([&](auto& a) { compact(a, flag); });
 }
 
+std::vector<std::uint32_t> ParticleStore::slots_after_removal(const std::vector<char>& flag) {
+  std::vector<std::uint32_t> slot(flag.size());
+  std::uint32_t next = 0;
+  for (std::size_t i = 0; i < flag.size(); ++i) slot[i] = flag[i] ? kRemoved : next++;
+  return slot;
+}
+
 void ParticleStore::save(core::ArchiveWriter& out) const {
   out.section("particles");
   out.put(next_id_);

@@ -49,6 +49,9 @@ struct ParticleStore {
 
   // Removes the particles whose flag is set, keeping the others in their order.
   void remove_flagged(const std::vector<char>& flag);
+  // Where each slot's particle is after remove_flagged(flag): its new slot, or kRemoved.
+  static constexpr std::uint32_t kRemoved = 0xffffffffu;
+  static std::vector<std::uint32_t> slots_after_removal(const std::vector<char>& flag);
 
   // Puts the particles in a new order: slot s takes the particle that was in slot order[s]
   // (order is a permutation of the slots). The old arrays are kept in `scratch_` for the next

@@ -9,6 +9,13 @@ namespace talus::geometry {
 
 SurfacePoint ChuteSurface::nearest(const core::Vec3& x) const {
   const double s = std::clamp(x.x, 0.0, length);
+  if (s == x.x && base->is_straight()) {
+    // Between the ends, on a straight base, a semicircle's distance is its 2D one.
+    double distance = 0.0;
+    Point2 normal;
+    if (section->circle_distance(x.y, x.z, distance, normal) && distance > 0.0)
+      return {distance, core::Vec3{0.0, normal.t, normal.n}, 0};
+  }
   const double b = base->elevation(s);
   const SectionPoint sp = section->nearest(x.y, x.z - b);
   const core::Vec3 q{s, sp.point.t, sp.point.n + b};

@@ -66,6 +66,20 @@ class CrossSection {
     }
     return polyline_nearest(t, n);
   }
+  // For a semicircle and (t, n) below its centre: the distance to the wall and the unit
+  // normal from the wall towards (t, n), along the radius through (t, n): |R - rho| and the
+  // radial direction, one square root and one division (the chute's wall asks for every
+  // touching bead at every step). False elsewhere: nearest() answers there.
+  bool circle_distance(double t, double n, double& distance, Point2& normal) const {
+    const double dn = n - radius_;
+    if (radius_ <= 0.0 || dn > 0.0) return false;
+    const double rho = std::sqrt(t * t + dn * dn);
+    if (rho == 0.0) return false;
+    const double out = rho < radius_ ? -1.0 / rho : 1.0 / rho;  // inside: towards the centre
+    distance = std::abs(radius_ - rho);
+    normal = {t * out, dn * out};
+    return true;
+  }
   // Points along the wall from rim to rim, for drawing.
   std::vector<Point2> outline(int arc_segments = 48) const;
   // Length of the wall from rim to rim, m.

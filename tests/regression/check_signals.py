@@ -43,7 +43,9 @@ def main():
     # A sweep stopped by SIGTERM, then resumed.
     sweep = os.path.join(work, "s.toml")
     with open(sweep, "w") as f:
-        f.write(f'base = "{TINY}"\n[[axes]]\nkey = "fill.fraction"\nvalues = [0.2, 0.25, 0.3]\n')
+        # The second run the longest (some 2.5 s, settling for 1.7 s of them), so that the
+        # signal half a second into it finds it stepping, however fast the engine.
+        f.write(f'base = "{TINY}"\n[[axes]]\nkey = "fill.fraction"\nvalues = [0.2, 0.5, 0.25]\n')
     out = os.path.join(work, "sweep")
     p = subprocess.Popen([talus, "sweep", sweep, "--out", out, "--jobs", "1", "--quiet"],
                          stdout=subprocess.PIPE, text=True)

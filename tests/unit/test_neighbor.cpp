@@ -207,6 +207,24 @@ std::map<std::uint64_t, Vec3> history_by_key(const sim::Simulation& s) {
             s.pair_history()[k] * contact::pair_orientation(p.id[i], p.id[l.second[k]]);
   return m;
 }
+
+// Every spring of `before` between two particles left (`left(id)`) is in `after` unchanged, and
+// none with a removed one; returns how many were kept.
+template <class Left>
+std::size_t expect_springs_kept(const std::map<std::uint64_t, Vec3>& before,
+                                const std::map<std::uint64_t, Vec3>& after, Left&& left) {
+  std::size_t kept = 0;
+  for (const auto& [key, xi] : before) {
+    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
+    if (left(a) && left(b)) {
+      EXPECT_TRUE(after.count(key) && after.at(key) == xi) << "spring " << a << "-" << b;
+      ++kept;
+    } else {
+      EXPECT_FALSE(after.count(key)) << "spring " << a << "-" << b;
+    }
+  }
+  return kept;
+}
 }  // namespace
 
 TEST(ContactHistory, SurvivesARebuildUnchanged) {
@@ -246,19 +264,9 @@ TEST(ContactHistory, SurvivesRemovalOfOtherParticles) {
   for (std::size_t i = 0; i < flag.size(); ++i) flag[i] = s.particles().id[i] % 2;
   s.remove_particles(flag);
   s.rebuild_neighbors();
-  const auto after = history_by_key(s);
-  std::size_t kept = 0;
-  for (const auto& [key, xi] : before) {
-    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
-    if (a % 2 == 0 && b % 2 == 0) {
-      ASSERT_TRUE(after.count(key));
-      EXPECT_EQ(after.at(key), xi);
-      ++kept;
-    } else {
-      EXPECT_FALSE(after.count(key));
-    }
-  }
-  EXPECT_GT(kept, 5u);
+  EXPECT_GT(
+      expect_springs_kept(before, history_by_key(s), [](std::uint32_t id) { return id % 2 == 0; }),
+      5u);
 }
 
 // A removal keeps the lists: no rebuild, the list the one a build from the same positions
@@ -289,19 +297,9 @@ TEST(ContactHistory, ARemovalKeepsTheListsWithoutARebuild) {
   EXPECT_EQ(kept.owner, fresh.owner);
   EXPECT_EQ(kept.image, fresh.image);
   // The springs of the pairs left, and of the candidates left, where they were.
-  std::size_t springs = 0;
-  const auto after = history_by_key(s);
-  for (const auto& [key, xi] : before) {
-    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
-    if (a % 3 != 1 && b % 3 != 1) {
-      ASSERT_TRUE(after.count(key));
-      EXPECT_EQ(after.at(key), xi);
-      ++springs;
-    } else {
-      EXPECT_FALSE(after.count(key));
-    }
-  }
-  EXPECT_GT(springs, 5u);
+  EXPECT_GT(
+      expect_springs_kept(before, history_by_key(s), [](std::uint32_t id) { return id % 3 != 1; }),
+      5u);
   std::size_t wall_springs = 0;
   for (std::size_t e = 0; e < s.wall_candidates().size(); ++e) {
     const std::uint32_t i = s.wall_candidates().particle[e];

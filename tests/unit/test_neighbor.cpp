@@ -122,23 +122,57 @@ sim::Simulation agitated_box(int n_side, std::uint32_t seed, std::size_t reorder
 
 }  // namespace
 
-// The list is good while no particle is more than half the skin from where it was at the
-// build. Most steps the rebuild test answers from a bound on the drift (DriftBound) without
-// looking at the particles: after every step of an agitated box, no particle is beyond.
+// The pair list is good while every particle is within half the skin of where it was at the
+// build plus the common displacement (VerletList::needs_rebuild), the wall candidates while it
+// is within half the skin of where it was when they were found. Most steps the tests answer
+// from bounds on the drift (DriftBound) without looking at the particles: after every step of
+// an agitated box, no particle is beyond either.
 TEST(VerletList, NoParticleEverStraysBeyondHalfTheSkin) {
   sim::Simulation s = agitated_box(8, 7);
-  double worst = 0.0;
+  const double half_skin = 0.5 * s.settings().skin;
+  double worst = 0.0, worst_wall = 0.0;
   for (int step = 0; step < 2000; ++step) {
     s.step();
     const auto& x = s.particles().x;
     const auto& ref = s.neighbor_list().positions_at_build();
+    const auto& wall_ref = s.wall_candidates().at_build;
+    const Vec3 common = s.neighbor_list().common_drift();
     ASSERT_EQ(x.size(), ref.size());
-    for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, core::norm(x[i] - ref[i]));
-    ASSERT_LE(worst, 0.5 * s.settings().skin) << "at step " << step;
+    ASSERT_EQ(x.size(), wall_ref.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      worst = std::max(worst, core::norm(x[i] - ref[i] - common));
+      worst_wall = std::max(worst_wall, core::norm(x[i] - wall_ref[i]));
+    }
+    ASSERT_LE(worst, half_skin) << "at step " << step;
+    ASSERT_LE(worst_wall, half_skin) << "at step " << step;
   }
-  // Not trivially: the particles came close to the limit, and the list was rebuilt often.
-  EXPECT_GT(worst, 0.45 * s.settings().skin);
+  // Not trivially: the particles came close to the limits, and the lists were rebuilt often.
+  EXPECT_GT(worst, 0.8 * half_skin);
+  EXPECT_GT(worst_wall, 0.9 * half_skin);
   EXPECT_GT(s.neighbor_builds(), 20u);
+  EXPECT_GE(s.wall_candidates().builds, s.neighbor_builds());
+}
+
+// A lattice moving as one body keeps its pair list however far it goes (no pair distance
+// changes), while its wall candidates, which measure from the walls, are found again as it
+// moves; and no contact is missed.
+TEST(VerletList, AFlowMovingAsOneKeepsItsList) {
+  // Neighbours just touching, with no relative motion, sliding along x at 1 m/s, no gravity.
+  sim::Simulation moving(test::glass_table(0.9, 0.3), {},
+                         test::settings(1e-5, {0.0, 0.0, 0.0}, 3e-4));
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k)
+        moving.add_particle({0, 0, 0.001, {0.002 * i, 0.002 * j, 0.002 * k}, {1.0, 0.0, 0.0}, {}});
+  moving.step();
+  const std::size_t builds = moving.neighbor_builds();
+  for (int step = 0; step < 2000; ++step) moving.step();  // 20 mm, 66 skins
+  EXPECT_EQ(moving.neighbor_builds(), builds);
+  EXPECT_GT(moving.wall_candidates().builds, 20u);
+  const PairSet in_list = listed(moving.particles(), moving.neighbor_list());
+  const PairSet touch = brute_force(moving.particles(), 0.0001);
+  for (const auto& pr : touch) EXPECT_TRUE(in_list.count(pr)) << pr.first << "-" << pr.second;
+  EXPECT_GT(touch.size(), 300u);
 }
 
 // What bounds the drift: kick_drift's largest |v|^2, on one thread and on several, with a NaN
@@ -158,18 +192,18 @@ TEST(KickDrift, ReturnsTheLargestSquaredSpeedItDriftedWith) {
   for (int t : {1, 2}) {
     omp_set_num_threads(t);
     state::ParticleStore q = p;
-    const double got = integrate::kick_drift(q, 1e-5);
+    const double got = integrate::kick_drift(q, 1e-5).most2;
     double want = 0.0;
     for (const Vec3& v : q.v) want = std::max(want, core::norm2(v));
     EXPECT_EQ(got, want) << t << " threads";
     EXPECT_GT(want, 3.0);
     q.v[2500].y = -std::numeric_limits<double>::quiet_NaN();
     q.f[2500] = {};
-    EXPECT_TRUE(std::isnan(integrate::kick_drift(q, 1e-5))) << t << " threads";
+    EXPECT_TRUE(std::isnan(integrate::kick_drift(q, 1e-5).most2)) << t << " threads";
   }
   omp_set_num_threads(threads);
   state::ParticleStore none;
-  EXPECT_EQ(integrate::kick_drift(none, 1e-5), 0.0);
+  EXPECT_EQ(integrate::kick_drift(none, 1e-5).most2, 0.0);
 }
 
 TEST(VerletList, NeverMissesAContactAcrossManyRebuilds) {

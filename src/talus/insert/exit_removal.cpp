@@ -63,7 +63,7 @@ void ExitRemoval::update(sim::Simulation& sim) {
   }
   if (any) {
     // The watched beads keep their places in the list (a bead keeps its margin while the
-    // list holds); the removed ones leave it.
+    // wall candidates hold); the removed ones leave it.
     const std::vector<std::uint32_t>& slot_after = sim.remove_particles(flag_);
     std::size_t out = 0;
     for (const std::uint32_t i : watched_) {
@@ -75,12 +75,13 @@ void ExitRemoval::update(sim::Simulation& sim) {
 
 void ExitRemoval::choose_watched(const sim::Simulation& sim) {
   const auto& p = sim.particles();
-  const auto& ref = sim.neighbor_list().positions_at_build();
-  const std::size_t build = sim.neighbor_builds();
+  const auto& ref = sim.wall_candidates().at_build;
+  const std::size_t build = sim.wall_candidates().builds;
   if (build == watched_at_build_) return;
   watched_.clear();
-  // Between two builds of the list every bead stays within half the skin of where it was at
-  // the first (the list is rebuilt, before this is asked, at the step a bead goes further).
+  // Between two searches for wall candidates every bead stays within half the skin of where
+  // it was at the first (they are searched again, before this is asked, at the step a bead
+  // goes further).
   // A bead with more margin than that cannot leave the inside before the next build. Without
   // the list's positions for these very beads (none built yet, or beads since removed), all
   // are watched for this step alone.

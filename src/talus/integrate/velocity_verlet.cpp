@@ -28,17 +28,51 @@ TALUS_VECTOR_CLONES void kick_block(const HalfKick& kick, std::size_t lo, std::s
   for (std::size_t i = lo; i < hi; ++i) kick(i);
 }
 
-TALUS_VECTOR_CLONES std::int64_t kick_drift_block(const HalfKick& kick, core::Vec3* x, double dt,
-                                                  std::size_t lo, std::size_t hi) {
-  std::int64_t most = 0;
+// A double as a signed 64-bit integer of the same order (for all but NaNs): integer minima
+// and maxima vectorise where double ones do not.
+std::int64_t ordered_bits(double d) {
+  const auto b = std::bit_cast<std::int64_t>(d);
+  return b ^ ((b >> 63) & INT64_MAX);
+}
+double from_ordered_bits(std::int64_t k) {
+  return std::bit_cast<double>(k ^ ((k >> 63) & INT64_MAX));
+}
+
+// One block's drift, in ordered bits: the largest |v|^2 and |v - centre|^2, and the lowest and
+// highest velocity component along each axis.
+struct DriftBits {
+  std::int64_t most = 0, spread = 0;
+  std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX};
+  std::int64_t hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
+};
+
+TALUS_VECTOR_CLONES DriftBits kick_drift_block(const HalfKick& kick, core::Vec3* x, double dt,
+                                               core::Vec3 centre, std::size_t lo, std::size_t hi) {
+  std::int64_t most = 0, spread = 0;
+  std::int64_t vlo[3] = {INT64_MAX, INT64_MAX, INT64_MAX},
+               vhi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
   TALUS_IVDEP
   for (std::size_t i = lo; i < hi; ++i) {
     kick(i);
-    x[i] += kick.v[i] * dt;
-    const std::int64_t b = norm2_bits(kick.v[i]);
+    const core::Vec3 v = kick.v[i];
+    x[i] += v * dt;
+    const std::int64_t b = norm2_bits(v), c = norm2_bits(v - centre);
     most = b > most ? b : most;
+    spread = c > spread ? c : spread;
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t k = ordered_bits(v[a]);
+      vlo[a] = k < vlo[a] ? k : vlo[a];
+      vhi[a] = k > vhi[a] ? k : vhi[a];
+    }
   }
-  return most;
+  DriftBits d;
+  d.most = most;
+  d.spread = spread;
+  for (int a = 0; a < 3; ++a) {
+    d.lo[a] = vlo[a];
+    d.hi[a] = vhi[a];
+  }
+  return d;
 }
 
 }  // namespace
@@ -49,15 +83,34 @@ void half_kick(state::ParticleStore& p, double dt) {
                   [&](std::size_t, std::size_t lo, std::size_t hi) { kick_block(kick, lo, hi); });
 }
 
-double kick_drift(state::ParticleStore& p, double dt) {
+Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre) {
   const HalfKick kick(p, dt);
   const int teams = core::team_for(p.size(), kTeamMin);
-  std::int64_t block_most[64] = {};  // per block (64 threads at the most here)
+  DriftBits block[64];  // per block (64 threads at the most here)
   const std::size_t blocks = core::in_blocks(
       p.size(), std::min(teams, 64), [&](std::size_t t, std::size_t lo, std::size_t hi) {
-        block_most[t] = kick_drift_block(kick, p.x.data(), dt, lo, hi);
+        block[t] = kick_drift_block(kick, p.x.data(), dt, centre, lo, hi);
       });
-  return std::bit_cast<double>(*std::max_element(block_most, block_most + blocks));
+  // Maxima and minima: the same whatever the blocks.
+  DriftBits all;
+  for (std::size_t t = 0; t < blocks; ++t) {
+    all.most = std::max(all.most, block[t].most);
+    all.spread = std::max(all.spread, block[t].spread);
+    for (int a = 0; a < 3; ++a) {
+      all.lo[a] = std::min(all.lo[a], block[t].lo[a]);
+      all.hi[a] = std::max(all.hi[a], block[t].hi[a]);
+    }
+  }
+  Drift d;
+  d.most2 = std::bit_cast<double>(all.most);
+  d.spread2 = std::bit_cast<double>(all.spread);
+  if (p.size() > 0) {
+    for (int a = 0; a < 3; ++a) {
+      d.lo[a] = from_ordered_bits(all.lo[a]);
+      d.hi[a] = from_ordered_bits(all.hi[a]);
+    }
+  }
+  return d;
 }
 
 }  // namespace talus::integrate

@@ -34,10 +34,17 @@ struct HalfKick {
 
 void half_kick(state::ParticleStore& p, double dt);
 
+// What a drift tells the neighbour tests about how far the particles moved.
+struct Drift {
+  double most2 = 0.0;    // the largest |v|^2 drifted with (0 for none, a NaN for a NaN velocity)
+  double spread2 = 0.0;  // the largest |v - centre|^2, for the `centre` given to kick_drift
+  core::Vec3 lo, hi;     // the bounding box of the velocities (lo = hi = 0 for none)
+};
+
 // The first half kick and the drift in one pass (each particle's state is read and written
-// once, not twice): the same arithmetic as a half kick and then a drift. Returns the largest
-// |v|^2 drifted with (0 for no particles, a NaN for a NaN velocity): no particle moved
-// further than its square root times dt.
-double kick_drift(state::ParticleStore& p, double dt);
+// once, not twice): the same arithmetic as a half kick and then a drift. No particle moved
+// further than sqrt(most2) dt, and none further than sqrt(spread2) dt from where a particle
+// at the velocity `centre` would have gone.
+Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {});
 
 }  // namespace talus::integrate

@@ -18,6 +18,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   skin_ = skin;
   ++builds_;
   drift_.reset();
+  common_ = {};
   // Sized, not cleared: the threads fill them, each its own block (a cleared vector would be
   // zeroed whole again on one thread).
   x_at_build_.resize(n);
@@ -216,10 +217,37 @@ double VerletList::cutoff(const state::ParticleStore& p, double skin) {
   return 2.0 * r_max + skin;
 }
 
-bool VerletList::needs_rebuild(const state::ParticleStore& p) const {
-  if (p.size() != x_at_build_.size()) return true;
-  if (drift_.surely_within(0.5 * skin_)) return false;
-  return moved_beyond(p.x, x_at_build_, 0.5 * skin_);
+bool VerletList::needs_rebuild(const state::ParticleStore& p) {
+  const std::size_t n = p.size();
+  if (n != x_at_build_.size()) return true;
+  const double limit = 0.5 * skin_;
+  if (n == 0 || drift_.surely_within(limit)) return false;
+  // The displacements' bounding box (minima and maxima: the same on any thread count), then
+  // the largest distance from its centre and from the drifts' common displacement.
+  const Vec3* const x = p.x.data();
+  const Vec3* const ref = x_at_build_.data();
+  Vec3 lo = x[0] - ref[0], hi = lo;
+  for (std::size_t i = 1; i < n; ++i) {
+    const Vec3 d = x[i] - ref[i];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], d[a]);
+      hi[a] = std::max(hi[a], d[a]);
+    }
+  }
+  const Vec3 box_centre = (lo + hi) * 0.5, common = common_;
+  const bool team = core::worth_a_team(n, kParallelBuildMin);
+  auto spread_about = [&](Vec3 u) {
+    return std::sqrt(core::max_over<double>(
+        n, team, [&](std::size_t i) { return core::norm2(x[i] - ref[i] - u); }));
+  };
+  const double about_box = spread_about(box_centre);
+  const double about_common = spread_about(common);
+  const bool box_better = about_box < about_common;
+  const double spread = box_better ? about_box : about_common;
+  if (spread > limit) return true;
+  drift_.reset(spread);
+  common_ = box_better ? box_centre : common;
+  return false;
 }
 
 bool moved_beyond(const std::vector<Vec3>& x, const std::vector<Vec3>& ref, double limit) {

@@ -25,10 +25,11 @@ namespace talus::neighbor {
 // The bound starts unknown (infinite), as after anything that moves particles otherwise.
 class DriftBound {
  public:
-  void reset() { moved_ = 0.0; }  // at the reference positions
+  void reset(double moved = 0.0) { moved_ = moved; }  // at the reference positions, or this far
   void forget() { moved_ = std::numeric_limits<double>::infinity(); }
   void add(double step) { moved_ += step; }
   bool surely_within(double limit) const { return moved_ <= 0.9 * limit; }
+  double value() const { return moved_; }
 
  private:
   double moved_ = std::numeric_limits<double>::infinity();
@@ -40,7 +41,15 @@ inline constexpr std::size_t kParallelBuildMin = 4096;
 class VerletList {
  public:
   void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {});
-  bool needs_rebuild(const state::ParticleStore& p) const;
+  // Whether some pair may have come closer by half the skin or more since the build. The
+  // pair distances change by no more than the particles move relative to each other: the
+  // list holds while every particle is within half the skin of where it was at the build
+  // plus one common displacement u, which follows the flow (for any u: |d_i - d_j| <=
+  // |d_i - u| + |d_j - u|). A flowing pile moves far as a whole between rebuilds. The
+  // displacements are measured only when the drift bound comes near the limit; then u is the
+  // better of the drifts' and the centre of the displacements' bounding box, and the bound
+  // starts again from the spread found.
+  bool needs_rebuild(const state::ParticleStore& p);
   // For particles removed (state::ParticleStore::slots_after_removal: each slot's new slot):
   // drops their rows and pairs and renumbers the rest. The list is then the one a build from
   // the same positions would make of the particles left, in the same order, and holds as long
@@ -48,11 +57,22 @@ class VerletList {
   // the pairs.
   void remove_particles(std::span<const std::uint32_t> slot_after,
                         std::vector<std::uint32_t>& kept);
-  // Every particle has moved at most `step` since the last call (a drift step).
-  void moved_at_most(double step) { drift_.add(step); }
+  // A drift step: every particle moved at most `spread` from `common`, the displacement of
+  // one at the velocity the step's spread was measured about.
+  void drifted(double spread, state::Vec3 common) {
+    drift_.add(spread);
+    common_ += common;
+  }
   // The particles are no longer where the drift bound thinks (the list was built from other
   // positions than theirs): needs_rebuild measures until the next build.
   void forget_drift() { drift_.forget(); }
+  // The drift since the build, for a checkpoint: the bound, and the common displacement.
+  double drift_bound() const { return drift_.value(); }
+  state::Vec3 common_drift() const { return common_; }
+  void set_drift(double bound, state::Vec3 common) {
+    drift_.reset(bound);
+    common_ = common;
+  }
   // The largest pair cut-off, 2 R_max + skin: the width of the grid's cells. Particles put in
   // the cell order of a grid of this width (CellGrid::items) are searched on half the stencil.
   static double cutoff(const state::ParticleStore& p, double skin);
@@ -72,7 +92,8 @@ class VerletList {
  private:
   double skin_ = 0.0;
   std::vector<state::Vec3> x_at_build_;
-  DriftBound drift_;  // since the build
+  DriftBound drift_;    // since the build, about common_
+  state::Vec3 common_;  // the common displacement since the build
   CellGrid grid_;
   // One thread's buffers, a cache line to themselves: the vectors' ends move at every row,
   // and two threads writing one line would pass it back and forth between their cores.

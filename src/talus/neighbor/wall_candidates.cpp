@@ -9,6 +9,9 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
   particle.clear();
   wall.clear();
   key.clear();
+  at_build = p.x;
+  drift.reset();
+  ++builds;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (!wall_active[w]) continue;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -39,6 +42,11 @@ void WallCandidates::remove_particles(std::span<const std::uint32_t> slot_after,
   particle.resize(out);
   wall.resize(out);
   key.resize(out);
+  std::size_t left = 0;
+  for (std::size_t i = 0; i < slot_after.size(); ++i) {
+    if (slot_after[i] != state::ParticleStore::kRemoved) at_build[left++] = at_build[i];
+  }
+  at_build.resize(left);
 }
 
 }  // namespace talus::neighbor

@@ -1,12 +1,17 @@
 #pragma once
 // Particle-wall candidate contacts: every (particle, wall) with the sphere's surface within
-// the skin of the wall, found at each neighbour rebuild. Removed walls are left out.
+// the skin of the wall. Removed walls are left out. The walls stay where they are, so the
+// candidates hold while every particle is within half the skin of where it was when they were
+// found (absolute displacement, unlike the pair list, which follows the flow): they are found
+// again at each rebuild of the pair list, and on their own in between when some particle has
+// moved that far.
 
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "talus/geometry/wall.hpp"
+#include "talus/neighbor/verlet_list.hpp"
 #include "talus/state/particle_store.hpp"
 
 namespace talus::neighbor {
@@ -15,6 +20,15 @@ struct WallCandidates {
   std::vector<std::uint32_t> particle;  // slot
   std::vector<std::uint16_t> wall;      // index into the wall list
   std::vector<std::uint64_t> key;       // contact-history key
+  std::vector<state::Vec3> at_build;    // per particle slot: where it was when they were found
+  DriftBound drift;                     // since then
+  std::size_t builds = 0;
+
+  // Whether some particle may have moved half the skin since the candidates were found.
+  bool needs_rebuild(const state::ParticleStore& p, double skin) const {
+    if (p.size() != at_build.size()) return true;
+    return !drift.surely_within(0.5 * skin) && moved_beyond(p.x, at_build, 0.5 * skin);
+  }
 
   std::size_t size() const { return particle.size(); }
   void build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,

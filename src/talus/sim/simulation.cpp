@@ -109,9 +109,20 @@ void Simulation::build_lists() {
           pair_orientation_[k] = contact::pair_orientation(a, b);
         }
       });
+  find_wall_candidates();
+}
+
+void Simulation::find_wall_candidates() {
   wall_cand_.build(particles_, walls_, wall_active_, settings_.skin);
   wall_buffer_.reset(wall_cand_.size());
   wall_orientation_.assign(wall_cand_.size(), 1.0);
+}
+
+void Simulation::rebuild_wall_candidates() {
+  saved_walls_.save(wall_cand_.key, wall_xi_, wall_orientation_);
+  find_wall_candidates();
+  wall_xi_.resize(wall_cand_.size());
+  saved_walls_.restore(wall_cand_.key, wall_orientation_, wall_xi_);
 }
 
 void Simulation::save(core::ArchiveWriter& out) const {
@@ -129,6 +140,11 @@ void Simulation::save(core::ArchiveWriter& out) const {
   particles_.save(out);
   out.section("contacts");
   out.put_vector(list_.positions_at_build());
+  out.put(list_.drift_bound());
+  out.put(list_.common_drift());
+  out.put(drift_centre_);
+  out.put_vector(wall_cand_.at_build);
+  out.put(static_cast<std::uint64_t>(wall_cand_.builds));
   out.put_vector(pair_keys_);
   out.put_vector(pair_orientation_);
   out.put_vector(pair_xi_);
@@ -160,6 +176,11 @@ void Simulation::restore(core::ArchiveReader& in) {
   }
   in.expect_section("contacts");
   auto x_ref = in.get_vector<Vec3>();
+  const auto list_drift = in.get<double>();
+  const auto common_drift = in.get<Vec3>();
+  in.get(drift_centre_);
+  auto wall_ref = in.get_vector<Vec3>();
+  const auto wall_builds = in.get<std::uint64_t>();
   const auto keys = in.get_vector<std::uint64_t>();
   in.get_vector(pair_orientation_);
   in.get_vector(pair_xi_);
@@ -172,13 +193,18 @@ void Simulation::restore(core::ArchiveReader& in) {
       wall_xi_.size() != cand_particle.size())
     throw core::ArchiveError("contact arrays of different lengths");
   if (prepared_ && !topology_changed_) {
-    // The lists as they were: built from the positions they were built from.
-    if (x_ref.size() != particles_.size())
+    // The lists as they were: each built from the positions it was built from, with the pair
+    // list's drift as it was (its next tests depend on it).
+    if (x_ref.size() != particles_.size() || wall_ref.size() != particles_.size())
       throw core::ArchiveError("list positions for a different particle count");
     std::swap(particles_.x, x_ref);
     build_lists();
     std::swap(particles_.x, x_ref);
-    list_.forget_drift();
+    std::swap(particles_.x, wall_ref);
+    find_wall_candidates();
+    std::swap(particles_.x, wall_ref);
+    list_.set_drift(list_drift, common_drift);
+    wall_cand_.drift.forget();
     if (pair_keys_ != keys || wall_cand_.key != cand_key)
       throw core::ArchiveError("the contact lists do not rebuild as saved");
   } else {
@@ -190,6 +216,7 @@ void Simulation::restore(core::ArchiveReader& in) {
     wall_orientation_.assign(cand_key.size(), 1.0);
   }
   list_.set_builds(builds);
+  wall_cand_.builds = wall_builds;
 }
 
 void Simulation::compute_forces(double spring_dt, double moved) {
@@ -318,13 +345,17 @@ void Simulation::step() {
   if (!prepared_) prepare();
   const double dt = settings_.time_step;
   const double t_new = static_cast<double>(step_ + 1) * dt;
-  // No particle moved further than the fastest did: the neighbour and near-pair tests need
-  // no pass over the particles until these bounds add up to their limits.
+  // No particle moved further than the fastest did, nor further from the common drift than
+  // the one most off it: the neighbour, wall and near-pair tests need no pass over the
+  // particles until these bounds add up to their limits.
   double moved = 0.0;
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
-    moved = std::sqrt(integrate::kick_drift(particles_, dt)) * dt;
-    list_.moved_at_most(moved);
+    const integrate::Drift drift = integrate::kick_drift(particles_, dt, drift_centre_);
+    moved = std::sqrt(drift.most2) * dt;
+    list_.drifted(std::sqrt(drift.spread2) * dt, drift_centre_ * dt);
+    wall_cand_.drift.add(moved);
+    drift_centre_ = (drift.lo + drift.hi) * 0.5;
   }
   {
     // Updaters: a gate whose time has come is removed.
@@ -335,7 +366,10 @@ void Simulation::step() {
   }
   {
     ScopedPhase timer(times_, Phase::kNeighbor);
-    if (topology_changed_ || list_.needs_rebuild(particles_)) rebuild_neighbors();
+    if (topology_changed_ || list_.needs_rebuild(particles_))
+      rebuild_neighbors();
+    else if (wall_cand_.needs_rebuild(particles_, settings_.skin))
+      rebuild_wall_candidates();
   }
   compute_forces(dt, moved);
   {

@@ -97,6 +97,8 @@ class Simulation {
   void prepare();
   // Rebuilds the neighbour lists now, carrying the contact history over.
   void rebuild_neighbors();
+  // Finds the wall candidates again (the pair list holding), carrying their springs over.
+  void rebuild_wall_candidates();
 
   // The whole dynamic state (particles, springs, lists' reference positions, gates, step and
   // time) for a checkpoint. A simulation built from the same case and restored continues bit
@@ -108,6 +110,7 @@ class Simulation {
 
  private:
   void build_lists();
+  void find_wall_candidates();
   void reorder_particles();
   // `moved`: how far any particle may have moved since the last call (infinity: unknown).
   void compute_forces(double spring_dt, double moved);
@@ -137,6 +140,8 @@ class Simulation {
   contact::SavedPairs saved_pairs_;
   contact::SavedHistory saved_walls_;
 
+  // The centre of the last drift's velocities: the next drift's spread is measured about it.
+  Vec3 drift_centre_;
   std::uint64_t step_ = 0;
   double time_ = 0.0;
   bool prepared_ = false;

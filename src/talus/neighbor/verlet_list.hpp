@@ -63,9 +63,6 @@ class VerletList {
     drift_.add(spread);
     common_ += common;
   }
-  // The particles are no longer where the drift bound thinks (the list was built from other
-  // positions than theirs): needs_rebuild measures until the next build.
-  void forget_drift() { drift_.forget(); }
   // The drift since the build, for a checkpoint: the bound, and the common displacement.
   double drift_bound() const { return drift_.value(); }
   state::Vec3 common_drift() const { return common_; }

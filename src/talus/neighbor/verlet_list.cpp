@@ -191,7 +191,6 @@ void VerletList::remove_particles(std::span<const std::uint32_t> slot_after,
     const std::uint32_t row_begin = first[i], row_end = first[i + 1];
     if (slot_after[i] == kRemoved) continue;
     first[n_left] = k_out;
-    x_at_build_[n_left] = x_at_build_[i];
     for (std::uint32_t k = row_begin; k < row_end; ++k) {
       const std::uint32_t j = slot_after[second[k]];
       if (j == kRemoved) continue;
@@ -205,7 +204,7 @@ void VerletList::remove_particles(std::span<const std::uint32_t> slot_after,
   }
   first[n_left] = k_out;
   first.resize(n_left + 1);
-  x_at_build_.resize(n_left);
+  state::ParticleStore::keep_slots(x_at_build_, slot_after);
   second.resize(k_out);
   owner.resize(k_out);
   image.resize(k_out);

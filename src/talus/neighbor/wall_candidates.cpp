@@ -42,11 +42,7 @@ void WallCandidates::remove_particles(std::span<const std::uint32_t> slot_after,
   particle.resize(out);
   wall.resize(out);
   key.resize(out);
-  std::size_t left = 0;
-  for (std::size_t i = 0; i < slot_after.size(); ++i) {
-    if (slot_after[i] != state::ParticleStore::kRemoved) at_build[left++] = at_build[i];
-  }
-  at_build.resize(left);
+  state::ParticleStore::keep_slots(at_build, slot_after);
 }
 
 }  // namespace talus::neighbor

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -52,6 +53,15 @@ struct ParticleStore {
   // Where each slot's particle is after remove_flagged(flag): its new slot, or kRemoved.
   static constexpr std::uint32_t kRemoved = 0xffffffffu;
   static std::vector<std::uint32_t> slots_after_removal(const std::vector<char>& flag);
+  // An array by slot kept by others (positions at a build), after the same removal.
+  template <class T>
+  static void keep_slots(std::vector<T>& a, std::span<const std::uint32_t> slot_after) {
+    std::size_t left = 0;
+    for (std::size_t i = 0; i < slot_after.size(); ++i) {
+      if (slot_after[i] != kRemoved) a[left++] = a[i];
+    }
+    a.resize(left);
+  }
 
   // Puts the particles in a new order: slot s takes the particle that was in slot order[s]
   // (order is a permutation of the slots). The old arrays are kept in `scratch_` for the next

@@ -78,7 +78,8 @@ void Simulation::rebuild_neighbors() {
   }
   if (settings_.reorder_every > 0 && list_.builds() % settings_.reorder_every == 0)
     reorder_particles();
-  build_lists();
+  build_pair_list();
+  find_wall_candidates();
   pair_xi_.resize(pair_keys_.size());
   saved_pairs_.restore(particles_, list_, pair_xi_);
   wall_xi_.resize(wall_cand_.size());
@@ -95,7 +96,7 @@ void Simulation::reorder_particles() {
   particles_.permute(order_grid_.items());
 }
 
-void Simulation::build_lists() {
+void Simulation::build_pair_list() {
   list_.build(particles_, settings_.skin, settings_.box);
   const std::size_t np = list_.pair_count();
   pair_buffer_.reset(np, kNearSkinFraction * settings_.skin);
@@ -109,7 +110,6 @@ void Simulation::build_lists() {
           pair_orientation_[k] = contact::pair_orientation(a, b);
         }
       });
-  find_wall_candidates();
 }
 
 void Simulation::find_wall_candidates() {
@@ -198,7 +198,7 @@ void Simulation::restore(core::ArchiveReader& in) {
     if (x_ref.size() != particles_.size() || wall_ref.size() != particles_.size())
       throw core::ArchiveError("list positions for a different particle count");
     std::swap(particles_.x, x_ref);
-    build_lists();
+    build_pair_list();
     std::swap(particles_.x, x_ref);
     std::swap(particles_.x, wall_ref);
     find_wall_candidates();

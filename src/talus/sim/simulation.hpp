@@ -109,7 +109,7 @@ class Simulation {
   void restore(core::ArchiveReader& in);
 
  private:
-  void build_lists();
+  void build_pair_list();
   void find_wall_candidates();
   void reorder_particles();
   // `moved`: how far any particle may have moved since the last call (infinity: unknown).

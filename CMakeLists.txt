@@ -24,8 +24,11 @@ add_compile_options(-ffp-contract=off -fno-math-errno)
 
 # Warnings are errors in our own code only; third-party headers come in as SYSTEM.
 # -Wno-restrict: GCC 12 reports false overlaps inside libstdc++'s string concatenation
-# (GCC bug 105651).
-set(TALUS_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+# (GCC bug 105651). -Wno-psabi: the 256-bit lanes of core/vec3_quads.hpp pass between inline
+# functions in one translation unit, never across a library's interface, whose ABI is what
+# the warning is about.
+set(TALUS_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion
+                   -Wno-psabi)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND TALUS_WARNINGS -Wno-restrict)
 endif()

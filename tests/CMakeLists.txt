@@ -18,6 +18,7 @@ talus_test(unit_tests
   unit/test_history.cpp
   unit/test_pair_forces.cpp
   unit/test_neighbor.cpp
+  unit/test_integrate.cpp
   unit/test_case_file.cpp
   unit/test_chute_geometry.cpp
   unit/test_fill_and_bins.cpp

@@ -58,6 +58,31 @@ TEST(RunChecks, ANonFiniteStateIsCaught) {
   EXPECT_NE(msg.find("particle 0 has a non-finite"), std::string::npos) << msg;
 }
 
+// The check runs over four particles at a time and then the rest one by one: a bad particle is
+// caught and named wherever it stands among others.
+TEST(RunChecks, TheBadParticleIsFoundAmongMany) {
+  for (std::uint32_t bad : {0u, 3u, 4u, 6u, 9u, 10u}) {
+    auto settings = test::settings(1e-5, {}, 2e-4);
+    settings.domain_lo = {-1.0, -1.0, -1.0};
+    settings.domain_hi = {1.0, 1.0, 1.0};
+    sim::Simulation nan(test::glass_table(0.9, 0.3), {}, settings);
+    sim::Simulation out(test::glass_table(0.9, 0.3), {}, settings);
+    for (std::uint32_t k = 0; k < 11; ++k) {
+      const double x = 0.01 * k;
+      const double v = k == bad ? std::numeric_limits<double>::quiet_NaN() : 0.0;
+      nan.add_particle({0, 0, 0.001, {x, 0, 0}, {0, v, 0}, {}});
+      out.add_particle(
+          {0, 0, 0.001, {x, k == bad ? 0.9999 : 0.0, 0}, {0, k == bad ? 50.0 : 0, 0}, {}});
+    }
+    const std::string named = "particle " + std::to_string(bad) + " ";
+    const std::string msg = run_until_error(nan, 2);
+    EXPECT_NE(msg.find(named + "has a non-finite"), std::string::npos) << msg;
+    const std::string left = run_until_error(out, 2);
+    EXPECT_NE(left.find(named + "left the domain"), std::string::npos) << left;
+    EXPECT_NE(left.find("y outside [-1, 1]"), std::string::npos) << left;
+  }
+}
+
 TEST(RunChecks, WallOverlapIsNamed) {
   std::vector<geometry::Wall> walls{test::floor_wall()};
   walls[0].name = "floor";

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstdint>
 
+#include "talus/core/vec3_quads.hpp"
 #include "talus/core/vector_clones.hpp"
 
 namespace talus::integrate {
@@ -21,11 +22,28 @@ std::int64_t norm2_bits(const core::Vec3& u) {
   return std::bit_cast<std::int64_t>(core::norm2(u)) & INT64_MAX;
 }
 
-// (TALUS_IVDEP: the particle arrays do not overlap, so GCC need not guard the vector loops
-// with overlap checks, which for this many arrays it gives up on.)
-TALUS_VECTOR_CLONES void kick_block(const HalfKick& kick, std::size_t lo, std::size_t hi) {
-  TALUS_IVDEP
-  for (std::size_t i = lo; i < hi; ++i) kick(i);
+// The half kick of particles [i, i + 4), as quads (core/vec3_quads.hpp): the same bits as
+// kick(i) for each. Returns their new velocities. (Inlined, or the quads would go through
+// memory to a function compiled for no vector unit at all.)
+[[gnu::always_inline]] inline core::Quad kick_quad(const HalfKick& kick, std::size_t i) {
+  using core::load_lanes;
+  using core::load_quad;
+  const core::Lanes h = {kick.h, kick.h, kick.h, kick.h};
+  const core::Quad v = load_quad(kick.v + i) +
+                       load_quad(kick.f + i) * core::spread(h * load_lanes(kick.inv_mass + i));
+  const core::Quad w = load_quad(kick.w + i) +
+                       load_quad(kick.t + i) * core::spread(h * load_lanes(kick.inv_inertia + i));
+  core::store_quad(kick.v + i, v);
+  core::store_quad(kick.w + i, w);
+  return v;
+}
+
+// (The kick by value: the compiler then knows that the stores through its pointers do not move
+// them, and need not load them again after each.)
+TALUS_VECTOR_CLONES void kick_block(const HalfKick kick, std::size_t lo, std::size_t hi) {
+  std::size_t i = lo;
+  for (; i + core::kQuad <= hi; i += core::kQuad) kick_quad(kick, i);
+  for (; i < hi; ++i) kick(i);
 }
 
 // A double as a signed 64-bit integer of the same order (for all but NaNs): integer minima
@@ -38,39 +56,75 @@ double from_ordered_bits(std::int64_t k) {
   return std::bit_cast<double>(k ^ ((k >> 63) & INT64_MAX));
 }
 
+// The same two for four lanes at once.
+[[gnu::always_inline]] inline core::LaneBits norm2_bits(core::Lanes x, core::Lanes y,
+                                                        core::Lanes z) {
+  return std::bit_cast<core::LaneBits>(x * x + y * y + z * z) & INT64_MAX;
+}
+[[gnu::always_inline]] inline core::LaneBits ordered_bits(core::Lanes d) {
+  const auto b = std::bit_cast<core::LaneBits>(d);
+  return b ^ ((b >> 63) & INT64_MAX);
+}
+
 // One block's drift, in ordered bits: the largest |v|^2 and |v - centre|^2, and the lowest and
 // highest velocity component along each axis.
 struct DriftBits {
   std::int64_t most = 0, spread = 0;
   std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX};
   std::int64_t hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
+
+  // A velocity (or box of them) of |v|^2 bits v2 and |v - centre|^2 bits off2, between lo
+  // and hi along each axis.
+  void add(std::int64_t v2, std::int64_t off2, const std::int64_t (&vlo)[3],
+           const std::int64_t (&vhi)[3]) {
+    most = std::max(most, v2);
+    spread = std::max(spread, off2);
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], vlo[a]);
+      hi[a] = std::max(hi[a], vhi[a]);
+    }
+  }
+  void add(const DriftBits& o) { add(o.most, o.spread, o.lo, o.hi); }
 };
 
-TALUS_VECTOR_CLONES DriftBits kick_drift_block(const HalfKick& kick, core::Vec3* x, double dt,
+// The kick and drift of particles [lo, hi), four at a time as quads, the drift's figures kept
+// per lane and joined at the end.
+TALUS_VECTOR_CLONES DriftBits kick_drift_block(const HalfKick kick, core::Vec3* x, double dt,
                                                core::Vec3 centre, std::size_t lo, std::size_t hi) {
-  std::int64_t most = 0, spread = 0;
-  std::int64_t vlo[3] = {INT64_MAX, INT64_MAX, INT64_MAX},
-               vhi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
-  TALUS_IVDEP
-  for (std::size_t i = lo; i < hi; ++i) {
-    kick(i);
-    const core::Vec3 v = kick.v[i];
-    x[i] += v * dt;
-    const std::int64_t b = norm2_bits(v), c = norm2_bits(v - centre);
-    most = b > most ? b : most;
-    spread = c > spread ? c : spread;
+  using core::LaneBits;
+  using core::Lanes;
+  const Lanes step = {dt, dt, dt, dt};
+  const Lanes cx = {centre.x, centre.x, centre.x, centre.x},
+              cy = {centre.y, centre.y, centre.y, centre.y},
+              cz = {centre.z, centre.z, centre.z, centre.z};
+  LaneBits most = {0, 0, 0, 0}, spread = most;
+  LaneBits vlo[3], vhi[3];
+  for (int a = 0; a < 3; ++a) {
+    vlo[a] = LaneBits{INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
+    vhi[a] = LaneBits{INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+  }
+  std::size_t i = lo;
+  for (; i + core::kQuad <= hi; i += core::kQuad) {
+    const core::Quad v = kick_quad(kick, i);
+    core::store_quad(x + i, core::load_quad(x + i) + v * core::Quad{{step, step, step}});
+    const core::QuadAxes u = core::axes(v);
+    most = core::max_bits(most, norm2_bits(u.x, u.y, u.z));
+    spread = core::max_bits(spread, norm2_bits(u.x - cx, u.y - cy, u.z - cz));
+    const LaneBits k[3] = {ordered_bits(u.x), ordered_bits(u.y), ordered_bits(u.z)};
     for (int a = 0; a < 3; ++a) {
-      const std::int64_t k = ordered_bits(v[a]);
-      vlo[a] = k < vlo[a] ? k : vlo[a];
-      vhi[a] = k > vhi[a] ? k : vhi[a];
+      vlo[a] = core::min_bits(vlo[a], k[a]);
+      vhi[a] = core::max_bits(vhi[a], k[a]);
     }
   }
   DriftBits d;
-  d.most = most;
-  d.spread = spread;
-  for (int a = 0; a < 3; ++a) {
-    d.lo[a] = vlo[a];
-    d.hi[a] = vhi[a];
+  for (int l = 0; l < 4; ++l)
+    d.add(most[l], spread[l], {vlo[0][l], vlo[1][l], vlo[2][l]}, {vhi[0][l], vhi[1][l], vhi[2][l]});
+  for (; i < hi; ++i) {
+    kick(i);
+    const core::Vec3 v = kick.v[i];
+    x[i] += v * dt;
+    const std::int64_t k[3] = {ordered_bits(v.x), ordered_bits(v.y), ordered_bits(v.z)};
+    d.add(norm2_bits(v), norm2_bits(v - centre), k, k);
   }
   return d;
 }
@@ -93,14 +147,7 @@ Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre) {
       });
   // Maxima and minima: the same whatever the blocks.
   DriftBits all;
-  for (std::size_t t = 0; t < blocks; ++t) {
-    all.most = std::max(all.most, block[t].most);
-    all.spread = std::max(all.spread, block[t].spread);
-    for (int a = 0; a < 3; ++a) {
-      all.lo[a] = std::min(all.lo[a], block[t].lo[a]);
-      all.hi[a] = std::max(all.hi[a], block[t].hi[a]);
-    }
-  }
+  for (std::size_t t = 0; t < blocks; ++t) all.add(block[t]);
   Drift d;
   d.most2 = std::bit_cast<double>(all.most);
   d.spread2 = std::bit_cast<double>(all.spread);

@@ -10,6 +10,7 @@
 
 #include "talus/core/error.hpp"
 #include "talus/core/parallel.hpp"
+#include "talus/core/vec3_quads.hpp"
 #include "talus/core/vector_clones.hpp"
 #include "talus/integrate/velocity_verlet.hpp"
 
@@ -241,14 +242,33 @@ void Simulation::compute_forces(double spring_dt, double moved) {
 
 namespace {
 
-// Of the particles in [a, b): how many have a non-finite position, velocity or force (low 32
-// bits) and how many are outside [lo, hi] along some axis (high 32 bits). One sum is finite
-// exactly when all its terms are (barring overflow, also caught), and a finite s is the one
-// with s - s == 0. No branch: the loop vectorises.
+// Of the particles in [a, b): a count that is not zero when some have a non-finite position,
+// velocity or force (low 32 bits), and one that is not zero when some are outside [lo, hi]
+// along some axis (high 32 bits). One sum is finite exactly when all its terms are (barring
+// overflow, also caught), and a finite s is the one with s - s == 0. No branch, and four
+// particles at a time as quads (core/vec3_quads.hpp), whose lanes mix their components: the
+// counts are of lanes, not particles.
 TALUS_VECTOR_CLONES std::uint64_t count_bad_state(const Vec3* x, const Vec3* v, const Vec3* f,
                                                   std::size_t a, std::size_t b, Vec3 lo, Vec3 hi) {
+  const core::Quad lo4 = core::repeat(lo), hi4 = core::repeat(hi);
+  core::LaneBits non_finite4 = {0, 0, 0, 0}, outside4 = non_finite4;
+  std::size_t i = a;
+  for (; i + core::kQuad <= b; i += core::kQuad) {
+    const core::Quad xq = core::load_quad(x + i), vq = core::load_quad(v + i),
+                     fq = core::load_quad(f + i);
+    core::Lanes s = {0.0, 0.0, 0.0, 0.0};
+    for (int k = 0; k < 3; ++k) {
+      s += xq.part[k] + vq.part[k] + fq.part[k];
+      outside4 -= (xq.part[k] < lo4.part[k]) + (xq.part[k] > hi4.part[k]);
+    }
+    non_finite4 -= s - s != 0.0;
+  }
   std::uint64_t non_finite = 0, outside = 0;
-  for (std::size_t i = a; i < b; ++i) {
+  for (int l = 0; l < 4; ++l) {
+    non_finite += static_cast<std::uint64_t>(non_finite4[l]);
+    outside += static_cast<std::uint64_t>(outside4[l]);
+  }
+  for (; i < b; ++i) {
     const double s = x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z + f[i].x + f[i].y + f[i].z;
     non_finite += !(s - s == 0.0);
     outside += (x[i].x < lo.x) + (x[i].x > hi.x) + (x[i].y < lo.y) + (x[i].y > hi.y) +

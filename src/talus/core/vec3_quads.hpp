@@ -1,0 +1,94 @@
+#pragma once
+// Four consecutive Vec3 of an array are twelve doubles in a row: three vectors of four lanes,
+// x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3. The loops that stream over the particle arrays
+// (the kicks, the drift, the state check) run on these as they lie in memory: a per-particle
+// scalar is spread over its three lanes, and nothing is taken apart by component. Left to
+// itself, the compiler takes each array apart into x, y and z vectors and puts it back
+// together, and those shuffles, not the arithmetic, bound the loop: a half kick took 1.5 ns a
+// particle that way and 0.85 ns as quads (standalone, 5000 particles, 2-core AMD EPYC;
+// AVX2 alone 2.0 ns and 0.83 ns). Four lanes, not eight: the wider shuffles cost more than
+// they save where the vectors are 256 bits wide (1.86 ns).
+//
+// The arithmetic is lane by lane what the Vec3 operators do, in the same order, so a loop on
+// quads gives the same bits as the same loop on Vec3.
+
+#include <cstdint>
+#include <cstring>
+
+#include "talus/core/vec3.hpp"
+
+namespace talus::core {
+
+using Lanes = double __attribute__((vector_size(32)));
+using LaneBits = std::int64_t __attribute__((vector_size(32)));
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "a Vec3 array must be a double array");
+
+inline constexpr std::size_t kQuad = 4;  // Vec3 in a quad
+
+// Four Vec3, in memory order.
+struct Quad {
+  Lanes part[3];
+};
+
+// Part by part: a copy of the whole 96 bytes goes through the stack.
+inline Lanes load_lanes(const double* a) {
+  Lanes l;
+  std::memcpy(&l, a, sizeof l);
+  return l;
+}
+inline Quad load_quad(const Vec3* a) {
+  const double* d = &a->x;
+  return {{load_lanes(d), load_lanes(d + 4), load_lanes(d + 8)}};
+}
+inline void store_quad(Vec3* a, const Quad& q) {
+  double* d = &a->x;
+  for (int k = 0; k < 3; ++k) std::memcpy(d + 4 * k, &q.part[k], sizeof q.part[k]);
+}
+
+// s0 s0 s0 s1 | s1 s1 s2 s2 | s2 s3 s3 s3: each of four scalars over its Vec3's lanes.
+inline Quad spread(Lanes s) {
+  return {{__builtin_shufflevector(s, s, 0, 0, 0, 1), __builtin_shufflevector(s, s, 1, 1, 2, 2),
+           __builtin_shufflevector(s, s, 2, 3, 3, 3)}};
+}
+
+// One Vec3 four times: x y z x | y z x y | z x y z.
+inline Quad repeat(const Vec3& c) {
+  return {{Lanes{c.x, c.y, c.z, c.x}, Lanes{c.y, c.z, c.x, c.y}, Lanes{c.z, c.x, c.y, c.z}}};
+}
+
+inline Quad operator+(const Quad& a, const Quad& b) {
+  return {{a.part[0] + b.part[0], a.part[1] + b.part[1], a.part[2] + b.part[2]}};
+}
+inline Quad operator-(const Quad& a, const Quad& b) {
+  return {{a.part[0] - b.part[0], a.part[1] - b.part[1], a.part[2] - b.part[2]}};
+}
+inline Quad operator*(const Quad& a, const Quad& b) {
+  return {{a.part[0] * b.part[0], a.part[1] * b.part[1], a.part[2] * b.part[2]}};
+}
+
+// The four Vec3 taken apart: lane k of x, y, z is the k-th Vec3's component (for what needs
+// whole vectors, such as a norm).
+struct QuadAxes {
+  Lanes x, y, z;
+};
+inline QuadAxes axes(const Quad& q) {
+  const Lanes &a = q.part[0], &b = q.part[1], &c = q.part[2];
+  const Lanes ab_x = __builtin_shufflevector(a, b, 0, 3, 6, 6);  // x0 x1 x2 -
+  const Lanes ab_y = __builtin_shufflevector(a, b, 1, 4, 7, 7);  // y0 y1 y2 -
+  const Lanes ab_z = __builtin_shufflevector(a, b, 2, 5, 5, 5);  // z0 z1 - -
+  return {__builtin_shufflevector(ab_x, c, 0, 1, 2, 5),
+          __builtin_shufflevector(ab_y, c, 0, 1, 2, 6),
+          __builtin_shufflevector(ab_z, c, 0, 1, 4, 7)};
+}
+
+// Lane-wise integer maximum and minimum (no vector ?: in every compiler).
+inline LaneBits max_bits(LaneBits a, LaneBits b) {
+  const LaneBits m = a > b;
+  return (a & m) | (b & ~m);
+}
+inline LaneBits min_bits(LaneBits a, LaneBits b) {
+  const LaneBits m = a < b;
+  return (a & m) | (b & ~m);
+}
+
+}  // namespace talus::core

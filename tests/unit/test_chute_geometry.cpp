@@ -102,6 +102,38 @@ TEST(ChuteSurface, StraightSemicircleIsTheHalfPipe) {
   }
 }
 
+// The batch the wall loop asks for gives nearest()'s bits point by point: on the straight
+// half pipe (its vector loop, with the points it hands back to nearest(): past either end,
+// above the centre, on the axis, on the wall), and on the shapes it does not treat itself.
+TEST(ChuteSurface, NearestPointsIsNearestForEveryPoint) {
+  const double r = 0.075;
+  const auto pipe = surface(CrossSection::semicircle(r), geometry::BaseProfile::straight(), 1.3);
+  const auto arc =
+      surface(CrossSection::semicircle(r), geometry::BaseProfile::arc(2.0, true, 1.3), 1.3);
+  const auto vee = surface(CrossSection::vee(40.0, 0.08), geometry::BaseProfile::straight(), 1.3);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> us(-0.05, 1.35), ut(-0.08, 0.08), un(-0.01, 0.09);
+  std::vector<Vec3> x;
+  for (int k = 0; k < 300; ++k) x.push_back({us(rng), ut(rng), un(rng)});
+  x.push_back({0.5, 0.0, r});      // on the axis
+  x.push_back({0.5, 0.0, 0.0});    // on the wall
+  x.push_back({0.0, 0.01, 0.01});  // at an end, exactly
+  x.push_back({1.3, -0.01, 0.01});
+  for (const auto* s : {&pipe, &arc, &vee}) {
+    // Every count, so that the chunks end anywhere.
+    for (std::size_t n :
+         {std::size_t{1}, std::size_t{63}, std::size_t{64}, std::size_t{65}, x.size()}) {
+      std::vector<geometry::SurfacePoint> out(n);
+      geometry::nearest_points(*s, {x.data(), n}, out.data());
+      for (std::size_t q = 0; q < n; ++q) {
+        const geometry::SurfacePoint want = s->nearest(x[q]);
+        EXPECT_EQ(out[q].distance, want.distance) << q << " of " << n;
+        EXPECT_TRUE(out[q].normal == want.normal) << q << " of " << n;
+      }
+    }
+  }
+}
+
 TEST(ChuteSurface, SlopedPolylineBaseIsExactForAPlane) {
   // A rectangle section on a base rising 0.1 m over 1 m: the base is the plane n = 0.1 s.
   const auto s = surface(CrossSection::rectangle(0.2, 0.1),

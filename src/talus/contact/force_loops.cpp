@@ -533,12 +533,13 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
 
   // Pass 1: the touching candidates, in candidate order, with their overlap and normal.
   const int teams = core::team_for(nc, kParallelMin);
-  buf.found.resize(static_cast<std::size_t>(teams));
+  if (buf.shares.size() < static_cast<std::size_t>(teams))
+    buf.shares.resize(static_cast<std::size_t>(teams));
   const std::size_t blocks =
       core::in_blocks(nc, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
-        ScratchRow& out = buf.found[t];
-        out.room(hi - lo + 1);
-        std::uint32_t* const list = out.data.data();
+        WallShare& share = buf.shares[t];
+        share.found.room(hi - lo + 1);
+        std::uint32_t* const list = share.found.data.data();
         // First the candidates not known to be still clear of their wall (the others get no
         // force, and their springs were zeroed when they were found clear), with no branch
         // on the outcome, which is as good as random: each is written at the end of the list,
@@ -549,32 +550,54 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
           list[looks] = static_cast<std::uint32_t>(e);
           looks += !(core::norm2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]);
         }
-        // Then their nearest points; the touching ones are kept in the same list, in place
-        // (the q-th looked at is read before the found-th written, found <= q).
-        std::size_t found = 0;
+        // Then their nearest points, one dispatch on the shape for each run of candidates of
+        // one wall (they are grouped by wall), the chute's in a vector loop.
+        if (share.at.size() < looks) {
+          share.at.resize(looks);
+          share.nearest.resize(looks);
+        }
+        for (std::size_t q = 0; q < looks; ++q) share.at[q] = p.x[cand.particle[list[q]]];
+        for (std::size_t q0 = 0, q1 = 0; q0 < looks; q0 = q1) {
+          const std::uint16_t w = cand.wall[list[q0]];
+          while (q1 < looks && cand.wall[list[q1]] == w) ++q1;
+          geometry::nearest_points(walls[w].shape, {share.at.data() + q0, q1 - q0},
+                                   share.nearest.data() + q0);
+        }
+        // Then the touching ones, kept in the same list, in place (the q-th is read before the
+        // found-th is written, found <= q), and the clear ones into a list of their own, again
+        // with no branch on the outcome. A NaN distance counts as touching, for the state
+        // check to catch.
+        share.clear.room(looks + 1);
+        std::uint32_t* const clear = share.clear.data.data();
+        std::size_t found = 0, cleared = 0;
         for (std::size_t q = 0; q < looks; ++q) {
           const std::uint32_t e = list[q];
-          const std::uint32_t i = cand.particle[e];
-          const geometry::SurfacePoint sp = geometry::nearest(walls[cand.wall[e]].shape, p.x[i]);
-          const double ri = p.radius[i];
-          if (sp.distance >= ri) {
-            xi[e] = {};
-            // A hair less than the gap, for the distance's rounding.
-            if (buf.exact[cand.wall[e]]) {
-              buf.clear_at[e] = p.x[i];
-              buf.clearance[e] = (sp.distance - ri) * (1.0 - 1e-9);
-            }
-            continue;
-          }
+          const geometry::SurfacePoint& sp = share.nearest[q];
+          const double ri = p.radius[cand.particle[e]];
+          const bool touch = !(sp.distance >= ri);
           buf.clearance[e] = 0.0;
           buf.overlap[e] = ri - sp.distance;
           buf.normal[e] = -sp.normal;
-          list[found++] = e;
+          list[found] = e;
+          found += touch;
+          clear[cleared] = e;
+          cleared += !touch;
         }
-        out.size = found;
+        // A candidate found clear has its spring zeroed and, by an exact wall, where and by
+        // how much it was clear kept: a hair less than the gap (-overlap, exactly), for the
+        // distance's rounding.
+        for (std::size_t c = 0; c < cleared; ++c) {
+          const std::uint32_t e = clear[c];
+          xi[e] = {};
+          if (buf.exact[cand.wall[e]]) {
+            buf.clear_at[e] = p.x[cand.particle[e]];
+            buf.clearance[e] = -buf.overlap[e] * (1.0 - 1e-9);
+          }
+        }
+        share.found.size = found;
       });
   buf.contact.clear();
-  for (std::size_t t = 0; t < blocks; ++t) buf.found[t].append_to(buf.contact);
+  for (std::size_t t = 0; t < blocks; ++t) buf.shares[t].found.append_to(buf.contact);
   const std::size_t contacts = buf.contact.size();
   buf.force.resize(contacts);
   buf.torque.resize(contacts);

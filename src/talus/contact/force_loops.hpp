@@ -90,6 +90,16 @@ struct PairBuffer {
   }
 };
 
+// One thread's share of the wall loop's first pass: the candidates it looks at (then, in
+// place, the touching ones among them), the clear ones among them, their positions and
+// their nearest points; room kept between steps. Aligned to a cache line, as ContactShare.
+struct alignas(64) WallShare {
+  ScratchRow found;
+  ScratchRow clear;
+  std::vector<Vec3> at;
+  std::vector<geometry::SurfacePoint> nearest;
+};
+
 // The wall loop's working arrays. Per wall candidate: where the sphere was last found clear
 // of the wall, and by how much. Most candidates are within the skin but not touching (in the
 // paper's chute 2800 of them, 330 touching), and a sphere that has moved less than its
@@ -104,7 +114,7 @@ struct WallBuffer {
   std::vector<double> overlap;         // per candidate, when touching
   std::vector<std::uint32_t> contact;  // the touching candidates
   std::vector<Vec3> force, torque;     // per contact
-  std::vector<ScratchRow> found;       // per thread: its share's contacts
+  std::vector<WallShare> shares;       // per thread
   // For a freshly built candidate list of n: look at every candidate.
   void reset(std::size_t n) {
     clear_at.resize(n);

@@ -3,18 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "talus/core/vector_clones.hpp"
 #include "talus/geometry/wall_shapes.hpp"
 
 namespace talus::geometry {
 
 SurfacePoint ChuteSurface::nearest(const core::Vec3& x) const {
   const double s = std::clamp(x.x, 0.0, length);
-  if (s == x.x && base->is_straight()) {
+  if (s == x.x && base->is_straight() && section->circle_radius() > 0.0) {
     // Between the ends, on a straight base, a semicircle's distance is its 2D one.
-    double distance = 0.0;
-    Point2 normal;
-    if (section->circle_distance(x.y, x.z, distance, normal) && distance > 0.0)
-      return {distance, core::Vec3{0.0, normal.t, normal.n}, 0};
+    const CrossSection::Radial r = CrossSection::radial(section->circle_radius(), x.y, x.z);
+    if (r.valid && r.distance > 0.0)
+      return {r.distance, core::Vec3{0.0, r.normal.t, r.normal.n}, 0};
   }
   const double b = base->elevation(s);
   const SectionPoint sp = section->nearest(x.y, x.z - b);
@@ -35,6 +35,35 @@ SurfacePoint ChuteSurface::nearest(const core::Vec3& x) const {
     dist = -dist;
   }
   return {dist, nrm, 0};
+}
+
+TALUS_VECTOR_CLONES
+void ChuteSurface::nearest_points(std::span<const core::Vec3> x, SurfacePoint* out) const {
+  const double radius = section->circle_radius();
+  if (!base->is_straight() || radius <= 0.0) {
+    for (std::size_t q = 0; q < x.size(); ++q) out[q] = nearest(x[q]);
+    return;
+  }
+  // A chunk at a time: the radial figures for all of it in one vector loop, into arrays by
+  // component; then each point takes them, or nearest() where they do not hold (past an end,
+  // above the centre, on the wall).
+  constexpr std::size_t kChunk = 64;
+  double distance[kChunk], nt[kChunk], nn[kChunk];
+  char off[kChunk];
+  const double end = length;
+  for (std::size_t q0 = 0; q0 < x.size(); q0 += kChunk) {
+    const std::size_t m = std::min(kChunk, x.size() - q0);
+    const core::Vec3* const at = x.data() + q0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const CrossSection::Radial r = CrossSection::radial(radius, at[k].y, at[k].z);
+      distance[k] = r.distance;
+      nt[k] = r.normal.t;
+      nn[k] = r.normal.n;
+      off[k] = !(r.valid && r.distance > 0.0 && at[k].x >= 0.0 && at[k].x <= end);
+    }
+    for (std::size_t k = 0; k < m; ++k)
+      out[q0 + k] = off[k] ? nearest(at[k]) : SurfacePoint{distance[k], {0.0, nt[k], nn[k]}, 0};
+  }
 }
 
 }  // namespace talus::geometry

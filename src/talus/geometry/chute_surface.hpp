@@ -10,6 +10,7 @@
 // Beyond the exit (s > L) the nearest point is on the lip.
 
 #include <memory>
+#include <span>
 
 #include "talus/core/vec3.hpp"
 #include "talus/geometry/base_profile.hpp"
@@ -25,6 +26,10 @@ struct ChuteSurface {
   double length = 0.0;
 
   SurfacePoint nearest(const core::Vec3& x) const;
+  // nearest(x[q]) into out[q] for every q, the same bits, with the straight semicircle
+  // between its ends (where nearly every bead in the paper's chute is) in one loop without
+  // branches, which vectorises.
+  void nearest_points(std::span<const core::Vec3> x, SurfacePoint* out) const;
 };
 
 }  // namespace talus::geometry

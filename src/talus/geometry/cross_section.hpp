@@ -69,16 +69,21 @@ class CrossSection {
   // For a semicircle and (t, n) below its centre: the distance to the wall and the unit
   // normal from the wall towards (t, n), along the radius through (t, n): |R - rho| and the
   // radial direction, one square root and one division (the chute's wall asks for every
-  // touching bead at every step). False elsewhere: nearest() answers there.
-  bool circle_distance(double t, double n, double& distance, Point2& normal) const {
-    const double dn = n - radius_;
-    if (radius_ <= 0.0 || dn > 0.0) return false;
+  // touching bead at every step). `valid` is false elsewhere (not a semicircle, above its
+  // centre, or at it): nearest() answers there. No branch, so that a loop over many points
+  // vectorises (ChuteSurface::nearest_points): the figures are computed whatever the point,
+  // and hold only where valid.
+  struct Radial {
+    double distance = 0.0;
+    Point2 normal;
+    bool valid = false;
+  };
+  double circle_radius() const { return radius_; }  // 0 for a polyline
+  static Radial radial(double radius, double t, double n) {
+    const double dn = n - radius;
     const double rho = std::sqrt(t * t + dn * dn);
-    if (rho == 0.0) return false;
-    const double out = rho < radius_ ? -1.0 / rho : 1.0 / rho;  // inside: towards the centre
-    distance = std::abs(radius_ - rho);
-    normal = {t * out, dn * out};
-    return true;
+    const double out = rho < radius ? -1.0 / rho : 1.0 / rho;  // inside: towards the centre
+    return {std::abs(radius - rho), {t * out, dn * out}, radius > 0.0 && !(dn > 0.0) && rho != 0.0};
   }
   // Points along the wall from rim to rim, for drawing.
   std::vector<Point2> outline(int arc_segments = 48) const;

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
+#include <type_traits>
 #include <variant>
 
 #include "talus/core/vec3.hpp"
@@ -95,6 +97,20 @@ using WallShape = std::variant<Plane, Rectangle, Cylinder, ChuteSurface>;
 
 inline SurfacePoint nearest(const WallShape& shape, const Vec3& x) {
   return std::visit([&](const auto& s) { return s.nearest(x); }, shape);
+}
+
+// nearest(shape, x[q]) into out[q] for every q: one dispatch on the shape for all of them,
+// and the chute's wall in a vector loop (ChuteSurface::nearest_points).
+inline void nearest_points(const WallShape& shape, std::span<const Vec3> x, SurfacePoint* out) {
+  std::visit(
+      [&](const auto& s) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(s)>, ChuteSurface>) {
+          s.nearest_points(x, out);
+        } else {
+          for (std::size_t q = 0; q < x.size(); ++q) out[q] = s.nearest(x[q]);
+        }
+      },
+      shape);
 }
 
 // Whether nearest(x).distance is the exact (Euclidean, or for a plane signed) distance, which

@@ -30,19 +30,23 @@ struct Quad {
   Lanes part[3];
 };
 
-// Part by part: a copy of the whole 96 bytes goes through the stack.
 inline Lanes load_lanes(const double* a) {
   Lanes l;
   std::memcpy(&l, a, sizeof l);
   return l;
 }
+inline Lanes splat(double a) { return Lanes{a, a, a, a}; }
+
+// A quad's bytes at a, part by part (a copy of all 96 bytes at once goes through the stack).
 inline Quad load_quad(const Vec3* a) {
-  const double* d = &a->x;
-  return {{load_lanes(d), load_lanes(d + 4), load_lanes(d + 8)}};
+  const auto* bytes = reinterpret_cast<const unsigned char*>(a);
+  Quad q;
+  for (int k = 0; k < 3; ++k) std::memcpy(&q.part[k], bytes + sizeof(Lanes) * k, sizeof(Lanes));
+  return q;
 }
 inline void store_quad(Vec3* a, const Quad& q) {
-  double* d = &a->x;
-  for (int k = 0; k < 3; ++k) std::memcpy(d + 4 * k, &q.part[k], sizeof q.part[k]);
+  auto* bytes = reinterpret_cast<unsigned char*>(a);
+  for (int k = 0; k < 3; ++k) std::memcpy(bytes + sizeof(Lanes) * k, &q.part[k], sizeof(Lanes));
 }
 
 // s0 s0 s0 s1 | s1 s1 s2 s2 | s2 s3 s3 s3: each of four scalars over its Vec3's lanes.

@@ -28,7 +28,7 @@ std::int64_t norm2_bits(const core::Vec3& u) {
 [[gnu::always_inline]] inline core::Quad kick_quad(const HalfKick& kick, std::size_t i) {
   using core::load_lanes;
   using core::load_quad;
-  const core::Lanes h = {kick.h, kick.h, kick.h, kick.h};
+  const core::Lanes h = core::splat(kick.h);
   const core::Quad v = load_quad(kick.v + i) +
                        load_quad(kick.f + i) * core::spread(h * load_lanes(kick.inv_mass + i));
   const core::Quad w = load_quad(kick.w + i) +
@@ -93,16 +93,12 @@ TALUS_VECTOR_CLONES DriftBits kick_drift_block(const HalfKick kick, core::Vec3* 
                                                core::Vec3 centre, std::size_t lo, std::size_t hi) {
   using core::LaneBits;
   using core::Lanes;
-  const Lanes step = {dt, dt, dt, dt};
-  const Lanes cx = {centre.x, centre.x, centre.x, centre.x},
-              cy = {centre.y, centre.y, centre.y, centre.y},
-              cz = {centre.z, centre.z, centre.z, centre.z};
+  const Lanes step = core::splat(dt);
+  const Lanes cx = core::splat(centre.x), cy = core::splat(centre.y), cz = core::splat(centre.z);
   LaneBits most = {0, 0, 0, 0}, spread = most;
-  LaneBits vlo[3], vhi[3];
-  for (int a = 0; a < 3; ++a) {
-    vlo[a] = LaneBits{INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
-    vhi[a] = LaneBits{INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
-  }
+  const LaneBits none_lo = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX},
+                 none_hi = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+  LaneBits vlo[3] = {none_lo, none_lo, none_lo}, vhi[3] = {none_hi, none_hi, none_hi};
   std::size_t i = lo;
   for (; i + core::kQuad <= hi; i += core::kQuad) {
     const core::Quad v = kick_quad(kick, i);

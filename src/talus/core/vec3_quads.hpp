@@ -63,9 +63,6 @@ inline Quad repeat(const Vec3& c) {
 inline Quad operator+(const Quad& a, const Quad& b) {
   return {{a.part[0] + b.part[0], a.part[1] + b.part[1], a.part[2] + b.part[2]}};
 }
-inline Quad operator-(const Quad& a, const Quad& b) {
-  return {{a.part[0] - b.part[0], a.part[1] - b.part[1], a.part[2] - b.part[2]}};
-}
 inline Quad operator*(const Quad& a, const Quad& b) {
   return {{a.part[0] * b.part[0], a.part[1] * b.part[1], a.part[2] * b.part[2]}};
 }

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 #include "talus/integrate/velocity_verlet.hpp"
@@ -89,9 +90,17 @@ TEST(Kicks, GiveTheBitsOfTheVec3ArithmeticForAnyCount) {
       EXPECT_TRUE(d.lo == lo && d.hi == hi) << n << " particles, " << t << " threads";
 
       reference_kick(want, dt);
-      integrate::half_kick(got, dt);
+      // The check in the second half kick counts what a check of its own would, after it.
+      const integrate::Bounds box{{-1.5, -2.0, -1.0}, {1.5, 2.0, 1.0}};
+      if (n > 2) got.x[n / 2].y = std::numeric_limits<double>::infinity();
+      const integrate::BadState found = integrate::half_kick(got, dt, box);
       expect_same_bits(got.v, want.v, "velocity after the second half kick", n, t);
       expect_same_bits(got.w, want.w, "angular velocity after the second half kick", n, t);
+      const integrate::BadState alone = integrate::count_bad_state(got, box, 0, n);
+      EXPECT_EQ(found.non_finite, alone.non_finite) << n << " particles, " << t << " threads";
+      EXPECT_EQ(found.outside, alone.outside) << n << " particles, " << t << " threads";
+      EXPECT_EQ(found.non_finite == 0, n <= 2) << n << " particles, " << t << " threads";
+      EXPECT_EQ(found.outside == 0, n == 0) << n << " particles, " << t << " threads";
     }
   }
   omp_set_num_threads(threads);

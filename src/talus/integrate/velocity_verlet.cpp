@@ -38,12 +38,83 @@ std::int64_t norm2_bits(const core::Vec3& u) {
   return v;
 }
 
+// The check's counts per lane, four particles at a time, and then one by one. A sum is finite
+// exactly when all its terms are (barring overflow, also caught), and a finite s is the one
+// with s - s == 0. No branch.
+class BadLanes {
+ public:
+  explicit BadLanes(const Bounds& b)
+      : lo_(b.lo), hi_(b.hi), lo4_(core::repeat(b.lo)), hi4_(core::repeat(b.hi)) {}
+  [[gnu::always_inline]] void add(const core::Quad& x, const core::Quad& v, const core::Quad& f) {
+    core::Lanes s = {0.0, 0.0, 0.0, 0.0};
+    for (int k = 0; k < 3; ++k) {
+      s += x.part[k] + v.part[k] + f.part[k];
+      outside_ -= (x.part[k] < lo4_.part[k]) + (x.part[k] > hi4_.part[k]);
+    }
+    non_finite_ -= s - s != 0.0;
+  }
+  void add(const core::Vec3& x, const core::Vec3& v, const core::Vec3& f) {
+    const double s = x.x + x.y + x.z + v.x + v.y + v.z + f.x + f.y + f.z;
+    tail_.non_finite += !(s - s == 0.0);
+    tail_.outside += (x.x < lo_.x) + (x.x > hi_.x) + (x.y < lo_.y) + (x.y > hi_.y) + (x.z < lo_.z) +
+                     (x.z > hi_.z);
+  }
+  BadState counts() const {
+    BadState c = tail_;
+    for (int l = 0; l < 4; ++l) {
+      c.non_finite += static_cast<std::uint64_t>(non_finite_[l]);
+      c.outside += static_cast<std::uint64_t>(outside_[l]);
+    }
+    return c;
+  }
+
+ private:
+  core::Vec3 lo_, hi_;
+  core::Quad lo4_, hi4_;
+  core::LaneBits non_finite_ = {0, 0, 0, 0}, outside_ = {0, 0, 0, 0};
+  BadState tail_;
+};
+
+TALUS_VECTOR_CLONES BadState check_block(const core::Vec3* x, const core::Vec3* v,
+                                         const core::Vec3* f, const Bounds b, std::size_t lo,
+                                         std::size_t hi) {
+  BadLanes bad(b);
+  std::size_t i = lo;
+  for (; i + core::kQuad <= hi; i += core::kQuad)
+    bad.add(core::load_quad(x + i), core::load_quad(v + i), core::load_quad(f + i));
+  for (; i < hi; ++i) bad.add(x[i], v[i], f[i]);
+  return bad.counts();
+}
+
 // (The kick by value: the compiler then knows that the stores through its pointers do not move
 // them, and need not load them again after each.)
-TALUS_VECTOR_CLONES void kick_block(const HalfKick kick, std::size_t lo, std::size_t hi) {
+TALUS_VECTOR_CLONES BadState kick_check_block(const HalfKick kick, const core::Vec3* x,
+                                              const Bounds b, std::size_t lo, std::size_t hi) {
+  BadLanes bad(b);
   std::size_t i = lo;
-  for (; i + core::kQuad <= hi; i += core::kQuad) kick_quad(kick, i);
-  for (; i < hi; ++i) kick(i);
+  for (; i + core::kQuad <= hi; i += core::kQuad) {
+    const core::Quad v = kick_quad(kick, i);
+    bad.add(core::load_quad(x + i), v, core::load_quad(kick.f + i));
+  }
+  for (; i < hi; ++i) {
+    kick(i);
+    bad.add(x[i], kick.v[i], kick.f[i]);
+  }
+  return bad.counts();
+}
+
+// The counts of body(lo, hi) over blocks of [first, last), joined.
+template <class Body>
+BadState counted_in_blocks(std::size_t first, std::size_t last, Body&& body) {
+  const std::size_t n = last - first;
+  BadState block[64];  // per block (64 threads at the most here)
+  const std::size_t blocks = core::in_blocks(n, std::min(core::team_for(n, kTeamMin), 64),
+                                             [&](std::size_t t, std::size_t lo, std::size_t hi) {
+                                               block[t] = body(first + lo, first + hi);
+                                             });
+  BadState all;
+  for (std::size_t t = 0; t < blocks; ++t) all += block[t];
+  return all;
 }
 
 // A double as a signed 64-bit integer of the same order (for all but NaNs): integer minima
@@ -127,10 +198,18 @@ TALUS_VECTOR_CLONES DriftBits kick_drift_block(const HalfKick kick, core::Vec3* 
 
 }  // namespace
 
-void half_kick(state::ParticleStore& p, double dt) {
+BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::size_t first,
+                         std::size_t last) {
+  return counted_in_blocks(first, last, [&](std::size_t lo, std::size_t hi) {
+    return check_block(p.x.data(), p.v.data(), p.f.data(), b, lo, hi);
+  });
+}
+
+BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b) {
   const HalfKick kick(p, dt);
-  core::in_blocks(p.size(), core::team_for(p.size(), kTeamMin),
-                  [&](std::size_t, std::size_t lo, std::size_t hi) { kick_block(kick, lo, hi); });
+  return counted_in_blocks(std::size_t{0}, p.size(), [&](std::size_t lo, std::size_t hi) {
+    return kick_check_block(kick, p.x.data(), b, lo, hi);
+  });
 }
 
 Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre) {

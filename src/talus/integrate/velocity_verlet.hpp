@@ -3,6 +3,8 @@
 // old forces, a drift, new forces, and a second half kick. Spheres only, so the angular
 // velocity is kicked with the scalar inverse inertia 1 / (2/5 m R^2).
 
+#include <cstdint>
+
 #include "talus/core/parallel.hpp"
 #include "talus/state/particle_store.hpp"
 
@@ -32,7 +34,32 @@ struct HalfKick {
   double h;
 };
 
-void half_kick(state::ParticleStore& p, double dt);
+// Where the particles may be: within [lo, hi] along each axis (infinite bounds along an axis
+// that is not checked).
+struct Bounds {
+  core::Vec3 lo, hi;
+};
+
+// What a check of the state found: counts that are zero when every particle is good, one of
+// lanes with a non-finite position, velocity or force, and one of position components outside
+// the bounds. (Lanes, not particles: the check runs four particles at a time as quads, whose
+// lanes mix their components.)
+struct BadState {
+  std::uint64_t non_finite = 0, outside = 0;
+  BadState& operator+=(const BadState& o) {
+    non_finite += o.non_finite;
+    outside += o.outside;
+    return *this;
+  }
+};
+
+// The check of particles [first, last): on a team of threads when there are many.
+BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::size_t first,
+                         std::size_t last);
+
+// The second half kick, and the check of the state it leaves (positions, new velocities and
+// forces) in the same pass, where a check of its own would read the arrays once more.
+BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b);
 
 // What a drift tells the neighbour tests about how far the particles moved.
 struct Drift {

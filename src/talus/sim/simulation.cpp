@@ -3,15 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "talus/core/error.hpp"
 #include "talus/core/parallel.hpp"
-#include "talus/core/vec3_quads.hpp"
-#include "talus/core/vector_clones.hpp"
 #include "talus/integrate/velocity_verlet.hpp"
 
 namespace talus::sim {
@@ -220,7 +217,7 @@ void Simulation::restore(core::ArchiveReader& in) {
   wall_cand_.builds = wall_builds;
 }
 
-void Simulation::compute_forces(double spring_dt, double moved) {
+double Simulation::compute_forces(double spring_dt, double moved) {
   contact::ContactStats pair, wall;
   {
     ScopedPhase timer(times_, Phase::kPairForces);
@@ -235,85 +232,40 @@ void Simulation::compute_forces(double spring_dt, double moved) {
   contacts_ = pair.contacts + wall.contacts;
   const double step_overlap = std::max(pair.max_overlap_ratio, wall.max_overlap_ratio);
   max_overlap_ratio_ = std::max(max_overlap_ratio_, step_overlap);
-  // The checks of the state the step made count with the integration.
-  ScopedPhase timer(times_, Phase::kIntegrate);
-  check_state(step_overlap);
+  return step_overlap;
 }
 
-namespace {
-
-// Of the particles in [a, b): a count that is not zero when some have a non-finite position,
-// velocity or force (low 32 bits), and one that is not zero when some are outside [lo, hi]
-// along some axis (high 32 bits). One sum is finite exactly when all its terms are (barring
-// overflow, also caught), and a finite s is the one with s - s == 0. No branch, and four
-// particles at a time as quads (core/vec3_quads.hpp), whose lanes mix their components: the
-// counts are of lanes, not particles.
-TALUS_VECTOR_CLONES std::uint64_t count_bad_state(const Vec3* x, const Vec3* v, const Vec3* f,
-                                                  std::size_t a, std::size_t b, Vec3 lo, Vec3 hi) {
-  const core::Quad lo4 = core::repeat(lo), hi4 = core::repeat(hi);
-  core::LaneBits non_finite4 = {0, 0, 0, 0}, outside4 = non_finite4;
-  std::size_t i = a;
-  for (; i + core::kQuad <= b; i += core::kQuad) {
-    const core::Quad xq = core::load_quad(x + i), vq = core::load_quad(v + i),
-                     fq = core::load_quad(f + i);
-    core::Lanes s = {0.0, 0.0, 0.0, 0.0};
-    for (int k = 0; k < 3; ++k) {
-      s += xq.part[k] + vq.part[k] + fq.part[k];
-      outside4 -= (xq.part[k] < lo4.part[k]) + (xq.part[k] > hi4.part[k]);
-    }
-    non_finite4 -= s - s != 0.0;
+integrate::Bounds Simulation::domain_bounds() const {
+  // Infinite along a periodic axis, and along all when there is no domain.
+  const bool domain = !(settings_.domain_lo == settings_.domain_hi);
+  integrate::Bounds b;
+  for (int a = 0; a < 3; ++a) {
+    const bool checked = domain && !settings_.box.periodic[a];
+    b.lo[a] = checked ? settings_.domain_lo[a] : -std::numeric_limits<double>::infinity();
+    b.hi[a] = checked ? settings_.domain_hi[a] : std::numeric_limits<double>::infinity();
   }
-  std::uint64_t non_finite = 0, outside = 0;
-  for (int l = 0; l < 4; ++l) {
-    non_finite += static_cast<std::uint64_t>(non_finite4[l]);
-    outside += static_cast<std::uint64_t>(outside4[l]);
-  }
-  for (; i < b; ++i) {
-    const double s = x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z + f[i].x + f[i].y + f[i].z;
-    non_finite += !(s - s == 0.0);
-    outside += (x[i].x < lo.x) + (x[i].x > hi.x) + (x[i].y < lo.y) + (x[i].y > hi.y) +
-               (x[i].z < lo.z) + (x[i].z > hi.z);
-  }
-  return non_finite | outside << 32;
+  return b;
 }
 
-}  // namespace
-
-void Simulation::check_state(double step_overlap) const {
+void Simulation::check_state(const integrate::BadState& counts, double step_overlap) const {
   const auto& p = particles_;
   const double t = static_cast<double>(step_ + 1) * settings_.time_step;
   auto where = [](const Vec3& x) {
     return fmt::format("({:.6g}, {:.6g}, {:.6g}) m", x.x, x.y, x.z);
   };
-  const bool domain = !(settings_.domain_lo == settings_.domain_hi);
-  // Checked on all threads, as counts in one vectorised pass; the first bad particle is then
+  // The counts come from one vectorised pass on all threads; the first bad particle is then
   // found and named on one.
-  Vec3 lo, hi;
-  for (int a = 0; a < 3; ++a) {
-    const bool checked = domain && !settings_.box.periodic[a];
-    lo[a] = checked ? settings_.domain_lo[a] : -std::numeric_limits<double>::infinity();
-    hi[a] = checked ? settings_.domain_hi[a] : std::numeric_limits<double>::infinity();
-  }
-  const int teams = core::team_for(p.size(), contact::kParallelMin);
-  std::atomic<std::uint64_t> counts{0};
-  core::in_blocks(p.size(), teams, [&](std::size_t, std::size_t a, std::size_t b) {
-    counts += count_bad_state(p.x.data(), p.v.data(), p.f.data(), a, b, lo, hi);
-  });
-  // One particle's counts, to name the first bad one.
-  auto one = [&](std::size_t i) {
-    return count_bad_state(p.x.data(), p.v.data(), p.f.data(), i, i + 1, lo, hi);
-  };
-  const bool bad = (counts & 0xffffffffu) != 0;
-  for (std::size_t i = 0; bad && i < p.size(); ++i) {
-    if ((one(i) & 0xffffffffu) != 0)
+  const integrate::Bounds b = domain_bounds();
+  const Vec3 &lo = b.lo, &hi = b.hi;
+  for (std::size_t i = 0; counts.non_finite != 0 && i < p.size(); ++i) {
+    if (integrate::count_bad_state(p, b, i, i + 1).non_finite != 0)
       throw core::SimulationError(fmt::format(
           "t = {:.9g} s: particle {} has a non-finite position, velocity or force (at {}, velocity "
           "({:.3g}, {:.3g}, {:.3g}) m/s)",
           t, p.id[i], where(p.x[i]), p.v[i].x, p.v[i].y, p.v[i].z));
   }
   auto outside = [&](std::size_t i, int a) { return p.x[i][a] < lo[a] || p.x[i][a] > hi[a]; };
-  const bool all_inside = (counts >> 32) == 0;
-  for (std::size_t i = 0; !all_inside && i < p.size(); ++i) {
+  for (std::size_t i = 0; counts.outside != 0 && i < p.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
       if (outside(i, a))
         throw core::SimulationError(fmt::format(
@@ -357,7 +309,10 @@ void Simulation::check_state(double step_overlap) const {
 
 void Simulation::prepare() {
   rebuild_neighbors();
-  compute_forces(0.0, std::numeric_limits<double>::infinity());
+  const double overlap = compute_forces(0.0, std::numeric_limits<double>::infinity());
+  ScopedPhase timer(times_, Phase::kIntegrate);
+  check_state(integrate::count_bad_state(particles_, domain_bounds(), 0, particles_.size()),
+              overlap);
   prepared_ = true;
 }
 
@@ -391,10 +346,11 @@ void Simulation::step() {
     else if (wall_cand_.needs_rebuild(particles_, settings_.skin))
       rebuild_wall_candidates();
   }
-  compute_forces(dt, moved);
+  const double overlap = compute_forces(dt, moved);
   {
+    // The state the step made is checked with the second half kick, in the same pass.
     ScopedPhase timer(times_, Phase::kIntegrate);
-    integrate::half_kick(particles_, dt);
+    check_state(integrate::half_kick(particles_, dt, domain_bounds()), overlap);
   }
   ++step_;
   time_ = t_new;

@@ -11,6 +11,7 @@
 #include "talus/contact/force_loops.hpp"
 #include "talus/contact/history.hpp"
 #include "talus/geometry/wall.hpp"
+#include "talus/integrate/velocity_verlet.hpp"
 #include "talus/neighbor/cell_grid.hpp"
 #include "talus/neighbor/periodic_box.hpp"
 #include "talus/neighbor/verlet_list.hpp"
@@ -112,11 +113,15 @@ class Simulation {
   void build_pair_list();
   void find_wall_candidates();
   void reorder_particles();
-  // `moved`: how far any particle may have moved since the last call (infinity: unknown).
-  void compute_forces(double spring_dt, double moved);
+  // The forces of the step; returns its largest overlap ratio. `moved`: how far any particle
+  // may have moved since the last call (infinity: unknown).
+  double compute_forces(double spring_dt, double moved);
+  // Where the state check wants the particles (Settings::domain_lo, domain_hi).
+  integrate::Bounds domain_bounds() const;
   // Throws SimulationError, naming the particle(s), position and time, on a non-finite
-  // position, velocity or force, or on an overlap beyond settings_.max_overlap.
-  void check_state(double step_overlap) const;
+  // position, velocity or force or one outside the domain (as integrate::count_bad_state
+  // counted them), or on an overlap beyond settings_.max_overlap.
+  void check_state(const integrate::BadState& counts, double step_overlap) const;
 
   std::vector<std::uint32_t> slot_after_;  // of the last removal
   std::vector<std::uint32_t> kept_;        // scratch: the pairs or candidates a removal keeps

@@ -16,24 +16,37 @@ TEST(History, PairKeyIsSymmetricAndOrientationFlips) {
   EXPECT_EQ(contact::pair_orientation(7, 3), -1.0);
 }
 
-TEST(History, RestoreMatchesKeysAndZeroesNewContacts) {
-  const std::vector<std::uint64_t> old_keys = {contact::pair_key(0, 1), contact::pair_key(1, 2),
-                                               contact::pair_key(2, 5)};
-  const std::vector<double> old_orient = {1.0, 1.0, 1.0};
-  const std::vector<Vec3> old_xi = {{1e-6, 0, 0}, {}, {0, 2e-6, 0}};
-  contact::SavedHistory saved;
-  saved.save(old_keys, old_xi, old_orient);
-  EXPECT_EQ(saved.size(), 2u);  // a zero spring is not worth keeping
+// Wall springs follow their particle by id through a re-order and a removal; a spring whose
+// key no longer matches (another wall, another primitive) and a new candidate start at zero.
+TEST(History, WallSpringsFollowTheirParticle) {
+  using contact::wall_key;
+  state::ParticleStore p;
+  for (std::uint32_t k = 0; k < 4; ++k) p.add({0, 0, 0.001, {0.01 * k, 0, 0}, {}, {}}, 2500.0);
+  // Candidates: particle ids 0, 1, 2 on wall 0, id 1 on wall 1 too; id 2's spring is zero.
+  const std::vector<std::uint64_t> old_keys = {wall_key(0, 0, 0), wall_key(0, 0, 1),
+                                               wall_key(0, 0, 2), wall_key(1, 3, 1)};
+  const std::vector<Vec3> old_xi = {{1e-6, 0, 0}, {0, 2e-6, 0}, {}, {0, 0, 3e-6}};
+  const std::vector<double> ones(4, 1.0);
+  contact::SavedWalls saved;
+  saved.save(old_keys, old_xi, ones);
+  EXPECT_EQ(saved.size(), 3u);  // a zero spring is not worth keeping
 
-  // New list: pair (5, 2) now listed the other way round, (0, 1) unchanged, (3, 4) new.
-  const std::vector<std::uint64_t> keys = {contact::pair_key(3, 4), contact::pair_key(5, 2),
-                                           contact::pair_key(0, 1)};
-  const std::vector<double> orient = {1.0, contact::pair_orientation(5, 2), 1.0};
-  std::vector<Vec3> xi(3, Vec3{9, 9, 9});
-  saved.restore(keys, orient, xi);
+  // The particles re-ordered (ids 3, 1, 0 in slots 0, 1, 2) and id 2 gone. New candidates:
+  // id 1 on wall 1 (now touching primitive 4), id 0 and id 1 on wall 0, id 3 on wall 0.
+  std::vector<char> gone(4, 0);
+  gone[2] = 1;
+  p.remove_flagged(gone);
+  p.permute(std::vector<std::uint32_t>{2, 1, 0});
+  ASSERT_EQ(p.id, (std::vector<std::uint32_t>{3, 1, 0}));
+  const std::vector<std::uint32_t> particle = {1, 2, 1, 0};
+  const std::vector<std::uint64_t> keys = {wall_key(1, 4, 1), wall_key(0, 0, 0), wall_key(0, 0, 1),
+                                           wall_key(0, 0, 3)};
+  std::vector<Vec3> xi(4, Vec3{9, 9, 9});
+  saved.restore(p, particle, keys, ones, xi);
   EXPECT_EQ(xi[0], Vec3{});
-  EXPECT_EQ(xi[1], (Vec3{0, -2e-6, 0}));
-  EXPECT_EQ(xi[2], (Vec3{1e-6, 0, 0}));
+  EXPECT_EQ(xi[1], (Vec3{1e-6, 0, 0}));
+  EXPECT_EQ(xi[2], (Vec3{0, 2e-6, 0}));
+  EXPECT_EQ(xi[3], Vec3{});
 }
 
 TEST(History, WallKeysSeparateWallsAndParticles) {

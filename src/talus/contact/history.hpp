@@ -4,7 +4,7 @@
 // saved with their keys; after it each is put back where its pair is in the new list, and
 // every other pair starts at zero. Pair springs find their place without a search over all
 // pairs: the ids give the slots, the lower slot the row, and the row is a few entries long
-// (SavedPairs). Wall springs, fewer, are looked up by key (SavedHistory).
+// (SavedPairs). Wall springs are found through their particle (SavedWalls).
 //
 // A pair's spring is stored oriented from the lower id to the higher, so a pair whose slots
 // swap order between builds keeps its spring: xi_ji = -xi_ij.
@@ -53,32 +53,50 @@ inline void collect_springs(std::span<const std::uint64_t> keys, std::span<const
   }
 }
 
-class SavedHistory {
+// Wall springs across a search for wall candidates (and a re-order, removal or insertion of
+// particles with it). A saved spring is found again through its particle: the id in its key
+// gives the slot, and a particle has a saved spring for a few walls at most. (A search over
+// all saved keys cost more than finding the candidates.)
+class SavedWalls {
  public:
-  // Saves the nonzero springs, sorted by key.
+  // Saves the nonzero springs.
   void save(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
             std::span<const double> orientation) {
     collect_springs(keys, xi, orientation, entries_);
-    std::sort(entries_.begin(), entries_.end(),
-              [](const Entry& a, const Entry& b) { return a.key < b.key; });
   }
 
-  // Fills xi for the new list: the saved spring where the key matches, else zero.
-  void restore(std::span<const std::uint64_t> keys, std::span<const double> orientation,
-               std::span<Vec3> xi) const {
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      const auto it =
-          std::lower_bound(entries_.begin(), entries_.end(), keys[k],
-                           [](const Entry& e, std::uint64_t key) { return e.key < key; });
-      xi[k] = (it != entries_.end() && it->key == keys[k]) ? it->xi * orientation[k] : Vec3{};
+  // Fills xi for the new candidates (particle slots `particle`, keys `keys`): the saved spring
+  // where the key matches, else zero.
+  void restore(const state::ParticleStore& p, std::span<const std::uint32_t> particle,
+               std::span<const std::uint64_t> keys, std::span<const double> orientation,
+               std::span<Vec3> xi) {
+    // The saved springs of each particle, as a chain from its slot.
+    slots_.build(p);
+    head_.assign(p.size(), kNone);
+    next_.resize(entries_.size());
+    for (std::size_t s = 0; s < entries_.size(); ++s) {
+      std::uint32_t slot;
+      if (!slots_.find(static_cast<std::uint32_t>(entries_[s].key & 0xffffffffu), slot)) continue;
+      next_[s] = head_[slot];
+      head_[slot] = static_cast<std::uint32_t>(s);
+    }
+    for (std::size_t e = 0; e < keys.size(); ++e) {
+      xi[e] = {};
+      for (std::uint32_t s = head_[particle[e]]; s != kNone; s = next_[s]) {
+        if (entries_[s].key != keys[e]) continue;
+        xi[e] = entries_[s].xi * orientation[e];
+        break;
+      }
     }
   }
 
   std::size_t size() const { return entries_.size(); }
 
  private:
-  using Entry = SavedSpring;
-  std::vector<Entry> entries_;
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<SavedSpring> entries_;
+  state::SlotIndex slots_;
+  std::vector<std::uint32_t> head_, next_;
 };
 
 // Pair springs across a neighbour rebuild (and a re-order, removal or insertion of particles

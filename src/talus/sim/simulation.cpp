@@ -81,7 +81,8 @@ void Simulation::rebuild_neighbors() {
   pair_xi_.resize(pair_keys_.size());
   saved_pairs_.restore(particles_, list_, pair_xi_);
   wall_xi_.resize(wall_cand_.size());
-  saved_walls_.restore(wall_cand_.key, wall_orientation_, wall_xi_);
+  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_orientation_,
+                       wall_xi_);
   topology_changed_ = false;
 }
 
@@ -120,7 +121,8 @@ void Simulation::rebuild_wall_candidates() {
   saved_walls_.save(wall_cand_.key, wall_xi_, wall_orientation_);
   find_wall_candidates();
   wall_xi_.resize(wall_cand_.size());
-  saved_walls_.restore(wall_cand_.key, wall_orientation_, wall_xi_);
+  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_orientation_,
+                       wall_xi_);
 }
 
 void Simulation::save(core::ArchiveWriter& out) const {

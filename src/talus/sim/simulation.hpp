@@ -143,7 +143,7 @@ class Simulation {
   std::vector<Vec3> wall_xi_;
   std::vector<double> wall_orientation_;
   contact::SavedPairs saved_pairs_;
-  contact::SavedHistory saved_walls_;
+  contact::SavedWalls saved_walls_;
 
   // The centre of the last drift's velocities: the next drift's spread is measured about it.
   Vec3 drift_centre_;

@@ -129,6 +129,7 @@ TEST(ChuteSurface, NearestPointsIsNearestForEveryPoint) {
         const geometry::SurfacePoint want = s->nearest(x[q]);
         EXPECT_EQ(out[q].distance, want.distance) << q << " of " << n;
         EXPECT_TRUE(out[q].normal == want.normal) << q << " of " << n;
+        EXPECT_EQ(out[q].primitive, want.primitive) << q << " of " << n;
       }
     }
   }

@@ -135,6 +135,54 @@ TEST(ChuteSurface, NearestPointsIsNearestForEveryPoint) {
   }
 }
 
+// What the wall loop's clearance test relies on: from a point where a wall's distance bound
+// holds, no move changes the distance by more than the bound (a plane's, signed, by no more
+// either way). Moves along the straight chute, past its ends too, and within a plane cost
+// nothing. A curved base has no bound.
+TEST(DistanceBound, NoMoveChangesTheDistanceByMore) {
+  using Kind = geometry::DistanceBound::Kind;
+  const auto pipe =
+      surface(CrossSection::semicircle(0.075), geometry::BaseProfile::straight(), 1.3);
+  const auto vee = surface(CrossSection::vee(40.0, 0.08), geometry::BaseProfile::straight(), 1.3);
+  const auto arc =
+      surface(CrossSection::semicircle(0.075), geometry::BaseProfile::arc(2.0, true, 1.3), 1.3);
+  const geometry::Plane plane{{0.1, 0.2, 0.3}, core::normalized(Vec3{1.0, -2.0, 0.5})};
+  const geometry::Rectangle gate{{0.3, 0.0, 0.04}, {0, 1, 0}, {0, 0, 1}, 0.08, 0.05};
+  EXPECT_EQ(geometry::distance_bound(pipe).kind, Kind::kAcross);
+  EXPECT_EQ(geometry::distance_bound(arc).kind, Kind::kNone);
+  EXPECT_FALSE(geometry::distance_bound(arc).holds_from({0.5, 0.0, 0.01}));
+  EXPECT_EQ(geometry::distance_bound(plane).kind, Kind::kNormal);
+  EXPECT_EQ(geometry::distance_bound(gate).kind, Kind::kAny);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> us(-0.1, 1.4), ut(-0.09, 0.09), un(-0.01, 0.1),
+      step(-0.02, 0.02), slide(-0.5, 0.5);
+  int held = 0;
+  for (const geometry::WallShape& shape : {geometry::WallShape{pipe}, geometry::WallShape{vee},
+                                           geometry::WallShape{plane}, geometry::WallShape{gate}}) {
+    const geometry::DistanceBound bound = geometry::distance_bound(shape);
+    for (int k = 0; k < 20000; ++k) {
+      const Vec3 from{us(rng), ut(rng), un(rng)};
+      if (!bound.holds_from(from)) continue;
+      ++held;
+      // Small moves every way, and long slides along the chute and within the plane.
+      Vec3 d{step(rng), step(rng), step(rng)};
+      if (k % 2 == 0) d.x += slide(rng);
+      if (k % 3 == 0) d += core::cross(plane.normal, Vec3{slide(rng), slide(rng), slide(rng)});
+      const double before = geometry::nearest(shape, from).distance;
+      const double after = geometry::nearest(shape, from + d).distance;
+      const double most = std::sqrt(bound.squared(d));
+      EXPECT_GE(after, before - most - 1e-15) << k;
+      if (bound.kind == Kind::kNormal) {
+        EXPECT_LE(after, before + most + 1e-15) << k;
+      }
+    }
+  }
+  // Past the chute's ends the distance is not the cross-section's, and the bound does not hold.
+  EXPECT_FALSE(geometry::distance_bound(pipe).holds_from({-0.01, 0.0, 0.01}));
+  EXPECT_FALSE(geometry::distance_bound(pipe).holds_from({1.31, 0.0, 0.01}));
+  EXPECT_GT(held, 60000);
+}
+
 TEST(ChuteSurface, SlopedPolylineBaseIsExactForAPlane) {
   // A rectangle section on a base rising 0.1 m over 1 m: the base is the plane n = 0.1 s.
   const auto s = surface(CrossSection::rectangle(0.2, 0.1),

@@ -525,9 +525,9 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
                          std::span<Vec3> xi, WallBuffer& buf, double dt) {
   const std::size_t nc = cand.size();
   if (buf.clearance.size() != nc) buf.reset(nc);
-  buf.exact.resize(walls.size());
+  buf.bound.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w)
-    buf.exact[w] = geometry::distance_is_exact(walls[w].shape);
+    buf.bound[w] = geometry::distance_bound(walls[w].shape);
   buf.normal.resize(nc);
   buf.overlap.resize(nc);
 
@@ -543,12 +543,34 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
         // First the candidates not known to be still clear of their wall (the others get no
         // force, and their springs were zeroed when they were found clear), with no branch
         // on the outcome, which is as good as random: each is written at the end of the list,
-        // which advances only if it is to be looked at.
+        // which advances only if it is to be looked at. One loop for each run of candidates
+        // of one wall (they are grouped by wall), with its wall's bound.
         std::size_t looks = 0;
-        for (std::size_t e = lo; e < hi; ++e) {
-          const std::uint32_t i = cand.particle[e];
-          list[looks] = static_cast<std::uint32_t>(e);
-          looks += !(core::norm2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]);
+        auto look_at = [&](std::size_t a, std::size_t b, auto moved2) {
+          for (std::size_t e = a; e < b; ++e) {
+            const std::uint32_t i = cand.particle[e];
+            list[looks] = static_cast<std::uint32_t>(e);
+            looks += !(moved2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]);
+          }
+        };
+        using Bound = geometry::DistanceBound;
+        for (std::size_t e0 = lo, e1 = lo; e0 < hi; e0 = e1) {
+          const std::uint16_t w = cand.wall[e0];
+          while (e1 < hi && cand.wall[e1] == w) ++e1;
+          const Vec3 n = buf.bound[w].normal;
+          switch (buf.bound[w].kind) {
+            case Bound::Kind::kNormal:
+              look_at(e0, e1,
+                      [n](const Vec3& d) { return Bound::squared<Bound::Kind::kNormal>(d, n); });
+              break;
+            case Bound::Kind::kAcross:
+              look_at(e0, e1,
+                      [n](const Vec3& d) { return Bound::squared<Bound::Kind::kAcross>(d, n); });
+              break;
+            default:  // kNone has no clearance: every candidate is looked at
+              look_at(e0, e1,
+                      [n](const Vec3& d) { return Bound::squared<Bound::Kind::kAny>(d, n); });
+          }
         }
         // Then their nearest points, one dispatch on the shape for each run of candidates of
         // one wall (they are grouped by wall), the chute's in a vector loop.
@@ -583,14 +605,15 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
           clear[cleared] = e;
           cleared += !touch;
         }
-        // A candidate found clear has its spring zeroed and, by an exact wall, where and by
-        // how much it was clear kept: a hair less than the gap (-overlap, exactly), for the
-        // distance's rounding.
+        // A candidate found clear has its spring zeroed and, where its wall's bound holds,
+        // where and by how much it was clear kept: a hair less than the gap (-overlap,
+        // exactly), for the distance's rounding.
         for (std::size_t c = 0; c < cleared; ++c) {
           const std::uint32_t e = clear[c];
           xi[e] = {};
-          if (buf.exact[cand.wall[e]]) {
-            buf.clear_at[e] = p.x[cand.particle[e]];
+          const Vec3& x = p.x[cand.particle[e]];
+          if (buf.bound[cand.wall[e]].holds_from(x)) {
+            buf.clear_at[e] = x;
             buf.clearance[e] = -buf.overlap[e] * (1.0 - 1e-9);
           }
         }

@@ -103,18 +103,19 @@ struct alignas(64) WallShare {
 // The wall loop's working arrays. Per wall candidate: where the sphere was last found clear
 // of the wall, and by how much. Most candidates are within the skin but not touching (in the
 // paper's chute 2800 of them, 330 touching), and a sphere that has moved less than its
-// clearance since cannot touch yet: that costs one distance instead of the wall's nearest
-// point (exact walls only, distance_is_exact). Then, as for pairs, the touching candidates in
+// clearance since cannot touch yet, nor one that has moved along a plane or down a straight
+// chute (geometry::DistanceBound): that costs one distance instead of the wall's nearest
+// point. Then, as for pairs, the touching candidates in
 // candidate order, the law applied to them in lanes, and the sums in candidate order.
 struct WallBuffer {
   std::vector<Vec3> clear_at;
-  std::vector<double> clearance;       // 0: look again at the next step
-  std::vector<char> exact;             // per wall: distance_is_exact
-  std::vector<Vec3> normal;            // per candidate, when touching: towards the wall
-  std::vector<double> overlap;         // per candidate, when touching
-  std::vector<std::uint32_t> contact;  // the touching candidates
-  std::vector<Vec3> force, torque;     // per contact
-  std::vector<WallShare> shares;       // per thread
+  std::vector<double> clearance;               // 0: look again at the next step
+  std::vector<geometry::DistanceBound> bound;  // per wall
+  std::vector<Vec3> normal;                    // per candidate, when touching: towards the wall
+  std::vector<double> overlap;                 // per candidate, when touching
+  std::vector<std::uint32_t> contact;          // the touching candidates
+  std::vector<Vec3> force, torque;             // per contact
+  std::vector<WallShare> shares;               // per thread
   // For a freshly built candidate list of n: look at every candidate.
   void reset(std::size_t n) {
     clear_at.resize(n);

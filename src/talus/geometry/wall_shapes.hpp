@@ -113,13 +113,60 @@ inline void nearest_points(const WallShape& shape, std::span<const Vec3> x, Surf
       shape);
 }
 
-// Whether nearest(x).distance is the exact (Euclidean, or for a plane signed) distance, which
-// changes no faster than x moves: a sphere found clear of such a wall by g is still clear
-// while it has moved less than g. ChuteSurface is exact on a straight base only (on a curved
-// one its normal is corrected, within O(d^2 / R_c)).
-inline bool distance_is_exact(const WallShape& shape) {
-  if (const auto* c = std::get_if<ChuteSurface>(&shape)) return c->base->kind() == "straight";
-  return true;
+// How much the distance from a point to a wall can change when the point moves by d: a
+// sphere found clear of the wall by a gap g is still clear while the bound stays below g,
+// and the wall loop need not look at it again until then.
+struct DistanceBound {
+  enum class Kind : std::uint8_t {
+    kNone,    // no bound (ChuteSurface on a curved base: its normal is corrected, within
+              // O(d^2 / R_c), so its distance is not exact)
+    kAny,     // |d|: an exact (Euclidean) distance changes no faster than the point moves
+    kNormal,  // |d . normal|: a plane's signed distance changes only along its normal
+    kAcross,  // |(0, d_y, d_z)|: a straight chute's distance between its ends (0 <= x <=
+              // length) is that of the cross-section, in (y, z), and beyond them more
+  };
+  Kind kind = Kind::kNone;
+  Vec3 normal;          // kNormal
+  double length = 0.0;  // kAcross
+
+  // Whether the bound holds for moves from x: kAcross only from between the ends, where the
+  // distance is the cross-section's (a bead sliding down the chute is then not looked at
+  // again for moving along it).
+  bool holds_from(const Vec3& x) const {
+    if (kind == Kind::kAcross) return x.x >= 0.0 && x.x <= length;
+    return kind != Kind::kNone;
+  }
+  // The bound's square for a move by d, for a kind known at compile time (in the wall loop)
+  // and for this one.
+  template <Kind K>
+  static double squared(const Vec3& d, const Vec3& normal) {
+    if constexpr (K == Kind::kNormal) {
+      const double along = core::dot(d, normal);
+      return along * along;
+    } else if constexpr (K == Kind::kAcross) {
+      return d.y * d.y + d.z * d.z;
+    } else {
+      return core::norm2(d);
+    }
+  }
+  double squared(const Vec3& d) const {
+    switch (kind) {
+      case Kind::kNormal:
+        return squared<Kind::kNormal>(d, normal);
+      case Kind::kAcross:
+        return squared<Kind::kAcross>(d, normal);
+      default:
+        return squared<Kind::kAny>(d, normal);
+    }
+  }
+};
+
+inline DistanceBound distance_bound(const WallShape& shape) {
+  using Kind = DistanceBound::Kind;
+  if (const auto* c = std::get_if<ChuteSurface>(&shape))
+    return c->base->is_straight() ? DistanceBound{Kind::kAcross, {}, c->length} : DistanceBound{};
+  if (const auto* plane = std::get_if<Plane>(&shape)) return {Kind::kNormal, plane->normal, 0.0};
+  return {Kind::kAny, {}, 0.0};
 }
 
 }  // namespace talus::geometry

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "talus/geometry/wall_shapes.hpp"
 
@@ -25,6 +26,19 @@ TEST(WallShapes, PlaneIsSignedDistanceAlongNormal) {
   const auto b = p.nearest({0.0, 2.0, 0.0});
   EXPECT_NEAR(b.distance, -1.0 / std::sqrt(2.0), 1e-15);
   expect_vec_near(b.normal, p.normal, 1e-15);
+}
+
+TEST(WallShapes, PlaneNearestPointsIsNearest) {
+  const geometry::Plane p{{1.0, 2.0, 3.0}, core::normalized(Vec3{1.0, -1.0, 0.5})};
+  const std::vector<Vec3> x = {{2.0, 2.0, 7.0}, {0.0, 2.0, 0.0}, {1.0, 2.0, 3.0}};
+  std::vector<geometry::SurfacePoint> out(x.size(), {9.0, {9, 9, 9}, 9});
+  geometry::nearest_points(p, x, out.data());
+  for (std::size_t q = 0; q < x.size(); ++q) {
+    const geometry::SurfacePoint want = p.nearest(x[q]);
+    EXPECT_EQ(out[q].distance, want.distance) << q;
+    EXPECT_TRUE(out[q].normal == want.normal) << q;
+    EXPECT_EQ(out[q].primitive, want.primitive) << q;
+  }
 }
 
 TEST(WallShapes, RectangleFaceEdgeAndCorner) {

@@ -42,6 +42,16 @@ struct Plane {
   Vec3 normal;
 
   SurfacePoint nearest(const Vec3& x) const { return {core::dot(x - point, normal), normal, 0}; }
+  // nearest(x[q]) into out[q] for every q, member by member: GCC builds a whole SurfacePoint
+  // on the stack and copies it in 16-byte loads from its 8-byte stores, which stall (a tenth
+  // of the wall loop in the paper's chute, whose pile settles against two planes).
+  void nearest_points(std::span<const Vec3> x, SurfacePoint* out) const {
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      out[q].distance = core::dot(x[q] - point, normal);
+      out[q].normal = normal;
+      out[q].primitive = 0;
+    }
+  }
 };
 
 // Rectangle centred on `center`, spanned by the orthonormal in-plane axes u and v with
@@ -100,11 +110,12 @@ inline SurfacePoint nearest(const WallShape& shape, const Vec3& x) {
 }
 
 // nearest(shape, x[q]) into out[q] for every q: one dispatch on the shape for all of them,
-// and the chute's wall in a vector loop (ChuteSurface::nearest_points).
+// the chute's wall in a vector loop (ChuteSurface::nearest_points), a plane's without a copy.
 inline void nearest_points(const WallShape& shape, std::span<const Vec3> x, SurfacePoint* out) {
   std::visit(
       [&](const auto& s) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(s)>, ChuteSurface>) {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, ChuteSurface> || std::is_same_v<S, Plane>) {
           s.nearest_points(x, out);
         } else {
           for (std::size_t q = 0; q < x.size(); ++q) out[q] = s.nearest(x[q]);

@@ -59,7 +59,7 @@ void ChuteSurface::nearest_points(std::span<const core::Vec3> x, SurfacePoint* o
       distance[k] = r.distance;
       nt[k] = r.normal.t;
       nn[k] = r.normal.n;
-      off[k] = !(r.valid && r.distance > 0.0 && at[k].x >= 0.0 && at[k].x <= end);
+      off[k] = (!r.valid + !(r.distance > 0.0) + !(at[k].x >= 0.0) + !(at[k].x <= end)) != 0;
     }
     for (std::size_t k = 0; k < m; ++k)
       out[q0 + k] = off[k] ? nearest(at[k]) : SurfacePoint{distance[k], {0.0, nt[k], nn[k]}, 0};

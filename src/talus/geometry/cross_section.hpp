@@ -82,8 +82,10 @@ class CrossSection {
   static Radial radial(double radius, double t, double n) {
     const double dn = n - radius;
     const double rho = std::sqrt(t * t + dn * dn);
-    const double out = rho < radius ? -1.0 / rho : 1.0 / rho;  // inside: towards the centre
-    return {std::abs(radius - rho), {t * out, dn * out}, radius > 0.0 && !(dn > 0.0) && rho != 0.0};
+    const double out = (rho < radius ? -1.0 : 1.0) / rho;  // inside: towards the centre
+    // The conditions counted, not chained with &&, whose short circuit is a branch.
+    const int met = (radius > 0.0) + !(dn > 0.0) + (rho != 0.0);
+    return {std::abs(radius - rho), {t * out, dn * out}, met == 3};
   }
   // Points along the wall from rim to rim, for drawing.
   std::vector<Point2> outline(int arc_segments = 48) const;

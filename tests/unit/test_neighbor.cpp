@@ -206,6 +206,45 @@ TEST(KickDrift, ReturnsTheLargestSquaredSpeedItDriftedWith) {
   EXPECT_EQ(integrate::kick_drift(none, 1e-5).most2, 0.0);
 }
 
+// The displacements' figures, four particles at a time and the rest one by one, on blocks of
+// threads: those of a plain loop, for every count and split; and moved_beyond from them.
+TEST(Displacements, AreThoseOfAPlainLoopForAnyCount) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+  const Vec3 centre{2e-4, -1e-4, 3e-4};
+  const int threads = omp_get_max_threads();
+  for (std::size_t n : {0u, 1u, 3u, 4u, 5u, 7u, 9u, 4096u, 4099u, 6001u}) {
+    std::vector<Vec3> x(n), ref(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ref[i] = {u(rng), u(rng), u(rng)};
+      x[i] = ref[i] + Vec3{u(rng), u(rng), u(rng)};
+    }
+    double most2 = 0.0, spread2 = 0.0;
+    Vec3 lo, hi;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 d = x[i] - ref[i];
+      most2 = std::max(most2, core::norm2(d));
+      spread2 = std::max(spread2, core::norm2(d - centre));
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = i == 0 ? d[a] : std::min(lo[a], d[a]);
+        hi[a] = i == 0 ? d[a] : std::max(hi[a], d[a]);
+      }
+    }
+    for (int t : {1, 2, 3}) {
+      omp_set_num_threads(t);
+      const core::Spread got = neighbor::displacements(x, ref, centre);
+      EXPECT_EQ(got.most2, most2) << n << " particles, " << t << " threads";
+      EXPECT_EQ(got.spread2, spread2) << n << " particles, " << t << " threads";
+      EXPECT_TRUE(got.lo == lo && got.hi == hi) << n << " particles, " << t << " threads";
+      EXPECT_EQ(neighbor::moved_beyond(x, ref, 1.001 * std::sqrt(most2)), false) << n;
+      if (n > 0) {
+        EXPECT_EQ(neighbor::moved_beyond(x, ref, 0.999 * std::sqrt(most2)), true) << n;
+      }
+    }
+  }
+  omp_set_num_threads(threads);
+}
+
 TEST(VerletList, NeverMissesAContactAcrossManyRebuilds) {
   sim::Simulation s = agitated_box(8, 7);
   std::size_t seen_contacts = 0;

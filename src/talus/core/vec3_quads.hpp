@@ -12,6 +12,8 @@
 // The arithmetic is lane by lane what the Vec3 operators do, in the same order, so a loop on
 // quads gives the same bits as the same loop on Vec3.
 
+#include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstring>
 
@@ -63,6 +65,9 @@ inline Quad repeat(const Vec3& c) {
 inline Quad operator+(const Quad& a, const Quad& b) {
   return {{a.part[0] + b.part[0], a.part[1] + b.part[1], a.part[2] + b.part[2]}};
 }
+inline Quad operator-(const Quad& a, const Quad& b) {
+  return {{a.part[0] - b.part[0], a.part[1] - b.part[1], a.part[2] - b.part[2]}};
+}
 inline Quad operator*(const Quad& a, const Quad& b) {
   return {{a.part[0] * b.part[0], a.part[1] * b.part[1], a.part[2] * b.part[2]}};
 }
@@ -91,5 +96,101 @@ inline LaneBits min_bits(LaneBits a, LaneBits b) {
   const LaneBits m = a < b;
   return (a & m) | (b & ~m);
 }
+
+// The figures of many vectors u: the largest |u|^2 and |u - centre|^2 and the bounding box
+// (lo = hi = 0 for none). A NaN component makes both largest squares a NaN.
+struct Spread {
+  double most2 = 0.0;
+  double spread2 = 0.0;
+  Vec3 lo, hi;
+};
+
+// A Spread as it is gathered: in ordered bits, a double >= 0 as its bits (ordered as the signed
+// integers they read as; a NaN, its sign cleared, reads as beyond all), and a component of
+// either sign with the negative ones' order turned round. Integer minima and maxima vectorise
+// where double ones, with their NaN rules, do not, and they are the same in any order: blocks
+// of vectors on several threads join to the figures of all of them.
+struct SpreadBits {
+  std::int64_t most = 0, spread = 0;
+  std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX};
+  std::int64_t hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
+
+  static std::int64_t square_bits(double s) { return std::bit_cast<std::int64_t>(s) & INT64_MAX; }
+  static std::int64_t ordered(double d) {
+    const auto b = std::bit_cast<std::int64_t>(d);
+    return b ^ ((b >> 63) & INT64_MAX);
+  }
+  static double from_ordered(std::int64_t k) {
+    return std::bit_cast<double>(k ^ ((k >> 63) & INT64_MAX));
+  }
+  // One vector u, of centre offset u - centre.
+  void add(const Vec3& u, const Vec3& centre) {
+    const std::int64_t k[3] = {ordered(u.x), ordered(u.y), ordered(u.z)};
+    join(square_bits(norm2(u)), square_bits(norm2(u - centre)), k, k);
+  }
+  void join(std::int64_t most2, std::int64_t spread2, const std::int64_t (&ulo)[3],
+            const std::int64_t (&uhi)[3]) {
+    most = std::max(most, most2);
+    spread = std::max(spread, spread2);
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], ulo[a]);
+      hi[a] = std::max(hi[a], uhi[a]);
+    }
+  }
+  void join(const SpreadBits& o) { join(o.most, o.spread, o.lo, o.hi); }
+  Spread figures() const {
+    Spread s;
+    s.most2 = std::bit_cast<double>(most);
+    s.spread2 = std::bit_cast<double>(spread);
+    if (lo[0] <= hi[0]) {  // some vectors
+      for (int a = 0; a < 3; ++a) {
+        s.lo[a] = from_ordered(lo[a]);
+        s.hi[a] = from_ordered(hi[a]);
+      }
+    }
+    return s;
+  }
+};
+
+// The same per lane, four vectors at a time, given as quads (always inlined, or the quads
+// would go through memory to code compiled for no vector unit at all).
+class SpreadLanes {
+ public:
+  explicit SpreadLanes(const Vec3& centre)
+      : centre_(centre), cx_(splat(centre.x)), cy_(splat(centre.y)), cz_(splat(centre.z)) {}
+  [[gnu::always_inline]] void add(const Quad& q) {
+    const QuadAxes u = axes(q);
+    most_ = max_bits(most_, square_bits(u.x * u.x + u.y * u.y + u.z * u.z));
+    const Lanes ox = u.x - cx_, oy = u.y - cy_, oz = u.z - cz_;
+    spread_ = max_bits(spread_, square_bits(ox * ox + oy * oy + oz * oz));
+    const LaneBits k[3] = {ordered(u.x), ordered(u.y), ordered(u.z)};
+    for (int a = 0; a < 3; ++a) {
+      lo_[a] = min_bits(lo_[a], k[a]);
+      hi_[a] = max_bits(hi_[a], k[a]);
+    }
+  }
+  void add(const Vec3& u) { tail_.add(u, centre_); }
+  SpreadBits bits() const {
+    SpreadBits b = tail_;
+    for (int l = 0; l < 4; ++l)
+      b.join(most_[l], spread_[l], {lo_[0][l], lo_[1][l], lo_[2][l]},
+             {hi_[0][l], hi_[1][l], hi_[2][l]});
+    return b;
+  }
+
+ private:
+  static LaneBits square_bits(Lanes s) { return std::bit_cast<LaneBits>(s) & INT64_MAX; }
+  static LaneBits ordered(Lanes d) {
+    const auto b = std::bit_cast<LaneBits>(d);
+    return b ^ ((b >> 63) & INT64_MAX);
+  }
+  static constexpr LaneBits kNoneLo = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
+  static constexpr LaneBits kNoneHi = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+  Vec3 centre_;
+  Lanes cx_, cy_, cz_;
+  LaneBits most_ = {0, 0, 0, 0}, spread_ = {0, 0, 0, 0};
+  LaneBits lo_[3] = {kNoneLo, kNoneLo, kNoneLo}, hi_[3] = {kNoneHi, kNoneHi, kNoneHi};
+  SpreadBits tail_;
+};
 
 }  // namespace talus::core

@@ -15,13 +15,6 @@ namespace {
 // vector units (TALUS_VECTOR_CLONES): the loops are streams over the particle arrays.
 constexpr std::size_t kTeamMin = 1024;
 
-// |v|^2 as the bits of a double >= 0, which are ordered as the signed 64-bit integers they
-// read as (a NaN, its sign bit cleared, reads as beyond all of them and comes back a NaN):
-// an integer maximum vectorises where a double one, with its NaN rules, does not.
-std::int64_t norm2_bits(const core::Vec3& u) {
-  return std::bit_cast<std::int64_t>(core::norm2(u)) & INT64_MAX;
-}
-
 // The half kick of particles [i, i + 4), as quads (core/vec3_quads.hpp): the same bits as
 // kick(i) for each. Returns their new velocities. (Inlined, or the quads would go through
 // memory to a function compiled for no vector unit at all.)
@@ -117,83 +110,25 @@ BadState counted_in_blocks(std::size_t first, std::size_t last, Body&& body) {
   return all;
 }
 
-// A double as a signed 64-bit integer of the same order (for all but NaNs): integer minima
-// and maxima vectorise where double ones do not.
-std::int64_t ordered_bits(double d) {
-  const auto b = std::bit_cast<std::int64_t>(d);
-  return b ^ ((b >> 63) & INT64_MAX);
-}
-double from_ordered_bits(std::int64_t k) {
-  return std::bit_cast<double>(k ^ ((k >> 63) & INT64_MAX));
-}
-
-// The same two for four lanes at once.
-[[gnu::always_inline]] inline core::LaneBits norm2_bits(core::Lanes x, core::Lanes y,
-                                                        core::Lanes z) {
-  return std::bit_cast<core::LaneBits>(x * x + y * y + z * z) & INT64_MAX;
-}
-[[gnu::always_inline]] inline core::LaneBits ordered_bits(core::Lanes d) {
-  const auto b = std::bit_cast<core::LaneBits>(d);
-  return b ^ ((b >> 63) & INT64_MAX);
-}
-
-// One block's drift, in ordered bits: the largest |v|^2 and |v - centre|^2, and the lowest and
-// highest velocity component along each axis.
-struct DriftBits {
-  std::int64_t most = 0, spread = 0;
-  std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX};
-  std::int64_t hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
-
-  // A velocity (or box of them) of |v|^2 bits v2 and |v - centre|^2 bits off2, between lo
-  // and hi along each axis.
-  void add(std::int64_t v2, std::int64_t off2, const std::int64_t (&vlo)[3],
-           const std::int64_t (&vhi)[3]) {
-    most = std::max(most, v2);
-    spread = std::max(spread, off2);
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], vlo[a]);
-      hi[a] = std::max(hi[a], vhi[a]);
-    }
-  }
-  void add(const DriftBits& o) { add(o.most, o.spread, o.lo, o.hi); }
-};
-
-// The kick and drift of particles [lo, hi), four at a time as quads, the drift's figures kept
-// per lane and joined at the end.
-TALUS_VECTOR_CLONES DriftBits kick_drift_block(const HalfKick kick, core::Vec3* x, double dt,
-                                               core::Vec3 centre, std::size_t lo, std::size_t hi) {
-  using core::LaneBits;
-  using core::Lanes;
-  const Lanes step = core::splat(dt);
-  const Lanes cx = core::splat(centre.x), cy = core::splat(centre.y), cz = core::splat(centre.z);
-  LaneBits most = {0, 0, 0, 0}, spread = most;
-  const LaneBits none_lo = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX},
-                 none_hi = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
-  LaneBits vlo[3] = {none_lo, none_lo, none_lo}, vhi[3] = {none_hi, none_hi, none_hi};
+// The kick and drift of particles [lo, hi), four at a time as quads, with the figures of the
+// velocities drifted with.
+TALUS_VECTOR_CLONES core::SpreadBits kick_drift_block(const HalfKick kick, core::Vec3* x, double dt,
+                                                      core::Vec3 centre, std::size_t lo,
+                                                      std::size_t hi) {
+  const core::Lanes step = core::splat(dt);
+  core::SpreadLanes spread(centre);
   std::size_t i = lo;
   for (; i + core::kQuad <= hi; i += core::kQuad) {
     const core::Quad v = kick_quad(kick, i);
     core::store_quad(x + i, core::load_quad(x + i) + v * core::Quad{{step, step, step}});
-    const core::QuadAxes u = core::axes(v);
-    most = core::max_bits(most, norm2_bits(u.x, u.y, u.z));
-    spread = core::max_bits(spread, norm2_bits(u.x - cx, u.y - cy, u.z - cz));
-    const LaneBits k[3] = {ordered_bits(u.x), ordered_bits(u.y), ordered_bits(u.z)};
-    for (int a = 0; a < 3; ++a) {
-      vlo[a] = core::min_bits(vlo[a], k[a]);
-      vhi[a] = core::max_bits(vhi[a], k[a]);
-    }
+    spread.add(v);
   }
-  DriftBits d;
-  for (int l = 0; l < 4; ++l)
-    d.add(most[l], spread[l], {vlo[0][l], vlo[1][l], vlo[2][l]}, {vhi[0][l], vhi[1][l], vhi[2][l]});
   for (; i < hi; ++i) {
     kick(i);
-    const core::Vec3 v = kick.v[i];
-    x[i] += v * dt;
-    const std::int64_t k[3] = {ordered_bits(v.x), ordered_bits(v.y), ordered_bits(v.z)};
-    d.add(norm2_bits(v), norm2_bits(v - centre), k, k);
+    x[i] += kick.v[i] * dt;
+    spread.add(kick.v[i]);
   }
-  return d;
+  return spread.bits();
 }
 
 }  // namespace
@@ -215,24 +150,14 @@ BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b) {
 Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre) {
   const HalfKick kick(p, dt);
   const int teams = core::team_for(p.size(), kTeamMin);
-  DriftBits block[64];  // per block (64 threads at the most here)
+  core::SpreadBits block[64];  // per block (64 threads at the most here)
   const std::size_t blocks = core::in_blocks(
       p.size(), std::min(teams, 64), [&](std::size_t t, std::size_t lo, std::size_t hi) {
         block[t] = kick_drift_block(kick, p.x.data(), dt, centre, lo, hi);
       });
-  // Maxima and minima: the same whatever the blocks.
-  DriftBits all;
-  for (std::size_t t = 0; t < blocks; ++t) all.add(block[t]);
-  Drift d;
-  d.most2 = std::bit_cast<double>(all.most);
-  d.spread2 = std::bit_cast<double>(all.spread);
-  if (p.size() > 0) {
-    for (int a = 0; a < 3; ++a) {
-      d.lo[a] = from_ordered_bits(all.lo[a]);
-      d.hi[a] = from_ordered_bits(all.hi[a]);
-    }
-  }
-  return d;
+  core::SpreadBits all;
+  for (std::size_t t = 0; t < blocks; ++t) all.join(block[t]);
+  return all.figures();
 }
 
 }  // namespace talus::integrate

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "talus/core/parallel.hpp"
+#include "talus/core/vec3_quads.hpp"
 #include "talus/state/particle_store.hpp"
 
 namespace talus::integrate {
@@ -61,12 +62,10 @@ BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::si
 // forces) in the same pass, where a check of its own would read the arrays once more.
 BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b);
 
-// What a drift tells the neighbour tests about how far the particles moved.
-struct Drift {
-  double most2 = 0.0;    // the largest |v|^2 drifted with (0 for none, a NaN for a NaN velocity)
-  double spread2 = 0.0;  // the largest |v - centre|^2, for the `centre` given to kick_drift
-  core::Vec3 lo, hi;     // the bounding box of the velocities (lo = hi = 0 for none)
-};
+// What a drift tells the neighbour tests about how far the particles moved, as the figures of
+// the velocities drifted with (core::Spread): the largest |v|^2 (a NaN for a NaN velocity),
+// the largest |v - centre|^2 for the `centre` given to kick_drift, and their bounding box.
+using Drift = core::Spread;
 
 // The first half kick and the drift in one pass (each particle's state is read and written
 // once, not twice): the same arithmetic as a half kick and then a drift. No particle moved

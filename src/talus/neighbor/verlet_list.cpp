@@ -8,6 +8,7 @@
 
 #include "talus/core/error.hpp"
 #include "talus/core/parallel.hpp"
+#include "talus/core/vector_clones.hpp"
 
 namespace talus::neighbor {
 
@@ -221,44 +222,46 @@ bool VerletList::needs_rebuild(const state::ParticleStore& p) {
   if (n != x_at_build_.size()) return true;
   const double limit = 0.5 * skin_;
   if (n == 0 || drift_.surely_within(limit)) return false;
-  // The displacements' bounding box (minima and maxima: the same on any thread count), then
-  // the largest distance from its centre and from the drifts' common displacement.
-  const Vec3* const x = p.x.data();
-  const Vec3* const ref = x_at_build_.data();
-  Vec3 lo = x[0] - ref[0], hi = lo;
-  for (std::size_t i = 1; i < n; ++i) {
-    const Vec3 d = x[i] - ref[i];
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], d[a]);
-      hi[a] = std::max(hi[a], d[a]);
-    }
-  }
-  const Vec3 box_centre = (lo + hi) * 0.5, common = common_;
-  const bool team = core::worth_a_team(n, kParallelBuildMin);
-  auto spread_about = [&](Vec3 u) {
-    return std::sqrt(core::max_over<double>(
-        n, team, [&](std::size_t i) { return core::norm2(x[i] - ref[i] - u); }));
-  };
-  const double about_box = spread_about(box_centre);
-  const double about_common = spread_about(common);
-  const bool box_better = about_box < about_common;
-  const double spread = box_better ? about_box : about_common;
+  // The displacements' bounding box and their largest distance from the drifts' common
+  // displacement, then the largest from the box's centre.
+  const core::Spread about_common = displacements(p.x, x_at_build_, common_);
+  const Vec3 box_centre = (about_common.lo + about_common.hi) * 0.5;
+  const core::Spread about_box = displacements(p.x, x_at_build_, box_centre);
+  const bool box_better = about_box.spread2 < about_common.spread2;
+  const double spread = std::sqrt(box_better ? about_box.spread2 : about_common.spread2);
   if (spread > limit) return true;
   drift_.reset(spread);
-  common_ = box_better ? box_centre : common;
+  if (box_better) common_ = box_centre;
   return false;
 }
 
-bool moved_beyond(const std::vector<Vec3>& x, const std::vector<Vec3>& ref, double limit) {
-  const double limit2 = limit * limit;
+namespace {
+
+TALUS_VECTOR_CLONES core::SpreadBits displacement_block(const Vec3* x, const Vec3* ref, Vec3 centre,
+                                                        std::size_t lo, std::size_t hi) {
+  core::SpreadLanes spread(centre);
+  std::size_t i = lo;
+  for (; i + core::kQuad <= hi; i += core::kQuad) {
+    spread.add(core::load_quad(x + i) - core::load_quad(ref + i));
+  }
+  for (; i < hi; ++i) spread.add(x[i] - ref[i]);
+  return spread.bits();
+}
+
+}  // namespace
+
+core::Spread displacements(const std::vector<Vec3>& x, const std::vector<Vec3>& ref,
+                           const Vec3& centre) {
   const std::size_t n = x.size();
-  const Vec3* const a = x.data();
-  const Vec3* const b = ref.data();
-  // A count rather than a short-circuit `or`, so that the loop has no branch and vectorises.
-  const auto over = core::sum_over<std::size_t>(
-      n, core::worth_a_team(n, kParallelBuildMin),
-      [&](std::size_t i) { return static_cast<std::size_t>(core::norm2(a[i] - b[i]) > limit2); });
-  return over > 0;
+  core::SpreadBits block[64];  // per block (64 threads at the most here)
+  const std::size_t blocks =
+      core::in_blocks(n, std::min(core::team_for(n, kParallelBuildMin), 64),
+                      [&](std::size_t t, std::size_t lo, std::size_t hi) {
+                        block[t] = displacement_block(x.data(), ref.data(), centre, lo, hi);
+                      });
+  core::SpreadBits all;
+  for (std::size_t t = 0; t < blocks; ++t) all.join(block[t]);
+  return all.figures();
 }
 
 }  // namespace talus::neighbor

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "talus/core/vec3_quads.hpp"
 #include "talus/neighbor/cell_grid.hpp"
 #include "talus/state/particle_store.hpp"
 
@@ -102,8 +103,15 @@ class VerletList {
   std::size_t builds_ = 0;
 };
 
+// The figures of the displacements x[i] - ref[i] about `centre` (x and ref of the same
+// size): one pass, four particles at a time, on all threads when there are many.
+core::Spread displacements(const std::vector<state::Vec3>& x, const std::vector<state::Vec3>& ref,
+                           const state::Vec3& centre);
+
 // Whether some x[i] is farther than `limit` from ref[i] (x and ref of the same size).
-bool moved_beyond(const std::vector<state::Vec3>& x, const std::vector<state::Vec3>& ref,
-                  double limit);
+inline bool moved_beyond(const std::vector<state::Vec3>& x, const std::vector<state::Vec3>& ref,
+                         double limit) {
+  return displacements(x, ref, {}).most2 > limit * limit;
+}
 
 }  // namespace talus::neighbor

@@ -2,7 +2,9 @@
 // before and after many rebuilds; contact history across rebuilds and removals.
 
 #include <gtest/gtest.h>
+
 #include <omp.h>
+#include <algorithm>
 
 #include <limits>
 #include <map>
@@ -384,6 +386,10 @@ TEST(ContactHistory, ARemovalKeepsTheListsWithoutARebuild) {
     wall_springs += !(s.wall_history()[e] == Vec3{});
   }
   EXPECT_GT(wall_springs, 0u);
+  // Still in wall order, which the wall loop's runs rely on.
+  const auto& walls = s.wall_candidates().wall;
+  EXPECT_TRUE(std::is_sorted(walls.begin(), walls.end()));
+  EXPECT_NE(walls.front(), walls.back());
   // And every contact listed in the steps after.
   for (int step = 0; step < 500; ++step) {
     s.step();

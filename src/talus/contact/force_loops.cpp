@@ -544,7 +544,7 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
         // force, and their springs were zeroed when they were found clear), with no branch
         // on the outcome, which is as good as random: each is written at the end of the list,
         // which advances only if it is to be looked at. One loop for each run of candidates
-        // of one wall (they are grouped by wall), with its wall's bound.
+        // of one wall (they are in wall order), with its wall's bound.
         std::size_t looks = 0;
         auto look_at = [&](std::size_t a, std::size_t b, auto moved2) {
           for (std::size_t e = a; e < b; ++e) {
@@ -556,7 +556,11 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
         using Bound = geometry::DistanceBound;
         for (std::size_t e0 = lo, e1 = lo; e0 < hi; e0 = e1) {
           const std::uint16_t w = cand.wall[e0];
-          while (e1 < hi && cand.wall[e1] == w) ++e1;
+          // The run's end by bisection: a scan of the walls read as much as the test itself.
+          e1 = static_cast<std::size_t>(
+              std::upper_bound(cand.wall.begin() + static_cast<std::ptrdiff_t>(e0),
+                               cand.wall.begin() + static_cast<std::ptrdiff_t>(hi), w) -
+              cand.wall.begin());
           const Vec3 n = buf.bound[w].normal;
           switch (buf.bound[w].kind) {
             case Bound::Kind::kNormal:

@@ -16,6 +16,8 @@
 
 namespace talus::neighbor {
 
+// In wall order (all the candidates of wall 0, then those of wall 1, ...): the wall loop
+// finds each wall's run by bisection.
 struct WallCandidates {
   std::vector<std::uint32_t> particle;  // slot
   std::vector<std::uint16_t> wall;      // index into the wall list

@@ -577,7 +577,7 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
           }
         }
         // Then their nearest points, one dispatch on the shape for each run of candidates of
-        // one wall (they are grouped by wall), the chute's in a vector loop.
+        // one wall (in wall order, found by bisection), the chute's in a vector loop.
         if (share.at.size() < looks) {
           share.at.resize(looks);
           share.nearest.resize(looks);
@@ -585,7 +585,10 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
         for (std::size_t q = 0; q < looks; ++q) share.at[q] = p.x[cand.particle[list[q]]];
         for (std::size_t q0 = 0, q1 = 0; q0 < looks; q0 = q1) {
           const std::uint16_t w = cand.wall[list[q0]];
-          while (q1 < looks && cand.wall[list[q1]] == w) ++q1;
+          q1 = static_cast<std::size_t>(
+              std::partition_point(list + q0, list + looks,
+                                   [&](std::uint32_t e) { return cand.wall[e] == w; }) -
+              list);
           geometry::nearest_points(walls[w].shape, {share.at.data() + q0, q1 - q0},
                                    share.nearest.data() + q0);
         }

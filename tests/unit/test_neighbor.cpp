@@ -125,10 +125,10 @@ sim::Simulation agitated_box(int n_side, std::uint32_t seed, std::size_t reorder
 }  // namespace
 
 // The pair list is good while every particle is within half the skin of where it was at the
-// build plus the common displacement (VerletList::needs_rebuild), the wall candidates while it
-// is within half the skin of where it was when they were found. Most steps the tests answer
-// from bounds on the drift (DriftBound) without looking at the particles: after every step of
-// an agitated box, no particle is beyond either.
+// build plus the common displacement (VerletList::needs_rebuild), the wall candidates (of
+// plane walls, whose distance is exact) while it is within the skin of where it was when they
+// were found. Most steps the tests answer from bounds on the drift (DriftBound) without
+// looking at the particles: after every step of an agitated box, no particle is beyond either.
 TEST(VerletList, NoParticleEverStraysBeyondHalfTheSkin) {
   sim::Simulation s = agitated_box(8, 7);
   const double half_skin = 0.5 * s.settings().skin;
@@ -141,12 +141,13 @@ TEST(VerletList, NoParticleEverStraysBeyondHalfTheSkin) {
     const Vec3 common = s.neighbor_list().common_drift();
     ASSERT_EQ(x.size(), ref.size());
     ASSERT_EQ(x.size(), wall_ref.size());
+    ASSERT_EQ(s.wall_candidates().reach, (1.0 - 1e-6) * s.settings().skin);
     for (std::size_t i = 0; i < x.size(); ++i) {
       worst = std::max(worst, core::norm(x[i] - ref[i] - common));
       worst_wall = std::max(worst_wall, core::norm(x[i] - wall_ref[i]));
     }
     ASSERT_LE(worst, half_skin) << "at step " << step;
-    ASSERT_LE(worst_wall, half_skin) << "at step " << step;
+    ASSERT_LE(worst_wall, s.wall_candidates().reach) << "at step " << step;
   }
   // Not trivially: the particles came close to the limits, and the lists were rebuilt often.
   EXPECT_GT(worst, 0.8 * half_skin);
@@ -170,7 +171,11 @@ TEST(VerletList, AFlowMovingAsOneKeepsItsList) {
   const std::size_t builds = moving.neighbor_builds();
   for (int step = 0; step < 2000; ++step) moving.step();  // 20 mm, 66 skins
   EXPECT_EQ(moving.neighbor_builds(), builds);
-  EXPECT_GT(moving.wall_candidates().builds, 20u);
+  // The candidates found again each time the lattice has moved their reach, the skin (there
+  // is no wall whose distance is not exact): every 30 steps of 10 um, after the first build.
+  const double reach = moving.wall_candidates().reach;
+  EXPECT_EQ(reach, (1.0 - 1e-6) * 3e-4);
+  EXPECT_NEAR(static_cast<double>(moving.wall_candidates().builds), 1.0 + 0.02 / reach, 1.0);
   const PairSet in_list = listed(moving.particles(), moving.neighbor_list());
   const PairSet touch = brute_force(moving.particles(), 0.0001);
   for (const auto& pr : touch) EXPECT_TRUE(in_list.count(pr)) << pr.first << "-" << pr.second;

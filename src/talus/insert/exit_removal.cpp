@@ -79,17 +79,17 @@ void ExitRemoval::choose_watched(const sim::Simulation& sim) {
   const std::size_t build = sim.wall_candidates().builds;
   if (build == watched_at_build_) return;
   watched_.clear();
-  // Between two searches for wall candidates every bead stays within half the skin of where
+  // Between two searches for wall candidates every bead stays within their reach of where
   // it was at the first (they are searched again, before this is asked, at the step a bead
   // goes further).
   // A bead with more margin than that cannot leave the inside before the next build. Without
   // the list's positions for these very beads (none built yet, or beads since removed), all
   // are watched for this step alone.
   const bool fresh = ref.size() == p.size();
-  const double reach = 0.5 * sim.settings().skin;
+  const double reach = sim.wall_candidates().reach;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_fixed(i)) continue;
-    // A hair more than half the skin, for the rounding of margins and displacements.
+    // A hair more than the reach, for the rounding of margins and displacements.
     if (fresh && chute_.inside_margin(ref[i], p.radius[i]) * (1.0 - 1e-9) > reach) continue;
     watched_.push_back(static_cast<std::uint32_t>(i));
   }

@@ -52,7 +52,8 @@ class ExitRemoval : public sim::Updater {
   std::vector<std::uint32_t> recorded_ids_;  // past the exit, recorded, not yet removed
   std::vector<char> flag_;
   // The beads to classify until the wall candidates are next found: those that may have left
-  // the inside since, which between builds every bead has moved less than half the skin.
+  // the inside since, which between builds every bead has moved less than the candidates'
+  // reach (neighbor::WallCandidates).
   std::vector<std::uint32_t> watched_;
   std::size_t watched_at_build_ = kNoBuild;
   static constexpr std::size_t kNoBuild = ~std::size_t{0};

@@ -12,6 +12,13 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
   at_build = p.x;
   drift.reset();
   ++builds;
+  bool exact = true;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (wall_active[w] &&
+        geometry::distance_bound(walls[w].shape).kind == geometry::DistanceBound::Kind::kNone)
+      exact = false;
+  }
+  reach = exact ? (1.0 - 1e-6) * skin : 0.5 * skin;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (!wall_active[w]) continue;
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -1,10 +1,10 @@
 #pragma once
 // Particle-wall candidate contacts: every (particle, wall) with the sphere's surface within
 // the skin of the wall. Removed walls are left out. The walls stay where they are, so the
-// candidates hold while every particle is within half the skin of where it was when they were
-// found (absolute displacement, unlike the pair list, which follows the flow): they are found
-// again at each rebuild of the pair list, and on their own in between when some particle has
-// moved that far.
+// candidates hold while every particle is within `reach` of where it was when they were found
+// (absolute displacement, unlike the pair list, which follows the flow): they are found again
+// at each rebuild of the pair list, and on their own in between when some particle has moved
+// that far.
 
 #include <cstdint>
 #include <span>
@@ -25,11 +25,17 @@ struct WallCandidates {
   std::vector<state::Vec3> at_build;    // per particle slot: where it was when they were found
   DriftBound drift;                     // since then
   std::size_t builds = 0;
+  // How far a particle may move from where it was at the build before the candidates must be
+  // found again. Only the particle moves, not the wall: a sphere found farther than the skin
+  // from every wall cannot touch one before it has moved the skin, where its distance to each
+  // is exact (geometry::DistanceBound); a hair less for the rounding. Half the skin where
+  // some wall's distance is not (a curved chute base's is within O(d^2 / R_c) of it).
+  double reach = 0.0;
 
-  // Whether some particle may have moved half the skin since the candidates were found.
-  bool needs_rebuild(const state::ParticleStore& p, double skin) const {
+  // Whether some particle may have moved `reach` since the candidates were found.
+  bool needs_rebuild(const state::ParticleStore& p) const {
     if (p.size() != at_build.size()) return true;
-    return !drift.surely_within(0.5 * skin) && moved_beyond(p.x, at_build, 0.5 * skin);
+    return !drift.surely_within(reach) && moved_beyond(p.x, at_build, reach);
   }
 
   std::size_t size() const { return particle.size(); }

@@ -345,7 +345,7 @@ void Simulation::step() {
     ScopedPhase timer(times_, Phase::kNeighbor);
     if (topology_changed_ || list_.needs_rebuild(particles_))
       rebuild_neighbors();
-    else if (wall_cand_.needs_rebuild(particles_, settings_.skin))
+    else if (wall_cand_.needs_rebuild(particles_))
       rebuild_wall_candidates();
   }
   const double overlap = compute_forces(dt, moved);

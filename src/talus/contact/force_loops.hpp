@@ -102,11 +102,11 @@ struct alignas(64) WallShare {
 
 // The wall loop's working arrays. Per wall candidate: where the sphere was last found clear
 // of the wall, and by how much. Most candidates are within the skin but not touching (in the
-// paper's chute 2800 of them, 330 touching), and a sphere that has moved less than its
-// clearance since cannot touch yet, nor one that has moved along a plane or down a straight
-// chute (geometry::DistanceBound): that costs one distance instead of the wall's nearest
-// point. Then, as for pairs, the touching candidates in
-// candidate order, the law applied to them in lanes, and the sums in candidate order.
+// paper's chute with Talus' stopping rules some 1750 a step, 510 touching), and a sphere that
+// has moved less than its clearance since cannot touch yet, nor one that has moved along a
+// plane or down a straight chute (geometry::DistanceBound): that costs one distance instead
+// of the wall's nearest point. Then, as for pairs, the touching candidates in candidate
+// order, the law applied to them in lanes, and the sums in candidate order.
 struct WallBuffer {
   std::vector<Vec3> clear_at;
   std::vector<double> clearance;               // 0: look again at the next step

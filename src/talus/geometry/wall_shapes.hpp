@@ -43,8 +43,9 @@ struct Plane {
 
   SurfacePoint nearest(const Vec3& x) const { return {core::dot(x - point, normal), normal, 0}; }
   // nearest(x[q]) into out[q] for every q, member by member: GCC builds a whole SurfacePoint
-  // on the stack and copies it in 16-byte loads from its 8-byte stores, which stall (a tenth
-  // of the wall loop in the paper's chute, whose pile settles against two planes).
+  // on the stack and copies it in 16-byte loads from its 8-byte stores, which stall (one
+  // instruction was an eighth of the wall loop's first pass in the paper's chute, whose pile
+  // settles against two planes).
   void nearest_points(std::span<const Vec3> x, SurfacePoint* out) const {
     for (std::size_t q = 0; q < x.size(); ++q) {
       out[q].distance = core::dot(x[q] - point, normal);

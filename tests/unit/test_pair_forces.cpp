@@ -199,7 +199,8 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
   // looks only at the pairs found near (and at all of them when some bead has moved half the
   // near skin) gives, step by step, the forces and springs of a loop over every listed pair:
   // both when it measures how far the beads have moved and when it is told a bound on each
-  // step's drift instead (then it measures only once the bounds add up to the limit).
+  // step's drift instead (then it measures only once the bounds add up to the limit), a bound
+  // on the whole drift or one about the heap's common flow.
   state::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
   table.set(0, 0, {0.9, 0.3, 0.05});
   std::mt19937 rng(5);
@@ -217,10 +218,11 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
   neighbor::VerletList list;
   list.build(p, skin);
   std::vector<Vec3> xi_near(list.pair_count()), xi_all(list.pair_count()),
-      xi_bounded(list.pair_count());
-  contact::PairBuffer near, all, bounded;
+      xi_bounded(list.pair_count()), xi_flowing(list.pair_count());
+  contact::PairBuffer near, all, bounded, flowing;
   near.reset(list.pair_count(), 0.2 * skin);
   bounded.reset(list.pair_count(), 0.2 * skin);
+  flowing.reset(list.pair_count(), 0.2 * skin);
   all.reset(list.pair_count(), 0.0);  // no near skin: every pair at every step
   const double dt = 1e-5;
   std::size_t contact_steps = 0;
@@ -231,14 +233,21 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
     d = Vec3{u(rng), u(rng), u(rng)} * 2.9e-6;
     step_bound = std::max(step_bound, core::norm(d));
   }
-  std::size_t full_passes = 0;
+  // And the heap flows as a whole, 20 um a step.
+  const Vec3 flow{2e-5, -1e-5, 0.5e-5};
+  std::size_t full_passes = 0, flowing_passes = 0, bounded_passes = 0;
   for (int step = 0; step < 200 && !list.needs_rebuild(p); ++step) {
-    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += drift[i];
+    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += drift[i] + flow;
     const std::vector<std::uint32_t> near_before = near.near;
+    const std::vector<Vec3> flowing_at = flowing.near_at, bounded_at = bounded.near_at;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
-    const auto bounded_got =
-        contact::pair_forces(p, list, table, xi_bounded, bounded, dt, {}, nullptr, step_bound);
+    const auto bounded_got = contact::pair_forces(p, list, table, xi_bounded, bounded, dt, {},
+                                                  nullptr, step_bound + core::norm(flow));
     const std::vector<Vec3> bounded_f = p.f, bounded_t = p.t;
+    for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
+    const auto flowing_got = contact::pair_forces(p, list, table, xi_flowing, flowing, dt, {},
+                                                  nullptr, step_bound, flow);
+    const std::vector<Vec3> flowing_f = p.f, flowing_t = p.t;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
     const auto got = contact::pair_forces(p, list, table, xi_near, near, dt, {});
     const std::vector<Vec3> f = p.f, t = p.t;
@@ -246,18 +255,29 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
     const auto want = contact::pair_forces(p, list, table, xi_all, all, dt, {});
     ASSERT_EQ(got.contacts, want.contacts) << "step " << step;
     ASSERT_EQ(bounded_got.contacts, want.contacts) << "step " << step;
+    ASSERT_EQ(flowing_got.contacts, want.contacts) << "step " << step;
     for (std::size_t i = 0; i < p.size(); ++i) {
       ASSERT_EQ(f[i], p.f[i]) << "step " << step << " slot " << i;
       ASSERT_EQ(t[i], p.t[i]) << "step " << step << " slot " << i;
       ASSERT_EQ(bounded_f[i], p.f[i]) << "step " << step << " slot " << i;
       ASSERT_EQ(bounded_t[i], p.t[i]) << "step " << step << " slot " << i;
+      ASSERT_EQ(flowing_f[i], p.f[i]) << "step " << step << " slot " << i;
+      ASSERT_EQ(flowing_t[i], p.t[i]) << "step " << step << " slot " << i;
     }
     ASSERT_EQ(xi_near, xi_all) << "step " << step;
     ASSERT_EQ(xi_bounded, xi_all) << "step " << step;
+    ASSERT_EQ(xi_flowing, xi_all) << "step " << step;
     ASSERT_LT(near.near.size(), list.pair_count()) << "step " << step;
     contact_steps += want.contacts;
     full_passes += near.near != near_before;
+    flowing_passes += flowing.near_at != flowing_at;
+    bounded_passes += bounded.near_at != bounded_at;
   }
   EXPECT_GT(contact_steps, 100u * 80u);
   EXPECT_GT(full_passes, 4u);  // the near pairs were found again several times
+  // Found again as the beads move relative to the flow, not as the heap moves: at 20 um a
+  // step it moves the limit, half the near skin, every 5 steps.
+  EXPECT_LT(full_passes, 20u);
+  EXPECT_LE(flowing_passes, full_passes + 1);
+  EXPECT_LE(bounded_passes, full_passes + 1);
 }

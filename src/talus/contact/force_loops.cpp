@@ -24,12 +24,11 @@ Vec3 separation(const state::ParticleStore& p, const neighbor::VerletList& list,
   return d;
 }
 
-// Whether some particle has moved more than `limit` since the near pairs were found (or they
-// never were, or the particles changed).
-bool near_pairs_stale(const state::ParticleStore& p, const PairBuffer& buf, double limit) {
+// Whether some particle has moved more than `limit` relative to the flow since the near pairs
+// were found (or they never were, or the particles changed).
+bool near_pairs_stale(const state::ParticleStore& p, PairBuffer& buf, double limit) {
   if (!buf.near_fresh || buf.near_at.size() != p.size()) return true;
-  if (buf.near_drift.surely_within(limit)) return false;
-  return neighbor::moved_beyond(p.x, buf.near_at, limit);
+  return buf.near_drift.beyond(p.x, buf.near_at, limit);
 }
 
 // A thread's work in the pair loop, in units of a near pair scanned in pass 1: a contact in
@@ -513,9 +512,9 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
 
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
-                         double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts,
-                         double moved) {
-  buf.near_drift.add(moved);
+                         double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts, double spread,
+                         Vec3 common) {
+  buf.near_drift.drifted(spread, common);
   return shifts ? pair_loop<true>(p, list, table, xi, buf, dt, shifts, gravity)
                 : pair_loop<false>(p, list, table, xi, buf, dt, nullptr, gravity);
 }

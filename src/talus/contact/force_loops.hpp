@@ -61,9 +61,10 @@ struct alignas(64) ContactShare {
 // thread waits for a join between the passes.
 //
 // The first pass looks only at the near pairs, those listed pairs less than `near_skin` apart,
-// found in a pass over all of them when some particle has moved half the near skin since
-// (with the case runs' near skin, a fifth of the neighbour skin: every 7-8 steps in the dense
-// periodic case, where half of the listed pairs are near; in the paper's chute two in five).
+// found in a pass over all of them when some particle has moved half the near skin since,
+// relative to the flow (neighbor::FlowDrift; with the case runs' near skin, a fifth of the
+// neighbour skin; in the dense periodic case half of the listed pairs are near, in the
+// paper's chute two in five).
 // This gives exactly the contacts a pass over every pair would: see find_contacts.
 struct PairBuffer {
   double near_skin = 0.0;  // m; 0: every pair at every step
@@ -74,7 +75,7 @@ struct PairBuffer {
   std::vector<std::uint32_t> near;
   std::vector<Vec3> near_at;
   bool near_fresh = false;
-  neighbor::DriftBound near_drift;   // since near_at (pair_forces' `moved`)
+  neighbor::FlowDrift near_drift;    // since near_at (pair_forces' `spread`, `common`)
   std::vector<ContactShare> shares;  // per thread
   // Per block, and one past the last: the particle it starts at in the next call; and per
   // thread, its seconds per unit of work (a running average) and its speed.
@@ -132,13 +133,13 @@ struct ContactStats {
 // arrays are overwritten, not added to). xi is the pair history, parallel to the list's pairs; a
 // pair that is not touching has its spring reset to zero (the contact opened). `shifts` are the
 // periodic image shifts by image code (all zero without periodic axes). `buf` must be reset
-// whenever the list is rebuilt. `moved`: how far any particle may have moved since the last
-// call with this buffer, which spares a pass over the particles to tell whether the near
-// pairs are still good (infinity: unknown).
+// whenever the list is rebuilt. `spread` and `common`: how far any particle may have moved
+// from `common` since the last call with this buffer (VerletList::drifted), which spares a
+// pass over the particles to tell whether the near pairs are still good (infinity: unknown).
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                          double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts = nullptr,
-                         double moved = std::numeric_limits<double>::infinity());
+                         double spread = std::numeric_limits<double>::infinity(), Vec3 common = {});
 
 // Forces between particles and walls; xi parallel to the candidates.
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,

@@ -19,7 +19,6 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   skin_ = skin;
   ++builds_;
   drift_.reset();
-  common_ = {};
   // Sized, not cleared: the threads fill them, each its own block (a cleared vector would be
   // zeroed whole again on one thread).
   x_at_build_.resize(n);
@@ -218,19 +217,21 @@ double VerletList::cutoff(const state::ParticleStore& p, double skin) {
 }
 
 bool VerletList::needs_rebuild(const state::ParticleStore& p) {
-  const std::size_t n = p.size();
-  if (n != x_at_build_.size()) return true;
-  const double limit = 0.5 * skin_;
-  if (n == 0 || drift_.surely_within(limit)) return false;
-  // The displacements' bounding box and their largest distance from the drifts' common
-  // displacement, then the largest from the box's centre.
-  const core::Spread about_common = displacements(p.x, x_at_build_, common_);
+  if (p.size() != x_at_build_.size()) return true;
+  return p.size() > 0 && drift_.beyond(p.x, x_at_build_, 0.5 * skin_);
+}
+
+bool FlowDrift::beyond(const std::vector<Vec3>& x, const std::vector<Vec3>& ref, double limit) {
+  if (bound_.surely_within(limit)) return false;
+  // The displacements' bounding box and their largest distance from the common displacement,
+  // then the largest from the box's centre.
+  const core::Spread about_common = displacements(x, ref, common_);
   const Vec3 box_centre = (about_common.lo + about_common.hi) * 0.5;
-  const core::Spread about_box = displacements(p.x, x_at_build_, box_centre);
+  const core::Spread about_box = displacements(x, ref, box_centre);
   const bool box_better = about_box.spread2 < about_common.spread2;
   const double spread = std::sqrt(box_better ? about_box.spread2 : about_common.spread2);
   if (spread > limit) return true;
-  drift_.reset(spread);
+  bound_.reset(spread);
   if (box_better) common_ = box_centre;
   return false;
 }

@@ -36,20 +36,49 @@ class DriftBound {
   double moved_ = std::numeric_limits<double>::infinity();
 };
 
+// How far particles have moved from reference positions about one common displacement u that
+// follows the flow: a set of pairs found at the reference positions, each nearer than some gap
+// or not, holds while every particle is within half the gap of where u took it (for any u:
+// |d_i - d_j| <= |d_i - u| + |d_j - u|), and a flowing pile moves far as a whole. The
+// displacements are measured only when a bound, the sum over the steps of the largest
+// distance from the step's common displacement, comes near the limit; u is then the better of
+// the drifts' and the centre of the displacements' bounding box, and the bound starts again
+// from the spread found.
+class FlowDrift {
+ public:
+  // At the reference positions (zero), or unknown (after anything else moved the particles).
+  void reset() { set(0.0, {}); }
+  void forget() { set(std::numeric_limits<double>::infinity(), {}); }
+  // A drift step: every particle moved at most `spread` from `common`, the displacement of one
+  // at the velocity the step's spread was measured about.
+  void drifted(double spread, state::Vec3 common) {
+    bound_.add(spread);
+    common_ += common;
+  }
+  // Whether some particle may be farther than `limit` from ref + u (x and ref of one size).
+  bool beyond(const std::vector<state::Vec3>& x, const std::vector<state::Vec3>& ref, double limit);
+  // For a checkpoint: the bound and the common displacement.
+  double bound() const { return bound_.value(); }
+  state::Vec3 common() const { return common_; }
+  void set(double bound, state::Vec3 common) {
+    bound_.reset(bound);
+    common_ = common;
+  }
+
+ private:
+  DriftBound bound_;
+  state::Vec3 common_;
+};
+
 // Below this many particles the list is built on one thread.
 inline constexpr std::size_t kParallelBuildMin = 4096;
 
 class VerletList {
  public:
   void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {});
-  // Whether some pair may have come closer by half the skin or more since the build. The
-  // pair distances change by no more than the particles move relative to each other: the
-  // list holds while every particle is within half the skin of where it was at the build
-  // plus one common displacement u, which follows the flow (for any u: |d_i - d_j| <=
-  // |d_i - u| + |d_j - u|). A flowing pile moves far as a whole between rebuilds. The
-  // displacements are measured only when the drift bound comes near the limit; then u is the
-  // better of the drifts' and the centre of the displacements' bounding box, and the bound
-  // starts again from the spread found.
+  // Whether some pair may have come closer by half the skin or more since the build: some
+  // particle may be farther than that from where the flow's common displacement took it
+  // (FlowDrift).
   bool needs_rebuild(const state::ParticleStore& p);
   // For particles removed (state::ParticleStore::slots_after_removal: each slot's new slot):
   // drops their rows and pairs and renumbers the rest. The list is then the one a build from
@@ -60,17 +89,11 @@ class VerletList {
                         std::vector<std::uint32_t>& kept);
   // A drift step: every particle moved at most `spread` from `common`, the displacement of
   // one at the velocity the step's spread was measured about.
-  void drifted(double spread, state::Vec3 common) {
-    drift_.add(spread);
-    common_ += common;
-  }
+  void drifted(double spread, state::Vec3 common) { drift_.drifted(spread, common); }
   // The drift since the build, for a checkpoint: the bound, and the common displacement.
-  double drift_bound() const { return drift_.value(); }
-  state::Vec3 common_drift() const { return common_; }
-  void set_drift(double bound, state::Vec3 common) {
-    drift_.reset(bound);
-    common_ = common;
-  }
+  double drift_bound() const { return drift_.bound(); }
+  state::Vec3 common_drift() const { return drift_.common(); }
+  void set_drift(double bound, state::Vec3 common) { drift_.set(bound, common); }
   // The largest pair cut-off, 2 R_max + skin: the width of the grid's cells. Particles put in
   // the cell order of a grid of this width (CellGrid::items) are searched on half the stencil.
   static double cutoff(const state::ParticleStore& p, double skin);
@@ -90,8 +113,7 @@ class VerletList {
  private:
   double skin_ = 0.0;
   std::vector<state::Vec3> x_at_build_;
-  DriftBound drift_;    // since the build, about common_
-  state::Vec3 common_;  // the common displacement since the build
+  FlowDrift drift_;  // since the build
   CellGrid grid_;
   // One thread's buffers, a cache line to themselves: the vectors' ends move at every row,
   // and two threads writing one line would pass it back and forth between their cores.

@@ -219,12 +219,13 @@ void Simulation::restore(core::ArchiveReader& in) {
   wall_cand_.builds = wall_builds;
 }
 
-double Simulation::compute_forces(double spring_dt, double moved) {
+double Simulation::compute_forces(double spring_dt, double spread, Vec3 common) {
   contact::ContactStats pair, wall;
   {
     ScopedPhase timer(times_, Phase::kPairForces);
     pair = contact::pair_forces(particles_, list_, table_, pair_xi_, pair_buffer_, spring_dt,
-                                settings_.gravity, settings_.box.any() ? &shifts_ : nullptr, moved);
+                                settings_.gravity, settings_.box.any() ? &shifts_ : nullptr, spread,
+                                common);
   }
   {
     ScopedPhase timer(times_, Phase::kWallForces);
@@ -311,7 +312,7 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
 
 void Simulation::prepare() {
   rebuild_neighbors();
-  const double overlap = compute_forces(0.0, std::numeric_limits<double>::infinity());
+  const double overlap = compute_forces(0.0, std::numeric_limits<double>::infinity(), {});
   ScopedPhase timer(times_, Phase::kIntegrate);
   check_state(integrate::count_bad_state(particles_, domain_bounds(), 0, particles_.size()),
               overlap);
@@ -325,13 +326,15 @@ void Simulation::step() {
   // No particle moved further than the fastest did, nor further from the common drift than
   // the one most off it: the neighbour, wall and near-pair tests need no pass over the
   // particles until these bounds add up to their limits.
-  double moved = 0.0;
+  double spread = 0.0;
+  Vec3 common;
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
     const integrate::Drift drift = integrate::kick_drift(particles_, dt, drift_centre_);
-    moved = std::sqrt(drift.most2) * dt;
-    list_.drifted(std::sqrt(drift.spread2) * dt, drift_centre_ * dt);
-    wall_cand_.drift.add(moved);
+    spread = std::sqrt(drift.spread2) * dt;
+    common = drift_centre_ * dt;
+    list_.drifted(spread, common);
+    wall_cand_.drift.add(std::sqrt(drift.most2) * dt);
     drift_centre_ = (drift.lo + drift.hi) * 0.5;
   }
   {
@@ -348,7 +351,7 @@ void Simulation::step() {
     else if (wall_cand_.needs_rebuild(particles_))
       rebuild_wall_candidates();
   }
-  const double overlap = compute_forces(dt, moved);
+  const double overlap = compute_forces(dt, spread, common);
   {
     // The state the step made is checked with the second half kick, in the same pass.
     ScopedPhase timer(times_, Phase::kIntegrate);

@@ -37,7 +37,7 @@ inline constexpr std::size_t kCaseReorderEvery = 1;
 
 // The pair loop's near skin (contact::PairBuffer), as a fraction of the neighbour skin: it
 // looks at the listed pairs closer than this, and at all of them again when some particle has
-// moved half of it (bench/README.md).
+// moved half of it relative to the flow (bench/README.md).
 inline constexpr double kNearSkinFraction = 0.2;
 
 struct Settings {
@@ -113,9 +113,10 @@ class Simulation {
   void build_pair_list();
   void find_wall_candidates();
   void reorder_particles();
-  // The forces of the step; returns its largest overlap ratio. `moved`: how far any particle
-  // may have moved since the last call (infinity: unknown).
-  double compute_forces(double spring_dt, double moved);
+  // The forces of the step; returns its largest overlap ratio. `spread`: how far any particle
+  // may have moved since the last call from `common`, the flow's displacement (infinity:
+  // unknown).
+  double compute_forces(double spring_dt, double spread, Vec3 common);
   // Where the state check wants the particles (Settings::domain_lo, domain_hi).
   integrate::Bounds domain_bounds() const;
   // Throws SimulationError, naming the particle(s), position and time, on a non-finite

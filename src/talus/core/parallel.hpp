@@ -95,4 +95,18 @@ std::size_t in_blocks(std::size_t n, int teams, Body&& body) {
       std::forward<Body>(body));
 }
 
+// The results of body(lo, hi) over the blocks of [0, n), as in_blocks runs them on up to
+// `teams` threads, joined in block order with R::join (into a default R).
+template <class R, class Body>
+R joined_over_blocks(std::size_t n, int teams, Body&& body) {
+  constexpr int kMostBlocks = 64;
+  R block[kMostBlocks];
+  const std::size_t blocks =
+      in_blocks(n, std::min(teams, kMostBlocks),
+                [&](std::size_t t, std::size_t lo, std::size_t hi) { block[t] = body(lo, hi); });
+  R all{};
+  for (std::size_t t = 0; t < blocks; ++t) all.join(block[t]);
+  return all;
+}
+
 }  // namespace talus::core

@@ -96,20 +96,6 @@ TALUS_VECTOR_CLONES BadState kick_check_block(const HalfKick kick, const core::V
   return bad.counts();
 }
 
-// The counts of body(lo, hi) over blocks of [first, last), joined.
-template <class Body>
-BadState counted_in_blocks(std::size_t first, std::size_t last, Body&& body) {
-  const std::size_t n = last - first;
-  BadState block[64];  // per block (64 threads at the most here)
-  const std::size_t blocks = core::in_blocks(n, std::min(core::team_for(n, kTeamMin), 64),
-                                             [&](std::size_t t, std::size_t lo, std::size_t hi) {
-                                               block[t] = body(first + lo, first + hi);
-                                             });
-  BadState all;
-  for (std::size_t t = 0; t < blocks; ++t) all += block[t];
-  return all;
-}
-
 // The kick and drift of particles [lo, hi), four at a time as quads, with the figures of the
 // velocities drifted with.
 TALUS_VECTOR_CLONES core::SpreadBits kick_drift_block(const HalfKick kick, core::Vec3* x, double dt,
@@ -135,29 +121,29 @@ TALUS_VECTOR_CLONES core::SpreadBits kick_drift_block(const HalfKick kick, core:
 
 BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::size_t first,
                          std::size_t last) {
-  return counted_in_blocks(first, last, [&](std::size_t lo, std::size_t hi) {
-    return check_block(p.x.data(), p.v.data(), p.f.data(), b, lo, hi);
-  });
+  const std::size_t n = last - first;
+  return core::joined_over_blocks<BadState>(
+      n, core::team_for(n, kTeamMin), [&](std::size_t lo, std::size_t hi) {
+        return check_block(p.x.data(), p.v.data(), p.f.data(), b, first + lo, first + hi);
+      });
 }
 
 BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b) {
   const HalfKick kick(p, dt);
-  return counted_in_blocks(std::size_t{0}, p.size(), [&](std::size_t lo, std::size_t hi) {
-    return kick_check_block(kick, p.x.data(), b, lo, hi);
-  });
+  return core::joined_over_blocks<BadState>(p.size(), core::team_for(p.size(), kTeamMin),
+                                            [&](std::size_t lo, std::size_t hi) {
+                                              return kick_check_block(kick, p.x.data(), b, lo, hi);
+                                            });
 }
 
 Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre) {
   const HalfKick kick(p, dt);
-  const int teams = core::team_for(p.size(), kTeamMin);
-  core::SpreadBits block[64];  // per block (64 threads at the most here)
-  const std::size_t blocks = core::in_blocks(
-      p.size(), std::min(teams, 64), [&](std::size_t t, std::size_t lo, std::size_t hi) {
-        block[t] = kick_drift_block(kick, p.x.data(), dt, centre, lo, hi);
-      });
-  core::SpreadBits all;
-  for (std::size_t t = 0; t < blocks; ++t) all.join(block[t]);
-  return all.figures();
+  return core::joined_over_blocks<core::SpreadBits>(p.size(), core::team_for(p.size(), kTeamMin),
+                                                    [&](std::size_t lo, std::size_t hi) {
+                                                      return kick_drift_block(kick, p.x.data(), dt,
+                                                                              centre, lo, hi);
+                                                    })
+      .figures();
 }
 
 }  // namespace talus::integrate

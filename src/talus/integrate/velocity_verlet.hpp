@@ -47,10 +47,9 @@ struct Bounds {
 // lanes mix their components.)
 struct BadState {
   std::uint64_t non_finite = 0, outside = 0;
-  BadState& operator+=(const BadState& o) {
+  void join(const BadState& o) {
     non_finite += o.non_finite;
     outside += o.outside;
-    return *this;
   }
 };
 

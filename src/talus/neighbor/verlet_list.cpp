@@ -254,15 +254,12 @@ TALUS_VECTOR_CLONES core::SpreadBits displacement_block(const Vec3* x, const Vec
 core::Spread displacements(const std::vector<Vec3>& x, const std::vector<Vec3>& ref,
                            const Vec3& centre) {
   const std::size_t n = x.size();
-  core::SpreadBits block[64];  // per block (64 threads at the most here)
-  const std::size_t blocks =
-      core::in_blocks(n, std::min(core::team_for(n, kParallelBuildMin), 64),
-                      [&](std::size_t t, std::size_t lo, std::size_t hi) {
-                        block[t] = displacement_block(x.data(), ref.data(), centre, lo, hi);
-                      });
-  core::SpreadBits all;
-  for (std::size_t t = 0; t < blocks; ++t) all.join(block[t]);
-  return all.figures();
+  return core::joined_over_blocks<core::SpreadBits>(n, core::team_for(n, kParallelBuildMin),
+                                                    [&](std::size_t lo, std::size_t hi) {
+                                                      return displacement_block(
+                                                          x.data(), ref.data(), centre, lo, hi);
+                                                    })
+      .figures();
 }
 
 }  // namespace talus::neighbor

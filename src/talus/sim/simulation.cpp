@@ -197,6 +197,14 @@ void Simulation::restore(core::ArchiveReader& in) {
     // list's drift as it was (its next tests depend on it).
     if (x_ref.size() != particles_.size() || wall_ref.size() != particles_.size())
       throw core::ArchiveError("list positions for a different particle count");
+    // A list is only ever built from finite positions (the build refuses others), so a saved
+    // one that is not finite is a damaged archive, not a blown-up state.
+    for (const auto* ref : {&x_ref, &wall_ref}) {
+      for (const Vec3& x : *ref) {
+        if (!std::isfinite(x[0] + x[1] + x[2]))
+          throw core::ArchiveError("list positions that are not finite");
+      }
+    }
     std::swap(particles_.x, x_ref);
     build_pair_list();
     std::swap(particles_.x, x_ref);

@@ -26,9 +26,8 @@ TEST(History, WallSpringsFollowTheirParticle) {
   const std::vector<std::uint64_t> old_keys = {wall_key(0, 0, 0), wall_key(0, 0, 1),
                                                wall_key(0, 0, 2), wall_key(1, 3, 1)};
   const std::vector<Vec3> old_xi = {{1e-6, 0, 0}, {0, 2e-6, 0}, {}, {0, 0, 3e-6}};
-  const std::vector<double> ones(4, 1.0);
   contact::SavedWalls saved;
-  saved.save(old_keys, old_xi, ones);
+  saved.save(old_keys, old_xi);
   EXPECT_EQ(saved.size(), 3u);  // a zero spring is not worth keeping
 
   // The particles re-ordered (ids 3, 1, 0 in slots 0, 1, 2) and id 2 gone. New candidates:
@@ -42,7 +41,7 @@ TEST(History, WallSpringsFollowTheirParticle) {
   const std::vector<std::uint64_t> keys = {wall_key(1, 4, 1), wall_key(0, 0, 0), wall_key(0, 0, 1),
                                            wall_key(0, 0, 3)};
   std::vector<Vec3> xi(4, Vec3{9, 9, 9});
-  saved.restore(p, particle, keys, ones, xi);
+  saved.restore(p, particle, keys, xi);
   EXPECT_EQ(xi[0], Vec3{});
   EXPECT_EQ(xi[1], (Vec3{1e-6, 0, 0}));
   EXPECT_EQ(xi[2], (Vec3{0, 2e-6, 0}));

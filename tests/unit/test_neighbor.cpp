@@ -283,7 +283,7 @@ std::map<std::uint64_t, Vec3> history_by_key(const sim::Simulation& s) {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = l.first[i]; k < l.first[i + 1]; ++k)
       if (!(s.pair_history()[k] == Vec3{}))
-        m[s.pair_keys()[k]] =
+        m[contact::pair_key(p.id[i], p.id[l.second[k]])] =
             s.pair_history()[k] * contact::pair_orientation(p.id[i], p.id[l.second[k]]);
   return m;
 }
@@ -347,6 +347,26 @@ TEST(ContactHistory, SurvivesRemovalOfOtherParticles) {
   EXPECT_GT(
       expect_springs_kept(before, history_by_key(s), [](std::uint32_t id) { return id % 2 == 0; }),
       5u);
+}
+
+// Removals while the lists wait for a rebuild (a particle was just added): the springs, keyed
+// by id, are saved at the first removal, while the list's slots still name the particles, and
+// not again at the second, when they no longer do. Those of pairs left survive the rebuild.
+TEST(ContactHistory, SurvivesRemovalsBeforeAPendingRebuild) {
+  sim::Simulation s = agitated_box(6, 13);
+  for (int step = 0; step < 20000; ++step) s.step();
+  const auto before = history_by_key(s);
+  const double side = 0.004 * 6;
+  s.add_particle({0, 0, 0.001, {0.5 * side, 0.5 * side, 0.9 * side}, {}, {}});
+  for (std::uint32_t k : {2u, 3u}) {
+    std::vector<char> flag(s.particles().size());
+    for (std::size_t i = 0; i < flag.size(); ++i) flag[i] = s.particles().id[i] % k == k - 1;
+    s.remove_particles(flag);
+  }
+  s.rebuild_neighbors();
+  EXPECT_GT(expect_springs_kept(before, history_by_key(s),
+                                [](std::uint32_t id) { return id % 2 == 0 && id % 3 != 2; }),
+            5u);
 }
 
 // A removal keeps the lists: no rebuild, the list the one a build from the same positions

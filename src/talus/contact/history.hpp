@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "talus/core/parallel.hpp"
@@ -43,13 +44,27 @@ struct SavedSpring {
   Vec3 xi;  // in the stored frame
 };
 
-// The nonzero springs with their keys; orientation[k] maps slot k's spring to the stored frame.
+// The nonzero springs with their keys.
 inline void collect_springs(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
-                            std::span<const double> orientation, std::vector<SavedSpring>& out) {
+                            std::vector<SavedSpring>& out) {
   out.clear();
   for (std::size_t k = 0; k < keys.size(); ++k) {
     if (xi[k] == Vec3{}) continue;
-    out.push_back({keys[k], xi[k] * orientation[k]});
+    out.push_back({keys[k], xi[k]});
+  }
+}
+
+// The nonzero springs of a pair list (xi parallel to it, particle ids by slot `id`), keyed and
+// oriented from the lower id to the higher. Keys are made only here, for the few springs there
+// are, not kept for every listed pair.
+inline void collect_pair_springs(const neighbor::VerletList& list,
+                                 std::span<const std::uint32_t> id, std::span<const Vec3> xi,
+                                 std::vector<SavedSpring>& out) {
+  out.clear();
+  for (std::size_t k = 0; k < xi.size(); ++k) {
+    if (xi[k] == Vec3{}) continue;
+    const std::uint32_t a = id[list.owner[k]], b = id[list.second[k]];
+    out.push_back({pair_key(a, b), xi[k] * pair_orientation(a, b)});
   }
 }
 
@@ -60,16 +75,14 @@ inline void collect_springs(std::span<const std::uint64_t> keys, std::span<const
 class SavedWalls {
  public:
   // Saves the nonzero springs.
-  void save(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
-            std::span<const double> orientation) {
-    collect_springs(keys, xi, orientation, entries_);
+  void save(std::span<const std::uint64_t> keys, std::span<const Vec3> xi) {
+    collect_springs(keys, xi, entries_);
   }
 
   // Fills xi for the new candidates (particle slots `particle`, keys `keys`): the saved spring
   // where the key matches, else zero.
   void restore(const state::ParticleStore& p, std::span<const std::uint32_t> particle,
-               std::span<const std::uint64_t> keys, std::span<const double> orientation,
-               std::span<Vec3> xi) {
+               std::span<const std::uint64_t> keys, std::span<Vec3> xi) {
     // The saved springs of each particle, as a chain from its slot.
     slots_.build(p);
     head_.assign(p.size(), kNone);
@@ -84,7 +97,7 @@ class SavedWalls {
       xi[e] = {};
       for (std::uint32_t s = head_[particle[e]]; s != kNone; s = next_[s]) {
         if (entries_[s].key != keys[e]) continue;
-        xi[e] = entries_[s].xi * orientation[e];
+        xi[e] = entries_[s].xi;
         break;
       }
     }
@@ -103,42 +116,47 @@ class SavedWalls {
 // with it).
 class SavedPairs {
  public:
-  // Saves the nonzero springs, each oriented from the lower id to the higher.
-  void save(std::span<const std::uint64_t> keys, std::span<const Vec3> xi,
-            std::span<const double> orientation) {
-    collect_springs(keys, xi, orientation, entries_);
+  // Saves the nonzero springs of a list, each oriented from the lower id to the higher.
+  void save(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
+            std::span<const Vec3> xi) {
+    collect_pair_springs(list, id, xi, entries_);
   }
+  // The springs saved, for a checkpoint, and put back from one.
+  const std::vector<SavedSpring>& entries() const { return entries_; }
+  void set_entries(std::vector<SavedSpring> entries) { entries_ = std::move(entries); }
 
   // Sets xi (parallel to the new list) to the saved spring of each pair that has one, zero
   // elsewhere. A spring whose particle has gone, or whose pair is no longer listed, is dropped.
-  void restore(const state::ParticleStore& p, const neighbor::VerletList& list,
-               std::span<Vec3> xi) {
+  // Returns how many were put back.
+  std::size_t restore(const state::ParticleStore& p, const neighbor::VerletList& list,
+                      std::span<Vec3> xi) {
     std::fill(xi.begin(), xi.end(), Vec3{});
     slots_.build(p);
     // Each saved pair has its own slot in the list: the entries are independent.
     const std::size_t n = entries_.size();
-    core::for_each_index(n, core::worth_a_team(n, 4096), [&](std::size_t s) {
-      const Entry& e = entries_[s];
-      std::uint32_t a, b;
-      if (!slots_.find(static_cast<std::uint32_t>(e.key >> 32), a) ||
-          !slots_.find(static_cast<std::uint32_t>(e.key & 0xffffffffu), b))
-        return;
-      // The list holds the pair in row min(a, b); in the stored orientation when the lower
-      // id has the lower slot.
-      const std::uint32_t row = std::min(a, b), partner = std::max(a, b);
-      for (std::uint32_t k = list.first[row]; k < list.first[row + 1]; ++k) {
-        if (list.second[k] != partner) continue;
-        xi[k] = a < b ? e.xi : -e.xi;
-        break;
-      }
-    });
+    return core::sum_over<std::size_t>(
+        n, core::worth_a_team(n, 4096), [&](std::size_t s) -> std::size_t {
+          const SavedSpring& e = entries_[s];
+          std::uint32_t a, b;
+          if (!slots_.find(static_cast<std::uint32_t>(e.key >> 32), a) ||
+              !slots_.find(static_cast<std::uint32_t>(e.key & 0xffffffffu), b))
+            return 0;
+          // The list holds the pair in row min(a, b); in the stored orientation when the lower
+          // id has the lower slot.
+          const std::uint32_t row = std::min(a, b), partner = std::max(a, b);
+          for (std::uint32_t k = list.first[row]; k < list.first[row + 1]; ++k) {
+            if (list.second[k] != partner) continue;
+            xi[k] = a < b ? e.xi : -e.xi;
+            return 1;
+          }
+          return 0;
+        });
   }
 
   std::size_t size() const { return entries_.size(); }
 
  private:
-  using Entry = SavedSpring;
-  std::vector<Entry> entries_;
+  std::vector<SavedSpring> entries_;
   state::SlotIndex slots_;
 };
 

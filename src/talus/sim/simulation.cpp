@@ -37,27 +37,33 @@ void keep_entries(std::vector<T>& a, const std::vector<std::uint32_t>& kept) {
 
 }  // namespace
 
+void Simulation::save_pair_springs() {
+  if (pair_springs_saved_) return;
+  saved_pairs_.save(list_, particles_.id, pair_xi_);
+  pair_springs_saved_ = true;
+}
+
 const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector<char>& flag) {
   slot_after_ = state::ParticleStore::slots_after_removal(flag);
-  particles_.remove_flagged(flag);
   if (!prepared_ || topology_changed_) {
     // The lists are rebuilt at the next step anyway; springs are keyed by id, so saving
-    // before the removal and rebuilding after it keeps every surviving contact.
+    // before the removal (while the list's slots still name the particles) and rebuilding
+    // after it keeps every surviving contact.
+    save_pair_springs();
+    particles_.remove_flagged(flag);
     topology_changed_ = true;
     return slot_after_;
   }
+  particles_.remove_flagged(flag);
   // The lists, less the removed particles, are still good for the others: no rebuild (in the
   // paper's chute, beads leave at the exit at some 5000 steps, and each removal would
   // otherwise cost a rebuild of the lists). Springs and keys follow their pairs.
   list_.remove_particles(slot_after_, kept_);
   keep_entries(pair_xi_, kept_);
-  keep_entries(pair_keys_, kept_);
-  keep_entries(pair_orientation_, kept_);
   pair_buffer_.reset(list_.pair_count(), kNearSkinFraction * settings_.skin);
   pair_buffer_.next_start.clear();
   wall_cand_.remove_particles(slot_after_, kept_);
   keep_entries(wall_xi_, kept_);
-  keep_entries(wall_orientation_, kept_);
   wall_buffer_.reset(wall_cand_.size());
   return slot_after_;
 }
@@ -69,8 +75,8 @@ void Simulation::deactivate_wall(std::size_t w) {
 }
 
 void Simulation::rebuild_neighbors() {
-  saved_pairs_.save(pair_keys_, pair_xi_, pair_orientation_);
-  saved_walls_.save(wall_cand_.key, wall_xi_, wall_orientation_);
+  save_pair_springs();
+  saved_walls_.save(wall_cand_.key, wall_xi_);
   if (settings_.box.any()) {
     for (Vec3& x : particles_.x) x = settings_.box.wrap(x);
   }
@@ -78,11 +84,11 @@ void Simulation::rebuild_neighbors() {
     reorder_particles();
   build_pair_list();
   find_wall_candidates();
-  pair_xi_.resize(pair_keys_.size());
+  pair_xi_.resize(list_.pair_count());
   saved_pairs_.restore(particles_, list_, pair_xi_);
+  pair_springs_saved_ = false;
   wall_xi_.resize(wall_cand_.size());
-  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_orientation_,
-                       wall_xi_);
+  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_xi_);
   topology_changed_ = false;
 }
 
@@ -97,32 +103,19 @@ void Simulation::reorder_particles() {
 
 void Simulation::build_pair_list() {
   list_.build(particles_, settings_.skin, settings_.box);
-  const std::size_t np = list_.pair_count();
-  pair_buffer_.reset(np, kNearSkinFraction * settings_.skin);
-  pair_keys_.resize(np);
-  pair_orientation_.resize(np);
-  core::for_each_index(
-      particles_.size(), core::worth_a_team(np, contact::kParallelMin), [&](std::size_t i) {
-        for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
-          const std::uint32_t a = particles_.id[i], b = particles_.id[list_.second[k]];
-          pair_keys_[k] = contact::pair_key(a, b);
-          pair_orientation_[k] = contact::pair_orientation(a, b);
-        }
-      });
+  pair_buffer_.reset(list_.pair_count(), kNearSkinFraction * settings_.skin);
 }
 
 void Simulation::find_wall_candidates() {
   wall_cand_.build(particles_, walls_, wall_active_, settings_.skin);
   wall_buffer_.reset(wall_cand_.size());
-  wall_orientation_.assign(wall_cand_.size(), 1.0);
 }
 
 void Simulation::rebuild_wall_candidates() {
-  saved_walls_.save(wall_cand_.key, wall_xi_, wall_orientation_);
+  saved_walls_.save(wall_cand_.key, wall_xi_);
   find_wall_candidates();
   wall_xi_.resize(wall_cand_.size());
-  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_orientation_,
-                       wall_xi_);
+  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_xi_);
 }
 
 void Simulation::save(core::ArchiveWriter& out) const {
@@ -145,9 +138,21 @@ void Simulation::save(core::ArchiveWriter& out) const {
   out.put(drift_centre_);
   out.put_vector(wall_cand_.at_build);
   out.put(static_cast<std::uint64_t>(wall_cand_.builds));
-  out.put_vector(pair_keys_);
-  out.put_vector(pair_orientation_);
-  out.put_vector(pair_xi_);
+  // The pair springs by key: those saved for the next rebuild, or the list's.
+  std::vector<contact::SavedSpring> springs;
+  if (pair_springs_saved_)
+    springs = saved_pairs_.entries();
+  else
+    contact::collect_pair_springs(list_, particles_.id, pair_xi_, springs);
+  std::vector<std::uint64_t> spring_keys(springs.size());
+  std::vector<Vec3> spring_xi(springs.size());
+  for (std::size_t s = 0; s < springs.size(); ++s) {
+    spring_keys[s] = springs[s].key;
+    spring_xi[s] = springs[s].xi;
+  }
+  out.put(static_cast<std::uint64_t>(list_.pair_count()));
+  out.put_vector(spring_keys);
+  out.put_vector(spring_xi);
   out.put_vector(wall_cand_.particle);
   out.put_vector(wall_cand_.wall);
   out.put_vector(wall_cand_.key);
@@ -181,17 +186,19 @@ void Simulation::restore(core::ArchiveReader& in) {
   in.get(drift_centre_);
   auto wall_ref = in.get_vector<Vec3>();
   const auto wall_builds = in.get<std::uint64_t>();
-  const auto keys = in.get_vector<std::uint64_t>();
-  in.get_vector(pair_orientation_);
-  in.get_vector(pair_xi_);
+  const auto pair_count = in.get<std::uint64_t>();
+  const auto spring_keys = in.get_vector<std::uint64_t>();
+  const auto spring_xi = in.get_vector<Vec3>();
   const auto cand_particle = in.get_vector<std::uint32_t>();
   const auto cand_wall = in.get_vector<std::uint16_t>();
   const auto cand_key = in.get_vector<std::uint64_t>();
   in.get_vector(wall_xi_);
-  if (pair_orientation_.size() != keys.size() || pair_xi_.size() != keys.size() ||
-      cand_wall.size() != cand_particle.size() || cand_key.size() != cand_particle.size() ||
-      wall_xi_.size() != cand_particle.size())
+  if (spring_xi.size() != spring_keys.size() || cand_wall.size() != cand_particle.size() ||
+      cand_key.size() != cand_particle.size() || wall_xi_.size() != cand_particle.size())
     throw core::ArchiveError("contact arrays of different lengths");
+  std::vector<contact::SavedSpring> springs(spring_keys.size());
+  for (std::size_t s = 0; s < springs.size(); ++s) springs[s] = {spring_keys[s], spring_xi[s]};
+  saved_pairs_.set_entries(std::move(springs));
   if (prepared_ && !topology_changed_) {
     // The lists as they were: each built from the positions it was built from, with the pair
     // list's drift as it was (its next tests depend on it).
@@ -213,15 +220,18 @@ void Simulation::restore(core::ArchiveReader& in) {
     std::swap(particles_.x, wall_ref);
     list_.set_drift(list_drift, common_drift);
     wall_cand_.drift.forget();
-    if (pair_keys_ != keys || wall_cand_.key != cand_key)
+    pair_xi_.resize(list_.pair_count());
+    if (list_.pair_count() != pair_count || wall_cand_.key != cand_key ||
+        saved_pairs_.restore(particles_, list_, pair_xi_) != spring_keys.size())
       throw core::ArchiveError("the contact lists do not rebuild as saved");
+    pair_springs_saved_ = false;
   } else {
     // The next step rebuilds the lists; until then only the springs matter, by key.
-    pair_keys_ = keys;
+    pair_springs_saved_ = true;
+    pair_xi_.assign(list_.pair_count(), {});
     wall_cand_.particle = cand_particle;
     wall_cand_.wall = cand_wall;
     wall_cand_.key = cand_key;
-    wall_orientation_.assign(cand_key.size(), 1.0);
   }
   list_.set_builds(builds);
   wall_cand_.builds = wall_builds;

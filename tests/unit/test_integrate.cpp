@@ -72,20 +72,18 @@ TEST(Kicks, GiveTheBitsOfTheVec3ArithmeticForAnyCount) {
       expect_same_bits(got.w, want.w, "angular velocity", n, t);
       expect_same_bits(got.x, want.x, "position", n, t);
 
-      double most2 = 0.0, spread2 = 0.0;
+      double spread2 = 0.0;
       Vec3 lo, hi;
       for (int a = 0; a < 3 && n > 0; ++a) {
         lo[a] = hi[a] = want.v[0][a];
       }
       for (const Vec3& v : want.v) {
-        most2 = std::max(most2, core::norm2(v));
         spread2 = std::max(spread2, core::norm2(v - centre));
         for (int a = 0; a < 3; ++a) {
           lo[a] = std::min(lo[a], v[a]);
           hi[a] = std::max(hi[a], v[a]);
         }
       }
-      EXPECT_EQ(d.most2, most2) << n << " particles, " << t << " threads";
       EXPECT_EQ(d.spread2, spread2) << n << " particles, " << t << " threads";
       EXPECT_TRUE(d.lo == lo && d.hi == hi) << n << " particles, " << t << " threads";
 

@@ -182,8 +182,9 @@ TEST(VerletList, AFlowMovingAsOneKeepsItsList) {
   EXPECT_GT(touch.size(), 300u);
 }
 
-// What bounds the drift: kick_drift's largest |v|^2, on one thread and on several, with a NaN
-// velocity (which must not pass for a small one).
+// What bounds the drift: kick_drift's largest |v - centre|^2, with no centre the largest
+// |v|^2, on one thread and on several, with a NaN velocity (which must not pass for a small
+// one).
 TEST(KickDrift, ReturnsTheLargestSquaredSpeedItDriftedWith) {
   state::ParticleStore p;
   std::mt19937 rng(3);
@@ -199,18 +200,18 @@ TEST(KickDrift, ReturnsTheLargestSquaredSpeedItDriftedWith) {
   for (int t : {1, 2}) {
     omp_set_num_threads(t);
     state::ParticleStore q = p;
-    const double got = integrate::kick_drift(q, 1e-5).most2;
+    const double got = integrate::kick_drift(q, 1e-5).spread2;
     double want = 0.0;
     for (const Vec3& v : q.v) want = std::max(want, core::norm2(v));
     EXPECT_EQ(got, want) << t << " threads";
     EXPECT_GT(want, 3.0);
     q.v[2500].y = -std::numeric_limits<double>::quiet_NaN();
     q.f[2500] = {};
-    EXPECT_TRUE(std::isnan(integrate::kick_drift(q, 1e-5).most2)) << t << " threads";
+    EXPECT_TRUE(std::isnan(integrate::kick_drift(q, 1e-5).spread2)) << t << " threads";
   }
   omp_set_num_threads(threads);
   state::ParticleStore none;
-  EXPECT_EQ(integrate::kick_drift(none, 1e-5).most2, 0.0);
+  EXPECT_EQ(integrate::kick_drift(none, 1e-5).spread2, 0.0);
 }
 
 // The displacements' figures, four particles at a time and the rest one by one, on blocks of
@@ -240,7 +241,7 @@ TEST(Displacements, AreThoseOfAPlainLoopForAnyCount) {
     for (int t : {1, 2, 3}) {
       omp_set_num_threads(t);
       const core::Spread got = neighbor::displacements(x, ref, centre);
-      EXPECT_EQ(got.most2, most2) << n << " particles, " << t << " threads";
+      EXPECT_EQ(neighbor::displacements(x, ref, {}).spread2, most2) << n << " particles, " << t;
       EXPECT_EQ(got.spread2, spread2) << n << " particles, " << t << " threads";
       EXPECT_TRUE(got.lo == lo && got.hi == hi) << n << " particles, " << t << " threads";
       EXPECT_EQ(neighbor::moved_beyond(x, ref, 1.001 * std::sqrt(most2)), false) << n;

@@ -97,10 +97,11 @@ inline LaneBits min_bits(LaneBits a, LaneBits b) {
   return (a & m) | (b & ~m);
 }
 
-// The figures of many vectors u: the largest |u|^2 and |u - centre|^2 and the bounding box
-// (lo = hi = 0 for none). A NaN component makes both largest squares a NaN.
+// The figures of many vectors u: the largest |u - centre|^2 and the bounding box (lo = hi = 0
+// for none). A NaN component makes the largest square a NaN. (The largest |u| is at most
+// |centre| more: the figures keep no |u|^2 of their own, whose norm and maximum were a third of
+// the drift's pass, 2.6 to 1.75 ns a particle stand-alone.)
 struct Spread {
-  double most2 = 0.0;
   double spread2 = 0.0;
   Vec3 lo, hi;
 };
@@ -111,7 +112,7 @@ struct Spread {
 // where double ones, with their NaN rules, do not, and they are the same in any order: blocks
 // of vectors on several threads join to the figures of all of them.
 struct SpreadBits {
-  std::int64_t most = 0, spread = 0;
+  std::int64_t spread = 0;
   std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX};
   std::int64_t hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
 
@@ -126,21 +127,18 @@ struct SpreadBits {
   // One vector u, of centre offset u - centre.
   void add(const Vec3& u, const Vec3& centre) {
     const std::int64_t k[3] = {ordered(u.x), ordered(u.y), ordered(u.z)};
-    join(square_bits(norm2(u)), square_bits(norm2(u - centre)), k, k);
+    join(square_bits(norm2(u - centre)), k, k);
   }
-  void join(std::int64_t most2, std::int64_t spread2, const std::int64_t (&ulo)[3],
-            const std::int64_t (&uhi)[3]) {
-    most = std::max(most, most2);
+  void join(std::int64_t spread2, const std::int64_t (&ulo)[3], const std::int64_t (&uhi)[3]) {
     spread = std::max(spread, spread2);
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], ulo[a]);
       hi[a] = std::max(hi[a], uhi[a]);
     }
   }
-  void join(const SpreadBits& o) { join(o.most, o.spread, o.lo, o.hi); }
+  void join(const SpreadBits& o) { join(o.spread, o.lo, o.hi); }
   Spread figures() const {
     Spread s;
-    s.most2 = std::bit_cast<double>(most);
     s.spread2 = std::bit_cast<double>(spread);
     if (lo[0] <= hi[0]) {  // some vectors
       for (int a = 0; a < 3; ++a) {
@@ -160,7 +158,6 @@ class SpreadLanes {
       : centre_(centre), cx_(splat(centre.x)), cy_(splat(centre.y)), cz_(splat(centre.z)) {}
   [[gnu::always_inline]] void add(const Quad& q) {
     const QuadAxes u = axes(q);
-    most_ = max_bits(most_, square_bits(u.x * u.x + u.y * u.y + u.z * u.z));
     const Lanes ox = u.x - cx_, oy = u.y - cy_, oz = u.z - cz_;
     spread_ = max_bits(spread_, square_bits(ox * ox + oy * oy + oz * oz));
     const LaneBits k[3] = {ordered(u.x), ordered(u.y), ordered(u.z)};
@@ -173,8 +170,7 @@ class SpreadLanes {
   SpreadBits bits() const {
     SpreadBits b = tail_;
     for (int l = 0; l < 4; ++l)
-      b.join(most_[l], spread_[l], {lo_[0][l], lo_[1][l], lo_[2][l]},
-             {hi_[0][l], hi_[1][l], hi_[2][l]});
+      b.join(spread_[l], {lo_[0][l], lo_[1][l], lo_[2][l]}, {hi_[0][l], hi_[1][l], hi_[2][l]});
     return b;
   }
 
@@ -188,7 +184,7 @@ class SpreadLanes {
   static constexpr LaneBits kNoneHi = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
   Vec3 centre_;
   Lanes cx_, cy_, cz_;
-  LaneBits most_ = {0, 0, 0, 0}, spread_ = {0, 0, 0, 0};
+  LaneBits spread_ = {0, 0, 0, 0};
   LaneBits lo_[3] = {kNoneLo, kNoneLo, kNoneLo}, hi_[3] = {kNoneHi, kNoneHi, kNoneHi};
   SpreadBits tail_;
 };

@@ -62,14 +62,14 @@ BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::si
 BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b);
 
 // What a drift tells the neighbour tests about how far the particles moved, as the figures of
-// the velocities drifted with (core::Spread): the largest |v|^2 (a NaN for a NaN velocity),
-// the largest |v - centre|^2 for the `centre` given to kick_drift, and their bounding box.
+// the velocities drifted with (core::Spread): the largest |v - centre|^2 for the `centre` given
+// to kick_drift (a NaN for a NaN velocity), and their bounding box.
 using Drift = core::Spread;
 
 // The first half kick and the drift in one pass (each particle's state is read and written
 // once, not twice): the same arithmetic as a half kick and then a drift. No particle moved
-// further than sqrt(most2) dt, and none further than sqrt(spread2) dt from where a particle
-// at the velocity `centre` would have gone.
+// further than sqrt(spread2) dt from where a particle at the velocity `centre` would have
+// gone, nor so further than (sqrt(spread2) + |centre|) dt from where it was.
 Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {});
 
 }  // namespace talus::integrate

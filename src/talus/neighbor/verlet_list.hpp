@@ -18,8 +18,9 @@
 namespace talus::neighbor {
 
 // A bound on how far any particle has moved since some reference positions: the sum over
-// the steps since of the largest step, |v|max dt. While it is well under a limit, no particle
-// can be beyond it, and the exact test (moved_beyond, a pass over all particles) is not
+// the steps since of a bound on the largest step (Simulation::step: the drift's spread about
+// its common velocity and that velocity, both times dt). While it is well under a limit, no
+// particle can be beyond it, and the exact test (moved_beyond, a pass over all particles) is not
 // needed; its answer decides once the bound comes near. "Well under" is 0.9 of the limit: the
 // positions' rounding adds at most an ulp of a coordinate a step, which for coordinates
 // within 1000 m would take 10^8 steps to fill the tenth left of a 0.1 mm limit.
@@ -133,7 +134,7 @@ core::Spread displacements(const std::vector<state::Vec3>& x, const std::vector<
 // Whether some x[i] is farther than `limit` from ref[i] (x and ref of the same size).
 inline bool moved_beyond(const std::vector<state::Vec3>& x, const std::vector<state::Vec3>& ref,
                          double limit) {
-  return displacements(x, ref, {}).most2 > limit * limit;
+  return displacements(x, ref, {}).spread2 > limit * limit;
 }
 
 }  // namespace talus::neighbor

@@ -341,9 +341,9 @@ void Simulation::step() {
   if (!prepared_) prepare();
   const double dt = settings_.time_step;
   const double t_new = static_cast<double>(step_ + 1) * dt;
-  // No particle moved further than the fastest did, nor further from the common drift than
-  // the one most off it: the neighbour, wall and near-pair tests need no pass over the
-  // particles until these bounds add up to their limits.
+  // No particle moved further from the common drift than the one most off it, nor further
+  // than that and the common drift together: the neighbour, wall and near-pair tests need no
+  // pass over the particles until these bounds add up to their limits.
   double spread = 0.0;
   Vec3 common;
   {
@@ -352,7 +352,7 @@ void Simulation::step() {
     spread = std::sqrt(drift.spread2) * dt;
     common = drift_centre_ * dt;
     list_.drifted(spread, common);
-    wall_cand_.drift.add(std::sqrt(drift.most2) * dt);
+    wall_cand_.drift.add(spread + core::norm(common));
     drift_centre_ = (drift.lo + drift.hi) * 0.5;
   }
   {

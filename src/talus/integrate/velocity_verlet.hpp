@@ -69,7 +69,7 @@ using Drift = core::Spread;
 // The first half kick and the drift in one pass (each particle's state is read and written
 // once, not twice): the same arithmetic as a half kick and then a drift. No particle moved
 // further than sqrt(spread2) dt from where a particle at the velocity `centre` would have
-// gone, nor so further than (sqrt(spread2) + |centre|) dt from where it was.
+// gone, and so none further than (sqrt(spread2) + |centre|) dt from where it was.
 Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {});
 
 }  // namespace talus::integrate

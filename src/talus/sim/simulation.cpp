@@ -57,7 +57,7 @@ const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector
   particles_.remove_flagged(flag);
   // The lists, less the removed particles, are still good for the others: no rebuild (in the
   // paper's chute, beads leave at the exit at some 5000 steps, and each removal would
-  // otherwise cost a rebuild of the lists). Springs and keys follow their pairs.
+  // otherwise cost a rebuild of the lists). Springs follow their pairs.
   list_.remove_particles(slot_after_, kept_);
   keep_entries(pair_xi_, kept_);
   pair_buffer_.reset(list_.pair_count(), kNearSkinFraction * settings_.skin);

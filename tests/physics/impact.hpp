@@ -59,10 +59,10 @@ inline ImpactResult sphere_wall(double e, double mu, double vn, double vt, doubl
       touched = true;
       out.contact_time += dt;
       out.max_overlap = std::max(out.max_overlap, overlap);
-      out.spin_history.push_back(p.w[0].y);
+      out.spin_history.push_back(s.angular_velocity(0).y);
     } else if (touched) {
       out.v_after = p.v[0];
-      out.w_after = p.w[0];
+      out.w_after = s.angular_velocity(0);
       out.rel_normal_after = p.v[0].z;
       break;
     }

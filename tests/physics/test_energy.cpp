@@ -19,10 +19,12 @@ using core::Vec3;
 
 namespace {
 
-double kinetic(const state::ParticleStore& p) {
+double kinetic(const sim::Simulation& s) {
+  const auto& p = s.particles();
   double k = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    k += 0.5 * p.mass[i] * core::norm2(p.v[i]) + 0.5 / p.inv_inertia[i] * core::norm2(p.w[i]);
+    k += 0.5 * p.mass[i] * core::norm2(p.v[i]) +
+         0.5 / p.inv_inertia[i] * core::norm2(s.angular_velocity(i));
   return k;
 }
 
@@ -64,7 +66,7 @@ TEST(Energy, ElasticFrictionlessDenseGasConservesEnergy) {
                         {vel(rng), vel(rng), vel(rng)},
                         {}});
       }
-  const double k0 = kinetic(s.particles());
+  const double k0 = kinetic(s);
   ASSERT_EQ(elastic(s), 0.0);
 
   double worst_total = 0.0, most_stored = 0.0;
@@ -72,7 +74,7 @@ TEST(Energy, ElasticFrictionlessDenseGasConservesEnergy) {
     s.step();
     if (step % 1000 == 0) {
       const double u = elastic(s);
-      const double total = kinetic(s.particles()) + u;
+      const double total = kinetic(s) + u;
       worst_total = std::max(worst_total, std::fabs(total - k0) / k0);
       most_stored = std::max(most_stored, u / k0);
     }

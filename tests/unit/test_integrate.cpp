@@ -93,12 +93,24 @@ TEST(Kicks, GiveTheBitsOfTheVec3ArithmeticForAnyCount) {
       if (n > 2) got.x[n / 2].y = std::numeric_limits<double>::infinity();
       const integrate::BadState found = integrate::half_kick(got, dt, box);
       expect_same_bits(got.v, want.v, "velocity after the second half kick", n, t);
-      expect_same_bits(got.w, want.w, "angular velocity after the second half kick", n, t);
+      // The angular velocities' half kick waits for the next pass; spin_at_step gives it now.
+      std::vector<Vec3> at_step(n);
+      for (std::size_t i = 0; i < n; ++i) at_step[i] = integrate::spin_at_step(got, dt, i);
+      expect_same_bits(at_step, want.w, "angular velocity at the step", n, t);
       const integrate::BadState alone = integrate::count_bad_state(got, box, 0, n);
       EXPECT_EQ(found.non_finite, alone.non_finite) << n << " particles, " << t << " threads";
       EXPECT_EQ(found.outside, alone.outside) << n << " particles, " << t << " threads";
       EXPECT_EQ(found.non_finite == 0, n <= 2) << n << " particles, " << t << " threads";
       EXPECT_EQ(found.outside == 0, n == 0) << n << " particles, " << t << " threads";
+
+      // The next step's kick and drift, with the angular velocities' two half kicks.
+      if (n > 2) got.x[n / 2].y = want.x[n / 2].y;
+      reference_kick(want, dt);
+      for (std::size_t i = 0; i < n; ++i) want.x[i] += want.v[i] * dt;
+      integrate::kick_drift(got, dt, centre, true);
+      expect_same_bits(got.v, want.v, "velocity, next step", n, t);
+      expect_same_bits(got.w, want.w, "angular velocity, next step", n, t);
+      expect_same_bits(got.x, want.x, "position, next step", n, t);
     }
   }
   omp_set_num_threads(threads);

@@ -16,18 +16,24 @@ namespace {
 constexpr std::size_t kTeamMin = 1024;
 
 // The half kick of particles [i, i + 4), as quads (core/vec3_quads.hpp): the same bits as
-// kick(i) for each. Returns their new velocities. (Inlined, or the quads would go through
-// memory to a function compiled for no vector unit at all.)
+// kick.velocity(i) for each, and kSpin half kicks of their angular velocities, the same bits
+// as kick.spin(i) that many times. Returns their new velocities. (Inlined, or the quads would
+// go through memory to a function compiled for no vector unit at all.)
+template <int kSpin>
 [[gnu::always_inline]] inline core::Quad kick_quad(const HalfKick& kick, std::size_t i) {
   using core::load_lanes;
   using core::load_quad;
   const core::Lanes h = core::splat(kick.h);
   const core::Quad v = load_quad(kick.v + i) +
                        load_quad(kick.f + i) * core::spread(h * load_lanes(kick.inv_mass + i));
-  const core::Quad w = load_quad(kick.w + i) +
-                       load_quad(kick.t + i) * core::spread(h * load_lanes(kick.inv_inertia + i));
   core::store_quad(kick.v + i, v);
-  core::store_quad(kick.w + i, w);
+  if constexpr (kSpin > 0) {
+    const core::Quad dw =
+        load_quad(kick.t + i) * core::spread(h * load_lanes(kick.inv_inertia + i));
+    core::Quad w = load_quad(kick.w + i) + dw;
+    if constexpr (kSpin > 1) w = w + dw;
+    core::store_quad(kick.w + i, w);
+  }
   return v;
 }
 
@@ -86,18 +92,19 @@ TALUS_VECTOR_CLONES BadState kick_check_block(const HalfKick kick, const core::V
   BadLanes bad(b);
   std::size_t i = lo;
   for (; i + core::kQuad <= hi; i += core::kQuad) {
-    const core::Quad v = kick_quad(kick, i);
+    const core::Quad v = kick_quad<0>(kick, i);
     bad.add(core::load_quad(x + i), v, core::load_quad(kick.f + i));
   }
   for (; i < hi; ++i) {
-    kick(i);
+    kick.velocity(i);
     bad.add(x[i], kick.v[i], kick.f[i]);
   }
   return bad.counts();
 }
 
 // The kick and drift of particles [lo, hi), four at a time as quads, with the figures of the
-// velocities drifted with.
+// velocities drifted with; kSpin half kicks of the angular velocities.
+template <int kSpin>
 TALUS_VECTOR_CLONES core::SpreadBits kick_drift_block(const HalfKick kick, core::Vec3* x, double dt,
                                                       core::Vec3 centre, std::size_t lo,
                                                       std::size_t hi) {
@@ -105,12 +112,13 @@ TALUS_VECTOR_CLONES core::SpreadBits kick_drift_block(const HalfKick kick, core:
   core::SpreadLanes spread(centre);
   std::size_t i = lo;
   for (; i + core::kQuad <= hi; i += core::kQuad) {
-    const core::Quad v = kick_quad(kick, i);
+    const core::Quad v = kick_quad<kSpin>(kick, i);
     core::store_quad(x + i, core::load_quad(x + i) + v * core::Quad{{step, step, step}});
     spread.add(v);
   }
   for (; i < hi; ++i) {
-    kick(i);
+    kick.velocity(i);
+    for (int k = 0; k < kSpin; ++k) kick.spin(i);
     x[i] += kick.v[i] * dt;
     spread.add(kick.v[i]);
   }
@@ -136,14 +144,19 @@ BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b) {
                                             });
 }
 
-Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre) {
+Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre, bool spin_behind) {
   const HalfKick kick(p, dt);
-  return core::joined_over_blocks<core::SpreadBits>(p.size(), core::team_for(p.size(), kTeamMin),
-                                                    [&](std::size_t lo, std::size_t hi) {
-                                                      return kick_drift_block(kick, p.x.data(), dt,
-                                                                              centre, lo, hi);
-                                                    })
+  return core::joined_over_blocks<core::SpreadBits>(
+             p.size(), core::team_for(p.size(), kTeamMin),
+             [&](std::size_t lo, std::size_t hi) {
+               return spin_behind ? kick_drift_block<2>(kick, p.x.data(), dt, centre, lo, hi)
+                                  : kick_drift_block<1>(kick, p.x.data(), dt, centre, lo, hi);
+             })
       .figures();
+}
+
+core::Vec3 spin_at_step(const state::ParticleStore& p, double dt, std::size_t i) {
+  return p.w[i] + p.t[i] * (0.5 * dt * p.inv_inertia[i]);
 }
 
 }  // namespace talus::integrate

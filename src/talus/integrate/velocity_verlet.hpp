@@ -2,6 +2,13 @@
 // Velocity Verlet for translation and rotation (PHYSICS.md section 2): a half kick with the
 // old forces, a drift, new forces, and a second half kick. Spheres only, so the angular
 // velocity is kicked with the scalar inverse inertia 1 / (2/5 m R^2).
+//
+// The angular velocities' second half kick waits for the next step's first, in the same pass
+// (the torques do not change between the two): between steps the stored w is half a kick
+// behind, and spin_at_step gives it at the step. Nothing in a step reads w before that pass,
+// so the forces are those of the plain scheme, bit for bit; the second pass, over velocities,
+// forces and positions only, reads and writes a third less (Talus-rules chute: integration
+// 2.32-2.36 s to 2.05-2.07 s).
 
 #include <cstdint>
 
@@ -22,10 +29,8 @@ struct HalfKick {
         inv_mass(p.inv_mass.data()),
         inv_inertia(p.inv_inertia.data()),
         h(0.5 * dt) {}
-  void operator()(std::size_t i) const {
-    v[i] += f[i] * (h * inv_mass[i]);
-    w[i] += t[i] * (h * inv_inertia[i]);
-  }
+  void velocity(std::size_t i) const { v[i] += f[i] * (h * inv_mass[i]); }
+  void spin(std::size_t i) const { w[i] += t[i] * (h * inv_inertia[i]); }
   core::Vec3* v;
   core::Vec3* w;
   const core::Vec3* f;
@@ -57,8 +62,9 @@ struct BadState {
 BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::size_t first,
                          std::size_t last);
 
-// The second half kick, and the check of the state it leaves (positions, new velocities and
-// forces) in the same pass, where a check of its own would read the arrays once more.
+// The second half kick of the velocities (the angular velocities' waits for kick_drift), and
+// the check of the state it leaves (positions, new velocities and forces) in the same pass,
+// where a check of its own would read the arrays once more.
 BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b);
 
 // What a drift tells the neighbour tests about how far the particles moved, as the figures of
@@ -67,9 +73,16 @@ BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b);
 using Drift = core::Spread;
 
 // The first half kick and the drift in one pass (each particle's state is read and written
-// once, not twice): the same arithmetic as a half kick and then a drift. No particle moved
+// once, not twice): the same arithmetic as a half kick and then a drift; with `spin_behind`
+// (the last step's second half kick of the angular velocities not yet made) the angular
+// velocities get both half kicks, one after the other. No particle moved
 // further than sqrt(spread2) dt from where a particle at the velocity `centre` would have
 // gone, and so none further than (sqrt(spread2) + |centre|) dt from where it was.
-Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {});
+Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {},
+                 bool spin_behind = false);
+
+// Particle i's angular velocity at the step, from the stored one half a kick behind: the same
+// bits as the second half kick would have left.
+core::Vec3 spin_at_step(const state::ParticleStore& p, double dt, std::size_t i);
 
 }  // namespace talus::integrate

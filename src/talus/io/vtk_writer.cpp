@@ -30,7 +30,8 @@ void vec(std::string& out, const core::Vec3& v) {
 
 }  // namespace
 
-std::string particles_vtp(const state::ParticleStore& p) {
+std::string particles_vtp(const sim::Simulation& sim) {
+  const state::ParticleStore& p = sim.particles();
   const std::size_t n = p.size();
   std::string out;
   out.reserve(200 + n * 200);
@@ -48,7 +49,7 @@ std::string particles_vtp(const state::ParticleStore& p) {
   data_array(out, "Float64", "velocity", 3, n,
              [&](std::string& o, std::size_t i) { vec(o, p.v[i]); });
   data_array(out, "Float64", "angular_velocity", 3, n,
-             [&](std::string& o, std::size_t i) { vec(o, p.w[i]); });
+             [&](std::string& o, std::size_t i) { vec(o, sim.angular_velocity(i)); });
   data_array(out, "Int32", "species", 1, n,
              [&](std::string& o, std::size_t i) { o += fmt::format("{}", p.species[i]); });
   data_array(out, "Int64", "id", 1, n,
@@ -78,7 +79,7 @@ void VtkWriter::observe(const sim::Simulation& sim) {
 
 void VtkWriter::write_snapshot(const sim::Simulation& sim) {
   const std::string name = fmt::format("vtk/particles_{:09d}.vtp", sim.step_count());
-  write_file_atomically(dir_ / name, particles_vtp(sim.particles()));
+  write_file_atomically(dir_ / name, particles_vtp(sim));
   snapshots_.emplace_back(sim.time(), name);
 }
 

@@ -14,8 +14,8 @@
 
 namespace talus::io {
 
-// The .vtp text of one snapshot of the particles.
-std::string particles_vtp(const state::ParticleStore& p);
+// The .vtp text of one snapshot of the simulation's particles.
+std::string particles_vtp(const sim::Simulation& sim);
 
 class VtkWriter : public sim::Observer {
  public:

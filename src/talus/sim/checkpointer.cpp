@@ -50,7 +50,7 @@ std::string Checkpointer::write_failure(const Simulation& sim, const RunResult& 
   std::filesystem::create_directories(dir_);
   io::write_file_atomically(dir_ / "failed.tck",
                             io::encode_checkpoint(run_step, fingerprint_, a.data()));
-  io::write_file_atomically(dir_ / "failed.vtp", io::particles_vtp(sim.particles()));
+  io::write_file_atomically(dir_ / "failed.vtp", io::particles_vtp(sim));
   std::string s = fmt::format("the failed state is in {} (for ParaView: {})",
                               (dir_ / "failed.tck").string(), (dir_ / "failed.vtp").string());
   if (!last_.empty()) s += fmt::format("; the last good checkpoint is {}", last_.string());

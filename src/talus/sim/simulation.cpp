@@ -125,6 +125,7 @@ void Simulation::save(core::ArchiveWriter& out) const {
   out.put(settings_.time_step);
   out.put(static_cast<std::uint8_t>(prepared_));
   out.put(static_cast<std::uint8_t>(topology_changed_));
+  out.put(static_cast<std::uint8_t>(spin_behind_));
   out.put(static_cast<std::uint64_t>(contacts_));
   out.put(max_overlap_ratio_);
   out.put(times_);
@@ -167,6 +168,7 @@ void Simulation::restore(core::ArchiveReader& in) {
     throw core::ArchiveError("saved with a different time step");
   prepared_ = in.get<std::uint8_t>() != 0;
   topology_changed_ = in.get<std::uint8_t>() != 0;
+  spin_behind_ = in.get<std::uint8_t>() != 0;
   contacts_ = in.get<std::uint64_t>();
   in.get(max_overlap_ratio_);
   in.get(times_);
@@ -329,6 +331,12 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
 }
 
 void Simulation::prepare() {
+  // New forces replace the torques the angular velocities' pending half kick is due from.
+  if (spin_behind_) {
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      particles_.w[i] = integrate::spin_at_step(particles_, settings_.time_step, i);
+    spin_behind_ = false;
+  }
   rebuild_neighbors();
   const double overlap = compute_forces(0.0, std::numeric_limits<double>::infinity(), {});
   ScopedPhase timer(times_, Phase::kIntegrate);
@@ -348,7 +356,8 @@ void Simulation::step() {
   Vec3 common;
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
-    const integrate::Drift drift = integrate::kick_drift(particles_, dt, drift_centre_);
+    const integrate::Drift drift =
+        integrate::kick_drift(particles_, dt, drift_centre_, spin_behind_);
     spread = std::sqrt(drift.spread2) * dt;
     common = drift_centre_ * dt;
     list_.drifted(spread, common);
@@ -374,6 +383,7 @@ void Simulation::step() {
     // The state the step made is checked with the second half kick, in the same pass.
     ScopedPhase timer(times_, Phase::kIntegrate);
     check_state(integrate::half_kick(particles_, dt, domain_bounds()), overlap);
+    spin_behind_ = true;
   }
   ++step_;
   time_ = t_new;

@@ -358,6 +358,7 @@ void Simulation::step() {
     ScopedPhase timer(times_, Phase::kIntegrate);
     const integrate::Drift drift =
         integrate::kick_drift(particles_, dt, drift_centre_, spin_behind_);
+    spin_behind_ = false;  // until the second half kick: at the half step, as the velocities
     spread = std::sqrt(drift.spread2) * dt;
     common = drift_centre_ * dt;
     list_.drifted(spread, common);
@@ -382,8 +383,10 @@ void Simulation::step() {
   {
     // The state the step made is checked with the second half kick, in the same pass.
     ScopedPhase timer(times_, Phase::kIntegrate);
-    check_state(integrate::half_kick(particles_, dt, domain_bounds()), overlap);
+    // The spin is behind from here, also for whoever reads a state the check refuses.
+    const integrate::BadState bad = integrate::half_kick(particles_, dt, domain_bounds());
     spin_behind_ = true;
+    check_state(bad, overlap);
   }
   ++step_;
   time_ = t_new;

@@ -156,7 +156,7 @@ Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre, bool spi
 }
 
 core::Vec3 spin_at_step(const state::ParticleStore& p, double dt, std::size_t i) {
-  return p.w[i] + p.t[i] * (0.5 * dt * p.inv_inertia[i]);
+  return kicked(p.w[i], p.t[i], 0.5 * dt * p.inv_inertia[i]);
 }
 
 }  // namespace talus::integrate

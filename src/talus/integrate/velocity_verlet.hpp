@@ -8,7 +8,7 @@
 // behind, and spin_at_step gives it at the step. Nothing in a step reads w before that pass,
 // so the forces are those of the plain scheme, bit for bit; the second pass, over velocities,
 // forces and positions only, reads and writes a third less (Talus-rules chute: integration
-// 2.32-2.36 s to 2.05-2.07 s).
+// 2.12-2.34 s to 1.87-2.08 s, bench/README.md session 10).
 
 #include <cstdint>
 
@@ -17,6 +17,12 @@
 #include "talus/state/particle_store.hpp"
 
 namespace talus::integrate {
+
+// One half kick of a value at its rate of change, `h_inverse` being half the step times the
+// inverse mass or inertia: the one expression every kick, quads lane by lane included, makes.
+inline core::Vec3 kicked(const core::Vec3& value, const core::Vec3& rate, double h_inverse) {
+  return value + rate * h_inverse;
+}
 
 // The arrays a half kick reads and writes, read through local pointers (so that the compiler
 // need not reload them after each store), and the kick of one particle.
@@ -29,8 +35,8 @@ struct HalfKick {
         inv_mass(p.inv_mass.data()),
         inv_inertia(p.inv_inertia.data()),
         h(0.5 * dt) {}
-  void velocity(std::size_t i) const { v[i] += f[i] * (h * inv_mass[i]); }
-  void spin(std::size_t i) const { w[i] += t[i] * (h * inv_inertia[i]); }
+  void velocity(std::size_t i) const { v[i] = kicked(v[i], f[i], h * inv_mass[i]); }
+  void spin(std::size_t i) const { w[i] = kicked(w[i], t[i], h * inv_inertia[i]); }
   core::Vec3* v;
   core::Vec3* w;
   const core::Vec3* f;
@@ -75,9 +81,9 @@ using Drift = core::Spread;
 // The first half kick and the drift in one pass (each particle's state is read and written
 // once, not twice): the same arithmetic as a half kick and then a drift; with `spin_behind`
 // (the last step's second half kick of the angular velocities not yet made) the angular
-// velocities get both half kicks, one after the other. No particle moved
-// further than sqrt(spread2) dt from where a particle at the velocity `centre` would have
-// gone, and so none further than (sqrt(spread2) + |centre|) dt from where it was.
+// velocities get both half kicks, one after the other. No particle moved further than
+// sqrt(spread2) dt from where a particle at the velocity `centre` would have gone, and so
+// none further than (sqrt(spread2) + |centre|) dt from where it was.
 Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {},
                  bool spin_behind = false);
 

@@ -527,8 +527,6 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   buf.bound.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w)
     buf.bound[w] = geometry::distance_bound(walls[w].shape);
-  buf.normal.resize(nc);
-  buf.overlap.resize(nc);
 
   // Pass 1: the touching candidates, in candidate order, with their overlap and normal.
   const int teams = core::team_for(nc, kParallelMin);
@@ -537,8 +535,8 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   const std::size_t blocks =
       core::in_blocks(nc, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
         WallShare& share = buf.shares[t];
-        share.found.room(hi - lo + 1);
-        std::uint32_t* const list = share.found.data.data();
+        share.looked.room(hi - lo + 1);
+        std::uint32_t* const list = share.looked.data.data();
         // First the candidates not known to be still clear of their wall (the others get no
         // force, and their springs were zeroed when they were found clear), with no branch
         // on the outcome, which is as good as random: each is written at the end of the list,
@@ -591,85 +589,103 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
           geometry::nearest_points(walls[w].shape, {share.at.data() + q0, q1 - q0},
                                    share.nearest.data() + q0);
         }
-        // Then the touching ones, kept in the same list, in place (the q-th is read before the
-        // found-th is written, found <= q), and the clear ones into a list of their own, again
-        // with no branch on the outcome. A NaN distance counts as touching, for the state
-        // check to catch.
+        // Then the touching ones, with their particle, overlap and normal, and the clear ones
+        // with their gap, each into a list of its own, again with no branch on the outcome. A
+        // NaN distance counts as touching, for the state check to catch.
+        WallContacts& touching = share.touching;
+        touching.room(looks + 1);
         share.clear.room(looks + 1);
+        if (share.gap.size() < looks + 1) share.gap.resize(looks + 1);
         std::uint32_t* const clear = share.clear.data.data();
         std::size_t found = 0, cleared = 0;
         for (std::size_t q = 0; q < looks; ++q) {
           const std::uint32_t e = list[q];
+          const std::uint32_t i = cand.particle[e];
           const geometry::SurfacePoint& sp = share.nearest[q];
-          const double ri = p.radius[cand.particle[e]];
+          const double ri = p.radius[i];
+          const double overlap = ri - sp.distance;
           const bool touch = !(sp.distance >= ri);
           buf.clearance[e] = 0.0;
-          buf.overlap[e] = ri - sp.distance;
-          buf.normal[e] = -sp.normal;
-          list[found] = e;
+          touching.candidate[found] = e;
+          touching.particle[found] = i;
+          touching.overlap[found] = overlap;
+          touching.normal[found] = -sp.normal;
           found += touch;
           clear[cleared] = e;
+          share.gap[cleared] = -overlap;
           cleared += !touch;
         }
+        touching.size = found;
         // A candidate found clear has its spring zeroed and, where its wall's bound holds,
-        // where and by how much it was clear kept: a hair less than the gap (-overlap,
-        // exactly), for the distance's rounding.
+        // where and by how much it was clear kept: a hair less than the gap, for the
+        // distance's rounding.
         for (std::size_t c = 0; c < cleared; ++c) {
           const std::uint32_t e = clear[c];
           xi[e] = {};
           const Vec3& x = p.x[cand.particle[e]];
           if (buf.bound[cand.wall[e]].holds_from(x)) {
             buf.clear_at[e] = x;
-            buf.clearance[e] = -buf.overlap[e] * (1.0 - 1e-9);
+            buf.clearance[e] = share.gap[c] * (1.0 - 1e-9);
           }
         }
-        share.found.size = found;
       });
-  buf.contact.clear();
-  for (std::size_t t = 0; t < blocks; ++t) buf.shares[t].found.append_to(buf.contact);
-  const std::size_t contacts = buf.contact.size();
-  buf.force.resize(contacts);
-  buf.torque.resize(contacts);
+  // The contacts in candidate order: one share's as they are, several joined.
+  const bool joined = blocks > 1;
+  if (joined) {
+    buf.contacts.size = 0;
+    for (std::size_t t = 0; t < blocks; ++t) buf.contacts.append(buf.shares[t].touching);
+  }
+  const WallContacts& all = joined ? buf.contacts : buf.shares[0].touching;
+  const std::size_t contacts = all.size;
 
-  // Pass 2: the law, a run of lanes at a time (see pair_loop).
+  // Pass 2: the law, a run of lanes at a time (see pair_loop). Pass 3: the sums, in
+  // candidate order, on one thread (a particle may touch several walls): on a team, after
+  // pass 2 from its results; else as each run's results come, in the same order.
   const state::PairCoefficients* const same = only_coefficients(table);
   const std::size_t runs = (contacts + WallLanes::kSize - 1) / WallLanes::kSize;
-  const double max_ratio =
-      core::max_over<double>(runs, core::worth_a_team(contacts, kParallelMin), [&](std::size_t r) {
-        const std::size_t c0 = r * WallLanes::kSize;
-        const std::size_t m = std::min(WallLanes::kSize, contacts - c0);
-        WallLanes b;
-        for (std::size_t l = 0; l < m; ++l) {
-          const std::uint32_t e = buf.contact[c0 + l];
-          const std::uint32_t i = cand.particle[e];
-          put(b.nx, b.ny, b.nz, l, buf.normal[e]);
-          b.overlap[l] = buf.overlap[e];
-          put(b.vx, b.vy, b.vz, l, p.v[i]);
-          put(b.wx, b.wy, b.wz, l, p.w[i]);
-          b.r[l] = p.radius[i];
-          b.m[l] = p.mass[i];
-          if (!same)
-            set_lane_coefficients(b, l, table(p.material[i], walls[cand.wall[e]].material));
-          put(b.sx, b.sy, b.sz, l, xi[e]);
-        }
-        wall_law_on_lanes(b, m, dt, same);
-        double run_max = 0.0;
-        for (std::size_t l = 0; l < m; ++l) {
-          const std::uint32_t e = buf.contact[c0 + l];
-          xi[e] = {b.sx[l], b.sy[l], b.sz[l]};
-          buf.force[c0 + l] = {b.fx[l], b.fy[l], b.fz[l]};
-          buf.torque[c0 + l] = {b.tx[l], b.ty[l], b.tz[l]};
-          run_max = std::max(run_max, b.overlap[l] / (2.0 * b.r[l]));
-        }
-        return run_max;
-      });
-
-  // Pass 3: the sums, in candidate order, on one thread: a particle may touch several walls
-  // (and wall contacts are few).
-  for (std::size_t c = 0; c < contacts; ++c) {
-    const std::uint32_t i = cand.particle[buf.contact[c]];
-    p.f[i] += buf.force[c];
-    p.t[i] += buf.torque[c];
+  const bool on_team = core::worth_a_team(contacts, kParallelMin);
+  if (on_team) {
+    buf.force.resize(contacts);
+    buf.torque.resize(contacts);
+  }
+  const double max_ratio = core::max_over<double>(runs, on_team, [&](std::size_t r) {
+    const std::size_t c0 = r * WallLanes::kSize;
+    const std::size_t m = std::min(WallLanes::kSize, contacts - c0);
+    const std::uint32_t* const e = all.candidate.data() + c0;
+    const std::uint32_t* const i = all.particle.data() + c0;
+    WallLanes b;
+    for (std::size_t l = 0; l < m; ++l) {
+      put(b.nx, b.ny, b.nz, l, all.normal[c0 + l]);
+      b.overlap[l] = all.overlap[c0 + l];
+      put(b.vx, b.vy, b.vz, l, p.v[i[l]]);
+      put(b.wx, b.wy, b.wz, l, p.w[i[l]]);
+      b.r[l] = p.radius[i[l]];
+      b.m[l] = p.mass[i[l]];
+      if (!same)
+        set_lane_coefficients(b, l, table(p.material[i[l]], walls[cand.wall[e[l]]].material));
+      put(b.sx, b.sy, b.sz, l, xi[e[l]]);
+    }
+    wall_law_on_lanes(b, m, dt, same);
+    double run_max = 0.0;
+    for (std::size_t l = 0; l < m; ++l) {
+      xi[e[l]] = {b.sx[l], b.sy[l], b.sz[l]};
+      const Vec3 force{b.fx[l], b.fy[l], b.fz[l]}, torque{b.tx[l], b.ty[l], b.tz[l]};
+      if (on_team) {
+        buf.force[c0 + l] = force;
+        buf.torque[c0 + l] = torque;
+      } else {
+        p.f[i[l]] += force;
+        p.t[i[l]] += torque;
+      }
+      run_max = std::max(run_max, b.overlap[l] / (2.0 * b.r[l]));
+    }
+    return run_max;
+  });
+  if (on_team) {
+    for (std::size_t c = 0; c < contacts; ++c) {
+      p.f[all.particle[c]] += buf.force[c];
+      p.t[all.particle[c]] += buf.torque[c];
+    }
   }
   return {contacts, max_ratio};
 }

@@ -2,6 +2,7 @@
 // The loops that apply the contact law to every listed contact and sum the forces and
 // torques into the particles.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -91,14 +92,41 @@ struct PairBuffer {
   }
 };
 
-// One thread's share of the wall loop's first pass: the candidates it looks at (then, in
-// place, the touching ones among them), the clear ones among them, their positions and
-// their nearest points; room kept between steps. Aligned to a cache line, as ContactShare.
+// The touching wall candidates, in candidate order, with what the law needs of each: its
+// particle, overlap and normal (towards the wall). The law's second pass reads them in order,
+// not scattered over the candidates.
+struct WallContacts {
+  std::vector<std::uint32_t> candidate, particle;
+  std::vector<double> overlap;
+  std::vector<Vec3> normal;
+  std::size_t size = 0;
+  void room(std::size_t n) {
+    if (candidate.size() >= n) return;
+    candidate.resize(n);
+    particle.resize(n);
+    overlap.resize(n);
+    normal.resize(n);
+  }
+  void append(const WallContacts& o) {
+    room(size + o.size);
+    std::copy_n(o.candidate.begin(), o.size, candidate.begin() + static_cast<std::ptrdiff_t>(size));
+    std::copy_n(o.particle.begin(), o.size, particle.begin() + static_cast<std::ptrdiff_t>(size));
+    std::copy_n(o.overlap.begin(), o.size, overlap.begin() + static_cast<std::ptrdiff_t>(size));
+    std::copy_n(o.normal.begin(), o.size, normal.begin() + static_cast<std::ptrdiff_t>(size));
+    size += o.size;
+  }
+};
+
+// One thread's share of the wall loop's first pass: the candidates it looks at, their
+// positions and nearest points, the touching ones among them, the clear ones and their gaps;
+// room kept between steps. Aligned to a cache line, as ContactShare.
 struct alignas(64) WallShare {
-  ScratchRow found;
+  ScratchRow looked;
   ScratchRow clear;
+  std::vector<double> gap;  // per clear one
   std::vector<Vec3> at;
   std::vector<geometry::SurfacePoint> nearest;
+  WallContacts touching;
 };
 
 // The wall loop's working arrays. Per wall candidate: where the sphere was last found clear
@@ -112,10 +140,8 @@ struct WallBuffer {
   std::vector<Vec3> clear_at;
   std::vector<double> clearance;               // 0: look again at the next step
   std::vector<geometry::DistanceBound> bound;  // per wall
-  std::vector<Vec3> normal;                    // per candidate, when touching: towards the wall
-  std::vector<double> overlap;                 // per candidate, when touching
-  std::vector<std::uint32_t> contact;          // the touching candidates
-  std::vector<Vec3> force, torque;             // per contact
+  WallContacts contacts;                       // of every share, when there are several
+  std::vector<Vec3> force, torque;             // per contact, when the law runs on a team
   std::vector<WallShare> shares;               // per thread
   // For a freshly built candidate list of n: look at every candidate.
   void reset(std::size_t n) {

@@ -504,6 +504,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
     stats.contacts += shares[t].pair.size;
     stats.max_overlap_ratio = std::max(stats.max_overlap_ratio, shares[t].max_ratio);
   }
+  buf.contact_shares = blocks;
   plan_blocks(list, buf, blocks, n);
   return stats;
 }

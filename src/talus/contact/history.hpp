@@ -54,18 +54,23 @@ inline void collect_springs(std::span<const std::uint64_t> keys, std::span<const
   }
 }
 
-// The nonzero springs of a pair list (xi parallel to it, particle ids by slot `id`), keyed and
-// oriented from the lower id to the higher. Keys are made only here, for the few springs there
-// are, not kept for every listed pair.
+// Pair k's spring, if nonzero, appended to `out` keyed and oriented from the lower id to the
+// higher (xi parallel to the list, particle ids by slot `id`). Keys are made only here, for the
+// few springs there are, not kept for every listed pair.
+inline void add_pair_spring(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
+                            std::span<const Vec3> xi, std::size_t k,
+                            std::vector<SavedSpring>& out) {
+  if (xi[k] == Vec3{}) return;
+  const std::uint32_t a = id[list.owner[k]], b = id[list.second[k]];
+  out.push_back({pair_key(a, b), xi[k] * pair_orientation(a, b)});
+}
+
+// The nonzero springs of a pair list, in list order.
 inline void collect_pair_springs(const neighbor::VerletList& list,
                                  std::span<const std::uint32_t> id, std::span<const Vec3> xi,
                                  std::vector<SavedSpring>& out) {
   out.clear();
-  for (std::size_t k = 0; k < xi.size(); ++k) {
-    if (xi[k] == Vec3{}) continue;
-    const std::uint32_t a = id[list.owner[k]], b = id[list.second[k]];
-    out.push_back({pair_key(a, b), xi[k] * pair_orientation(a, b)});
-  }
+  for (std::size_t k = 0; k < xi.size(); ++k) add_pair_spring(list, id, xi, k, out);
 }
 
 // Wall springs across a search for wall candidates (and a re-order, removal or insertion of
@@ -120,6 +125,16 @@ class SavedPairs {
   void save(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
             std::span<const Vec3> xi) {
     collect_pair_springs(list, id, xi, entries_);
+  }
+  // The same when only the pairs in `runs` (each in list order, the runs one after another)
+  // can have a spring: the contacts of the last pair pass (contact::PairBuffer::contacts),
+  // a few of the listed pairs. The same entries, in the same order.
+  template <class Runs>
+  void save_among(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
+                  std::span<const Vec3> xi, const Runs& runs) {
+    entries_.clear();
+    for (std::span<const std::uint32_t> run : runs)
+      for (std::uint32_t k : run) add_pair_spring(list, id, xi, k, entries_);
   }
   // The springs saved, for a checkpoint, and put back from one.
   const std::vector<SavedSpring>& entries() const { return entries_; }

@@ -13,6 +13,7 @@
 
 #include "talus/contact/force_loops.hpp"
 #include "talus/contact/hertz_mindlin.hpp"
+#include "talus/contact/history.hpp"
 #include "talus/contact/mixing.hpp"
 #include "talus/geometry/wall_shapes.hpp"
 #include "talus/neighbor/wall_candidates.hpp"
@@ -235,7 +236,7 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
   }
   // And the heap flows as a whole, 20 um a step.
   const Vec3 flow{2e-5, -1e-5, 0.5e-5};
-  std::size_t full_passes = 0, flowing_passes = 0, bounded_passes = 0;
+  std::size_t full_passes = 0, flowing_passes = 0, bounded_passes = 0, saved_springs = 0;
   for (int step = 0; step < 200 && !list.needs_rebuild(p); ++step) {
     for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += drift[i] + flow;
     const std::vector<std::uint32_t> near_before = near.near;
@@ -268,12 +269,23 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
     ASSERT_EQ(xi_bounded, xi_all) << "step " << step;
     ASSERT_EQ(xi_flowing, xi_all) << "step " << step;
     ASSERT_LT(near.near.size(), list.pair_count()) << "step " << step;
+    // Only the pass's contacts have springs: saving those alone saves every spring.
+    contact::SavedPairs among, every;
+    among.save_among(list, p.id, xi_near, near.contacts());
+    every.save(list, p.id, xi_near);
+    ASSERT_EQ(among.size(), every.size()) << "step " << step;
+    for (std::size_t s = 0; s < every.size(); ++s) {
+      ASSERT_EQ(among.entries()[s].key, every.entries()[s].key) << "step " << step;
+      ASSERT_EQ(among.entries()[s].xi, every.entries()[s].xi) << "step " << step;
+    }
+    saved_springs += every.size();
     contact_steps += want.contacts;
     full_passes += near.near != near_before;
     flowing_passes += flowing.near_at != flowing_at;
     bounded_passes += bounded.near_at != bounded_at;
   }
   EXPECT_GT(contact_steps, 100u * 80u);
+  EXPECT_GT(saved_springs, 100u * 80u);
   EXPECT_GT(full_passes, 4u);  // the near pairs were found again several times
   // Found again as the beads move relative to the flow, not as the heap moves: at 20 um a
   // step it moves the limit, half the near skin, every 5 steps.

@@ -34,7 +34,7 @@ inline ImpactResult sphere_sphere(double e, double v0, double r, double dt) {
       out.contact_time += dt;
       out.max_overlap = std::max(out.max_overlap, overlap);
     } else if (touched) {
-      out.rel_normal_after = p.v[1].x - p.v[0].x;
+      out.rel_normal_after = s.velocity(1).x - s.velocity(0).x;
       break;
     }
   }
@@ -61,9 +61,9 @@ inline ImpactResult sphere_wall(double e, double mu, double vn, double vt, doubl
       out.max_overlap = std::max(out.max_overlap, overlap);
       out.spin_history.push_back(s.angular_velocity(0).y);
     } else if (touched) {
-      out.v_after = p.v[0];
+      out.v_after = s.velocity(0);
       out.w_after = s.angular_velocity(0);
-      out.rel_normal_after = p.v[0].z;
+      out.rel_normal_after = out.v_after.z;
       break;
     }
   }

@@ -23,7 +23,7 @@ double kinetic(const sim::Simulation& s) {
   const auto& p = s.particles();
   double k = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    k += 0.5 * p.mass[i] * core::norm2(p.v[i]) +
+    k += 0.5 * p.mass[i] * core::norm2(s.velocity(i)) +
          0.5 / p.inv_inertia[i] * core::norm2(s.angular_velocity(i));
   return k;
 }

@@ -24,7 +24,7 @@ double deceleration(double mu_r) {
   while (s.time() < 0.15) {
     s.step();
     if (s.time() > 0.02) {
-      const double t = s.time(), v = s.particles().v[0].x;
+      const double t = s.time(), v = s.velocity(0).x;
       st += t;
       sv += v;
       stt += t * t;

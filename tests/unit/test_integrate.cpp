@@ -56,18 +56,20 @@ void expect_same_bits(const std::vector<Vec3>& got, const std::vector<Vec3>& wan
 TEST(Kicks, GiveTheBitsOfTheVec3ArithmeticForAnyCount) {
   const double dt = 1e-5;
   const Vec3 centre{0.3, -0.2, 0.1};
+  const integrate::Bounds box{{-1.5, -2.0, -1.0}, {1.5, 2.0, 1.0}};
   const int threads = omp_get_max_threads();
   // Every remainder of four, with and without a team (whose blocks start anywhere).
   for (std::size_t n : {0u, 1u, 2u, 3u, 4u, 5u, 7u, 8u, 9u, 13u, 1030u, 2051u, 4099u}) {
     for (int t : {1, 2, 3}) {
       omp_set_num_threads(t);
-      const state::ParticleStore start = random_particles(n, static_cast<unsigned>(n) + 7u);
+      state::ParticleStore start = random_particles(n, static_cast<unsigned>(n) + 7u);
+      if (n > 2) start.x[n / 2].y = std::numeric_limits<double>::infinity();
 
       state::ParticleStore want = start;
       reference_kick(want, dt);
       for (std::size_t i = 0; i < n; ++i) want.x[i] += want.v[i] * dt;
       state::ParticleStore got = start;
-      const integrate::Drift d = integrate::kick_drift(got, dt, centre);
+      const integrate::Drift d = integrate::kick_drift(got, dt, centre, false, box);
       expect_same_bits(got.v, want.v, "velocity", n, t);
       expect_same_bits(got.w, want.w, "angular velocity", n, t);
       expect_same_bits(got.x, want.x, "position", n, t);
@@ -84,27 +86,32 @@ TEST(Kicks, GiveTheBitsOfTheVec3ArithmeticForAnyCount) {
           hi[a] = std::max(hi[a], v[a]);
         }
       }
-      EXPECT_EQ(d.spread2, spread2) << n << " particles, " << t << " threads";
-      EXPECT_TRUE(d.lo == lo && d.hi == hi) << n << " particles, " << t << " threads";
-
-      reference_kick(want, dt);
-      // The check in the second half kick counts what a check of its own would, after it.
-      const integrate::Bounds box{{-1.5, -2.0, -1.0}, {1.5, 2.0, 1.0}};
-      if (n > 2) got.x[n / 2].y = std::numeric_limits<double>::infinity();
-      const integrate::BadState found = integrate::half_kick(got, dt, box);
-      expect_same_bits(got.v, want.v, "velocity after the second half kick", n, t);
-      // The angular velocities' half kick waits for the next pass; spin_at_step gives it now.
-      std::vector<Vec3> at_step(n);
-      for (std::size_t i = 0; i < n; ++i) at_step[i] = integrate::spin_at_step(got, dt, i);
-      expect_same_bits(at_step, want.w, "angular velocity at the step", n, t);
+      EXPECT_EQ(d.figures.spread2, spread2) << n << " particles, " << t << " threads";
+      EXPECT_TRUE(d.figures.lo == lo && d.figures.hi == hi)
+          << n << " particles, " << t << " threads";
+      // Its check counts what a check of its own would, of the state it made.
       const integrate::BadState alone = integrate::count_bad_state(got, box, 0, n);
-      EXPECT_EQ(found.non_finite, alone.non_finite) << n << " particles, " << t << " threads";
-      EXPECT_EQ(found.outside, alone.outside) << n << " particles, " << t << " threads";
-      EXPECT_EQ(found.non_finite == 0, n <= 2) << n << " particles, " << t << " threads";
-      EXPECT_EQ(found.outside == 0, n == 0) << n << " particles, " << t << " threads";
+      EXPECT_EQ(d.bad.non_finite, alone.non_finite) << n << " particles, " << t << " threads";
+      EXPECT_EQ(d.bad.outside, alone.outside) << n << " particles, " << t << " threads";
+      EXPECT_EQ(d.bad.non_finite == 0, n <= 2) << n << " particles, " << t << " threads";
+      EXPECT_EQ(d.bad.outside == 0, n == 0) << n << " particles, " << t << " threads";
 
-      // The next step's kick and drift, with the angular velocities' two half kicks.
-      if (n > 2) got.x[n / 2].y = want.x[n / 2].y;
+      // The second half kicks wait: velocity_at_step and spin_at_step give them, and
+      // half_kick makes them.
+      reference_kick(want, dt);
+      std::vector<Vec3> v_at(n), w_at(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        v_at[i] = integrate::velocity_at_step(got, dt, i);
+        w_at[i] = integrate::spin_at_step(got, dt, i);
+      }
+      expect_same_bits(v_at, want.v, "velocity at the step", n, t);
+      expect_same_bits(w_at, want.w, "angular velocity at the step", n, t);
+      state::ParticleStore caught_up = got;
+      integrate::half_kick(caught_up, dt);
+      expect_same_bits(caught_up.v, want.v, "velocity after the second half kick", n, t);
+      expect_same_bits(caught_up.w, want.w, "angular velocity after the second half kick", n, t);
+
+      // The next step's kick and drift, with the two half kicks.
       reference_kick(want, dt);
       for (std::size_t i = 0; i < n; ++i) want.x[i] += want.v[i] * dt;
       integrate::kick_drift(got, dt, centre, true);

@@ -200,18 +200,18 @@ TEST(KickDrift, ReturnsTheLargestSquaredSpeedItDriftedWith) {
   for (int t : {1, 2}) {
     omp_set_num_threads(t);
     state::ParticleStore q = p;
-    const double got = integrate::kick_drift(q, 1e-5).spread2;
+    const double got = integrate::kick_drift(q, 1e-5).figures.spread2;
     double want = 0.0;
     for (const Vec3& v : q.v) want = std::max(want, core::norm2(v));
     EXPECT_EQ(got, want) << t << " threads";
     EXPECT_GT(want, 3.0);
     q.v[2500].y = -std::numeric_limits<double>::quiet_NaN();
     q.f[2500] = {};
-    EXPECT_TRUE(std::isnan(integrate::kick_drift(q, 1e-5).spread2)) << t << " threads";
+    EXPECT_TRUE(std::isnan(integrate::kick_drift(q, 1e-5).figures.spread2)) << t << " threads";
   }
   omp_set_num_threads(threads);
   state::ParticleStore none;
-  EXPECT_EQ(integrate::kick_drift(none, 1e-5).spread2, 0.0);
+  EXPECT_EQ(integrate::kick_drift(none, 1e-5).figures.spread2, 0.0);
 }
 
 // The displacements' figures, four particles at a time and the rest one by one, on blocks of
@@ -514,13 +514,13 @@ TEST(PeriodicBox, AGasConservesMomentumAcrossTheBoundaries) {
   auto momentum = [&] {
     Vec3 m;
     for (std::size_t i = 0; i < s.particles().size(); ++i)
-      m += s.particles().v[i] * s.particles().mass[i];
+      m += s.velocity(i) * s.particles().mass[i];
     return m;
   };
   const Vec3 p0 = momentum();
   double scale = 0.0;
   for (std::size_t i = 0; i < s.particles().size(); ++i)
-    scale += s.particles().mass[i] * core::norm(s.particles().v[i]);
+    scale += s.particles().mass[i] * core::norm(s.velocity(i));
   for (int n = 0; n < 20000; ++n) s.step();
   const Vec3 p1 = momentum();
   EXPECT_LT(core::norm(p1 - p0), 1e-12 * scale);

@@ -25,15 +25,16 @@ void ExitRemoval::update(sim::Simulation& sim) {
           std::find(recorded_ids_.begin(), recorded_ids_.end(), p.id[i]) != recorded_ids_.end();
       if (!seen) {
         // Back to the moment the centre crossed s = L, within this step.
-        const double back = p.v[i].x > 0.0 ? std::min(dt, (p.x[i].x - L) / p.v[i].x) : 0.0;
+        const core::Vec3 v = sim.velocity(i);
+        const double back = v.x > 0.0 ? std::min(dt, (p.x[i].x - L) / v.x) : 0.0;
         ExitRecord r;
         r.time = sim.time() - back - release_time_;
         r.id = p.id[i];
         r.species = p.species[i];
         r.mass = p.mass[i];
         r.radius = p.radius[i];
-        r.position = p.x[i] - p.v[i] * back;
-        r.velocity = p.v[i];
+        r.position = p.x[i] - v * back;
+        r.velocity = v;
         r.height = chute_.height_above_base({L, r.position.y, r.position.z});
         records_.push_back(r);
         recorded_ids_.push_back(p.id[i]);
@@ -49,14 +50,16 @@ void ExitRemoval::update(sim::Simulation& sim) {
     }
     // Through the wall or past the upper end there is no way out but tunnelling: a numerical
     // failure (time step or speeds), which stops the run. Over the rim a bead may bounce.
-    if (place != geometry::Place::kOverRim)
+    if (place != geometry::Place::kOverRim) {
+      const core::Vec3 v = sim.velocity(i);
       throw core::SimulationError(fmt::format(
           "t = {:.9g} s: particle {} left the chute {} at (s, t, n) = ({:.6g}, {:.6g}, {:.6g}) m "
           "with velocity ({:.3g}, {:.3g}, {:.3g}) m/s: it passed through a wall (a time step "
           "too large or contacts too fast)",
           sim.time(), p.id[i],
           place == geometry::Place::kThroughWall ? "through its wall" : "behind its upper end",
-          p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z));
+          p.x[i].x, p.x[i].y, p.x[i].z, v.x, v.y, v.z));
+    }
     escapes_.push_back({sim.time() - release_time_, p.id[i], p.x[i], place});
     flag_[i] = 1;
     any = true;

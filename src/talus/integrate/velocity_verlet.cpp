@@ -15,25 +15,25 @@ namespace {
 // vector units (TALUS_VECTOR_CLONES): the loops are streams over the particle arrays.
 constexpr std::size_t kTeamMin = 1024;
 
-// The half kick of particles [i, i + 4), as quads (core/vec3_quads.hpp): the same bits as
-// kick.velocity(i) for each, and kSpin half kicks of their angular velocities, the same bits
-// as kick.spin(i) that many times. Returns their new velocities. (Inlined, or the quads would
-// go through memory to a function compiled for no vector unit at all.)
-template <int kSpin>
+// kKicks half kicks of particles [i, i + 4), as quads (core/vec3_quads.hpp): the same bits as
+// kick.velocity(i) and kick.spin(i) that many times for each. Returns their new velocities.
+// (Inlined, or the quads would go through memory to a function compiled for no vector unit at
+// all.)
+template <int kKicks>
 [[gnu::always_inline]] inline core::Quad kick_quad(const HalfKick& kick, std::size_t i) {
   using core::load_lanes;
   using core::load_quad;
   const core::Lanes h = core::splat(kick.h);
-  const core::Quad v = load_quad(kick.v + i) +
-                       load_quad(kick.f + i) * core::spread(h * load_lanes(kick.inv_mass + i));
-  core::store_quad(kick.v + i, v);
-  if constexpr (kSpin > 0) {
-    const core::Quad dw =
-        load_quad(kick.t + i) * core::spread(h * load_lanes(kick.inv_inertia + i));
-    core::Quad w = load_quad(kick.w + i) + dw;
-    if constexpr (kSpin > 1) w = w + dw;
-    core::store_quad(kick.w + i, w);
+  const core::Quad dv = load_quad(kick.f + i) * core::spread(h * load_lanes(kick.inv_mass + i));
+  const core::Quad dw = load_quad(kick.t + i) * core::spread(h * load_lanes(kick.inv_inertia + i));
+  core::Quad v = load_quad(kick.v + i) + dv;
+  core::Quad w = load_quad(kick.w + i) + dw;
+  if constexpr (kKicks > 1) {
+    v = v + dv;
+    w = w + dw;
   }
+  core::store_quad(kick.v + i, v);
+  core::store_quad(kick.w + i, w);
   return v;
 }
 
@@ -85,44 +85,54 @@ TALUS_VECTOR_CLONES BadState check_block(const core::Vec3* x, const core::Vec3* 
   return bad.counts();
 }
 
-// (The kick by value: the compiler then knows that the stores through its pointers do not move
-// them, and need not load them again after each.)
-TALUS_VECTOR_CLONES BadState kick_check_block(const HalfKick kick, const core::Vec3* x,
-                                              const Bounds b, std::size_t lo, std::size_t hi) {
+// The half kicks of particles [lo, hi). (The kick by value: the compiler then knows that
+// the stores through its pointers do not move them, and need not load them again after each.)
+TALUS_VECTOR_CLONES void kick_block(const HalfKick kick, std::size_t lo, std::size_t hi) {
+  std::size_t i = lo;
+  for (; i + core::kQuad <= hi; i += core::kQuad) kick_quad<1>(kick, i);
+  for (; i < hi; ++i) {
+    kick.velocity(i);
+    kick.spin(i);
+  }
+}
+
+// What a block's kick and drift found (Drift, before the spread's bits become a double).
+struct DriftBits {
+  core::SpreadBits spread;
+  BadState bad;
+  void join(const DriftBits& o) {
+    spread.join(o.spread);
+    bad.join(o.bad);
+  }
+};
+
+// The kick and drift of particles [lo, hi), four at a time as quads, with the figures of the
+// velocities drifted with and the check of what it made; kKicks half kicks each.
+template <int kKicks>
+TALUS_VECTOR_CLONES DriftBits kick_drift_block(const HalfKick kick, core::Vec3* x, double dt,
+                                               core::Vec3 centre, const Bounds b, std::size_t lo,
+                                               std::size_t hi) {
+  const core::Lanes step = core::splat(dt);
+  core::SpreadLanes spread(centre);
   BadLanes bad(b);
   std::size_t i = lo;
   for (; i + core::kQuad <= hi; i += core::kQuad) {
-    const core::Quad v = kick_quad<0>(kick, i);
-    bad.add(core::load_quad(x + i), v, core::load_quad(kick.f + i));
-  }
-  for (; i < hi; ++i) {
-    kick.velocity(i);
-    bad.add(x[i], kick.v[i], kick.f[i]);
-  }
-  return bad.counts();
-}
-
-// The kick and drift of particles [lo, hi), four at a time as quads, with the figures of the
-// velocities drifted with; kSpin half kicks of the angular velocities.
-template <int kSpin>
-TALUS_VECTOR_CLONES core::SpreadBits kick_drift_block(const HalfKick kick, core::Vec3* x, double dt,
-                                                      core::Vec3 centre, std::size_t lo,
-                                                      std::size_t hi) {
-  const core::Lanes step = core::splat(dt);
-  core::SpreadLanes spread(centre);
-  std::size_t i = lo;
-  for (; i + core::kQuad <= hi; i += core::kQuad) {
-    const core::Quad v = kick_quad<kSpin>(kick, i);
-    core::store_quad(x + i, core::load_quad(x + i) + v * core::Quad{{step, step, step}});
+    const core::Quad v = kick_quad<kKicks>(kick, i);
+    const core::Quad moved = core::load_quad(x + i) + v * core::Quad{{step, step, step}};
+    core::store_quad(x + i, moved);
     spread.add(v);
+    bad.add(moved, v, core::load_quad(kick.f + i));
   }
   for (; i < hi; ++i) {
-    kick.velocity(i);
-    for (int k = 0; k < kSpin; ++k) kick.spin(i);
+    for (int k = 0; k < kKicks; ++k) {
+      kick.velocity(i);
+      kick.spin(i);
+    }
     x[i] += kick.v[i] * dt;
     spread.add(kick.v[i]);
+    bad.add(x[i], kick.v[i], kick.f[i]);
   }
-  return spread.bits();
+  return {spread.bits(), bad.counts()};
 }
 
 }  // namespace
@@ -136,23 +146,25 @@ BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::si
       });
 }
 
-BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b) {
+void half_kick(state::ParticleStore& p, double dt) {
   const HalfKick kick(p, dt);
-  return core::joined_over_blocks<BadState>(p.size(), core::team_for(p.size(), kTeamMin),
-                                            [&](std::size_t lo, std::size_t hi) {
-                                              return kick_check_block(kick, p.x.data(), b, lo, hi);
-                                            });
+  core::in_blocks(p.size(), core::team_for(p.size(), kTeamMin),
+                  [&](std::size_t, std::size_t lo, std::size_t hi) { kick_block(kick, lo, hi); });
 }
 
-Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre, bool spin_behind) {
+Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre, bool behind,
+                 const Bounds& bounds) {
   const HalfKick kick(p, dt);
-  return core::joined_over_blocks<core::SpreadBits>(
-             p.size(), core::team_for(p.size(), kTeamMin),
-             [&](std::size_t lo, std::size_t hi) {
-               return spin_behind ? kick_drift_block<2>(kick, p.x.data(), dt, centre, lo, hi)
-                                  : kick_drift_block<1>(kick, p.x.data(), dt, centre, lo, hi);
-             })
-      .figures();
+  const DriftBits all = core::joined_over_blocks<DriftBits>(
+      p.size(), core::team_for(p.size(), kTeamMin), [&](std::size_t lo, std::size_t hi) {
+        return behind ? kick_drift_block<2>(kick, p.x.data(), dt, centre, bounds, lo, hi)
+                      : kick_drift_block<1>(kick, p.x.data(), dt, centre, bounds, lo, hi);
+      });
+  return {all.spread.figures(), all.bad};
+}
+
+core::Vec3 velocity_at_step(const state::ParticleStore& p, double dt, std::size_t i) {
+  return kicked(p.v[i], p.f[i], 0.5 * dt * p.inv_mass[i]);
 }
 
 core::Vec3 spin_at_step(const state::ParticleStore& p, double dt, std::size_t i) {

@@ -3,14 +3,16 @@
 // old forces, a drift, new forces, and a second half kick. Spheres only, so the angular
 // velocity is kicked with the scalar inverse inertia 1 / (2/5 m R^2).
 //
-// The angular velocities' second half kick waits for the next step's first, in the same pass
-// (the torques do not change between the two): between steps the stored w is half a kick
-// behind, and spin_at_step gives it at the step. Nothing in a step reads w before that pass,
-// so the forces are those of the plain scheme, bit for bit; the second pass, over velocities,
-// forces and positions only, reads and writes a third less (Talus-rules chute: integration
-// 2.12-2.34 s to 1.87-2.08 s, bench/README.md session 10).
+// The second half kicks wait for the next step's first, in the same pass (the forces and
+// torques do not change between the two): between steps the stored v and w are half a kick
+// behind, and velocity_at_step and spin_at_step give them at the step. Nothing in a step reads
+// v or w before that pass, so the forces are those of the plain scheme, bit for bit, and a
+// step makes one pass over the particles instead of two. The state a step made is checked in
+// that pass too: the next one, as it kicks and drifts (the new positions, the velocities
+// drifted with and the forces kicked with).
 
 #include <cstdint>
+#include <limits>
 
 #include "talus/core/parallel.hpp"
 #include "talus/core/vec3_quads.hpp"
@@ -47,9 +49,10 @@ struct HalfKick {
 };
 
 // Where the particles may be: within [lo, hi] along each axis (infinite bounds along an axis
-// that is not checked).
+// that is not checked, and by default).
 struct Bounds {
-  core::Vec3 lo, hi;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  core::Vec3 lo{-kInf, -kInf, -kInf}, hi{kInf, kInf, kInf};
 };
 
 // What a check of the state found: counts that are zero when every particle is good, one of
@@ -68,27 +71,31 @@ struct BadState {
 BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::size_t first,
                          std::size_t last);
 
-// The second half kick of the velocities (the angular velocities' waits for kick_drift), and
-// the check of the state it leaves (positions, new velocities and forces) in the same pass,
-// where a check of its own would read the arrays once more.
-BadState half_kick(state::ParticleStore& p, double dt, const Bounds& b);
+// The second half kicks of the velocities and angular velocities, for a state left behind
+// (kick_drift's `behind`) that is to be at the step.
+void half_kick(state::ParticleStore& p, double dt);
 
-// What a drift tells the neighbour tests about how far the particles moved, as the figures of
-// the velocities drifted with (core::Spread): the largest |v - centre|^2 for the `centre` given
-// to kick_drift (a NaN for a NaN velocity), and their bounding box.
-using Drift = core::Spread;
+// What a kick and drift found: the figures of the velocities drifted with (core::Spread): the
+// largest |v - centre|^2 for the `centre` given to kick_drift (a NaN for a NaN velocity), and
+// their bounding box; and the check of the state it made (the new positions, the velocities
+// drifted with, the forces kicked with).
+struct Drift {
+  core::Spread figures;
+  BadState bad;
+};
 
 // The first half kick and the drift in one pass (each particle's state is read and written
-// once, not twice): the same arithmetic as a half kick and then a drift; with `spin_behind`
-// (the last step's second half kick of the angular velocities not yet made) the angular
-// velocities get both half kicks, one after the other. No particle moved further than
-// sqrt(spread2) dt from where a particle at the velocity `centre` would have gone, and so
-// none further than (sqrt(spread2) + |centre|) dt from where it was.
-Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {},
-                 bool spin_behind = false);
+// once, not twice): the same arithmetic as a half kick and then a drift; with `behind` (the
+// last step's second half kicks not yet made) the velocities and angular velocities get both
+// half kicks, one after the other. No particle moved further than sqrt(spread2) dt from where
+// a particle at the velocity `centre` would have gone, and so none further than
+// (sqrt(spread2) + |centre|) dt from where it was.
+Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {}, bool behind = false,
+                 const Bounds& bounds = {});
 
-// Particle i's angular velocity at the step, from the stored one half a kick behind: the same
-// bits as the second half kick would have left.
+// Particle i's velocity and angular velocity at the step, from the stored ones half a kick
+// behind: the same bits as the second half kick would have left.
+core::Vec3 velocity_at_step(const state::ParticleStore& p, double dt, std::size_t i);
 core::Vec3 spin_at_step(const state::ParticleStore& p, double dt, std::size_t i);
 
 }  // namespace talus::integrate

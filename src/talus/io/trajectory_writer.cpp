@@ -32,11 +32,11 @@ void TrajectoryWriter::observe(const sim::Simulation& sim) {
   for (std::uint32_t id : ids_) {
     std::uint32_t i;
     if (!slots_.find(id, i)) continue;  // it has left
-    const core::Vec3 w = sim.angular_velocity(i);
+    const core::Vec3 v = sim.velocity(i), w = sim.angular_velocity(i);
     file_.stream() << fmt::format(
         "{:.9g},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},"
         "{:.12g},{:.12g},{:.12g}\n",
-        sim.time(), id, p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z, w.x, w.y, w.z);
+        sim.time(), id, p.x[i].x, p.x[i].y, p.x[i].z, v.x, v.y, v.z, w.x, w.y, w.z);
   }
 }
 

@@ -47,7 +47,7 @@ std::string particles_vtp(const sim::Simulation& sim) {
   data_array(out, "Float64", "radius", 1, n,
              [&](std::string& o, std::size_t i) { o += fmt::format("{:.9g}", p.radius[i]); });
   data_array(out, "Float64", "velocity", 3, n,
-             [&](std::string& o, std::size_t i) { vec(o, p.v[i]); });
+             [&](std::string& o, std::size_t i) { vec(o, sim.velocity(i)); });
   data_array(out, "Float64", "angular_velocity", 3, n,
              [&](std::string& o, std::size_t i) { vec(o, sim.angular_velocity(i)); });
   data_array(out, "Int32", "species", 1, n,

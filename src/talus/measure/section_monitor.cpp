@@ -21,7 +21,7 @@ void SectionMonitor::observe(const sim::Simulation& sim) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_fixed(i) || p.x[i].x < lo || p.x[i].x >= hi) continue;
     ++m.count[p.species[i]];
-    m.mean_velocity[p.species[i]] += p.v[i];
+    m.mean_velocity[p.species[i]] += sim.velocity(i);
     const double v = core::sphere_volume(p.radius[i]);
     all += v;
     if (p.species[i] == small_) small += v;

@@ -32,7 +32,7 @@ double rms_speed(const Simulation& s) {
   std::size_t n = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_fixed(i)) continue;
-    sum += core::norm2(p.v[i]);
+    sum += core::norm2(s.velocity(i));
     ++n;
   }
   return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;

@@ -130,7 +130,7 @@ void Simulation::save(core::ArchiveWriter& out) const {
   out.put(settings_.time_step);
   out.put(static_cast<std::uint8_t>(prepared_));
   out.put(static_cast<std::uint8_t>(topology_changed_));
-  out.put(static_cast<std::uint8_t>(spin_behind_));
+  out.put(static_cast<std::uint8_t>(kicks_behind_));
   out.put(static_cast<std::uint64_t>(contacts_));
   out.put(max_overlap_ratio_);
   out.put(times_);
@@ -173,7 +173,7 @@ void Simulation::restore(core::ArchiveReader& in) {
     throw core::ArchiveError("saved with a different time step");
   prepared_ = in.get<std::uint8_t>() != 0;
   topology_changed_ = in.get<std::uint8_t>() != 0;
-  spin_behind_ = in.get<std::uint8_t>() != 0;
+  kicks_behind_ = in.get<std::uint8_t>() != 0;
   contacts_ = in.get<std::uint64_t>();
   in.get(max_overlap_ratio_);
   in.get(times_);
@@ -336,11 +336,10 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
 }
 
 void Simulation::prepare() {
-  // New forces replace the torques the angular velocities' pending half kick is due from.
-  if (spin_behind_) {
-    for (std::size_t i = 0; i < particles_.size(); ++i)
-      particles_.w[i] = integrate::spin_at_step(particles_, settings_.time_step, i);
-    spin_behind_ = false;
+  // New forces replace those the pending half kicks are due from.
+  if (kicks_behind_) {
+    integrate::half_kick(particles_, settings_.time_step);
+    kicks_behind_ = false;
   }
   rebuild_neighbors();
   const double overlap = compute_forces(0.0, std::numeric_limits<double>::infinity(), {});
@@ -362,13 +361,15 @@ void Simulation::step() {
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
     const integrate::Drift drift =
-        integrate::kick_drift(particles_, dt, drift_centre_, spin_behind_);
-    spin_behind_ = false;  // until the second half kick: at the half step, as the velocities
-    spread = std::sqrt(drift.spread2) * dt;
+        integrate::kick_drift(particles_, dt, drift_centre_, kicks_behind_, domain_bounds());
+    kicks_behind_ = false;  // at the half step until the forces are found
+    // Before anything reads the new positions (a neighbour build refuses non-finite ones).
+    check_state(drift.bad, 0.0);
+    spread = std::sqrt(drift.figures.spread2) * dt;
     common = drift_centre_ * dt;
     list_.drifted(spread, common);
     wall_cand_.drift.add(spread + core::norm(common));
-    drift_centre_ = (drift.lo + drift.hi) * 0.5;
+    drift_centre_ = (drift.figures.lo + drift.figures.hi) * 0.5;
   }
   {
     // Updaters: a gate whose time has come is removed.
@@ -385,14 +386,10 @@ void Simulation::step() {
       rebuild_wall_candidates();
   }
   const double overlap = compute_forces(dt, spread, common);
-  {
-    // The state the step made is checked with the second half kick, in the same pass.
-    ScopedPhase timer(times_, Phase::kIntegrate);
-    // The spin is behind from here, also for whoever reads a state the check refuses.
-    const integrate::BadState bad = integrate::half_kick(particles_, dt, domain_bounds());
-    spin_behind_ = true;
-    check_state(bad, overlap);
-  }
+  // The second half kicks wait for the next step's pass (also for whoever reads a state the
+  // overlap check refuses), which checks the forces too.
+  kicks_behind_ = true;
+  check_state({}, overlap);
   ++step_;
   time_ = t_new;
 }

@@ -77,12 +77,17 @@ class Simulation {
   double time() const { return time_; }
   std::uint64_t step_count() const { return step_; }
   const Settings& settings() const { return settings_; }
-  // The particles. Their angular velocities w are stored half a kick behind between steps
-  // (integrate/velocity_verlet.hpp): read them at the step through angular_velocity.
+  // The particles. Their velocities v and angular velocities w are stored half a kick behind
+  // between steps (integrate/velocity_verlet.hpp): read them at the step through velocity and
+  // angular_velocity.
   const state::ParticleStore& particles() const { return particles_; }
+  core::Vec3 velocity(std::size_t i) const {
+    return kicks_behind_ ? integrate::velocity_at_step(particles_, settings_.time_step, i)
+                         : particles_.v[i];
+  }
   core::Vec3 angular_velocity(std::size_t i) const {
-    return spin_behind_ ? integrate::spin_at_step(particles_, settings_.time_step, i)
-                        : particles_.w[i];
+    return kicks_behind_ ? integrate::spin_at_step(particles_, settings_.time_step, i)
+                         : particles_.w[i];
   }
   const state::PairTable& pair_table() const { return table_; }
   const std::vector<geometry::Wall>& walls() const { return walls_; }
@@ -159,8 +164,9 @@ class Simulation {
   double time_ = 0.0;
   bool prepared_ = false;
   bool topology_changed_ = true;
-  // Whether the angular velocities' second half kick is still to come (after every step).
-  bool spin_behind_ = false;
+  // Whether the second half kicks of the velocities and angular velocities are still to come
+  // (after every step).
+  bool kicks_behind_ = false;
   std::size_t contacts_ = 0;
   double max_overlap_ratio_ = 0.0;
   PhaseTimes times_;

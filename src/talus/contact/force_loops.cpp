@@ -504,7 +504,9 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
     stats.contacts += shares[t].pair.size;
     stats.max_overlap_ratio = std::max(stats.max_overlap_ratio, shares[t].max_ratio);
   }
-  buf.contact_shares = blocks;
+  buf.contacts.clear();
+  for (std::size_t t = 0; t < blocks; ++t)
+    buf.contacts.emplace_back(shares[t].pair.data.data(), shares[t].pair.size);
   plan_blocks(list, buf, blocks, n);
   return stats;
 }

@@ -78,9 +78,10 @@ struct PairBuffer {
   bool near_fresh = false;
   neighbor::FlowDrift near_drift;    // since near_at (pair_forces' `spread`, `common`)
   std::vector<ContactShare> shares;  // per thread
-  // How many shares hold the last pass's contacts (list order, share after share); 0 before a
-  // pass on the list as it is. Every other listed pair's spring is then zero.
-  std::size_t contact_shares = 0;
+  // The last pass's contacts, one run per share (list order, run after run); none before a
+  // pass on the list as it is. Every other listed pair's spring is then zero. (Room kept: the
+  // runs point into the shares.)
+  std::vector<std::span<const std::uint32_t>> contacts;
   // Per block, and one past the last: the particle it starts at in the next call; and per
   // thread, its seconds per unit of work (a running average) and its speed.
   std::vector<std::size_t> next_start;
@@ -92,14 +93,7 @@ struct PairBuffer {
     touching.assign(n, 1);
     near_fresh = false;
     near_drift.forget();
-    contact_shares = 0;
-  }
-  // The last pass's contacts (see contact_shares), one run per share.
-  std::vector<std::span<const std::uint32_t>> contacts() const {
-    std::vector<std::span<const std::uint32_t>> runs;
-    for (std::size_t t = 0; t < contact_shares; ++t)
-      runs.emplace_back(shares[t].pair.data.data(), shares[t].pair.size);
-    return runs;
+    contacts.clear();
   }
 };
 

@@ -129,9 +129,8 @@ class SavedPairs {
   // The same when only the pairs in `runs` (each in list order, the runs one after another)
   // can have a spring: the contacts of the last pair pass (contact::PairBuffer::contacts),
   // a few of the listed pairs. The same entries, in the same order.
-  template <class Runs>
   void save_among(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
-                  std::span<const Vec3> xi, const Runs& runs) {
+                  std::span<const Vec3> xi, std::span<const std::span<const std::uint32_t>> runs) {
     entries_.clear();
     for (std::span<const std::uint32_t> run : runs)
       for (std::uint32_t k : run) add_pair_spring(list, id, xi, k, entries_);

@@ -7,9 +7,9 @@
 // torques do not change between the two): between steps the stored v and w are half a kick
 // behind, and velocity_at_step and spin_at_step give them at the step. Nothing in a step reads
 // v or w before that pass, so the forces are those of the plain scheme, bit for bit, and a
-// step makes one pass over the particles instead of two. The state a step made is checked in
-// that pass too: the next one, as it kicks and drifts (the new positions, the velocities
-// drifted with and the forces kicked with).
+// step makes one pass over the particles instead of two. The state is checked in that pass
+// too: the positions it makes, the velocities it drifts with and the forces it kicks with
+// (those the step before found).
 
 #include <cstdint>
 #include <limits>

@@ -41,8 +41,8 @@ void Simulation::save_pair_springs() {
   if (pair_springs_saved_) return;
   // After a pair pass on the list as it is, only its contacts can have a spring: a few
   // thousand of the listed pairs, not a pass over all of them.
-  if (pair_buffer_.contact_shares > 0)
-    saved_pairs_.save_among(list_, particles_.id, pair_xi_, pair_buffer_.contacts());
+  if (!pair_buffer_.contacts.empty())
+    saved_pairs_.save_among(list_, particles_.id, pair_xi_, pair_buffer_.contacts);
   else
     saved_pairs_.save(list_, particles_.id, pair_xi_);
   pair_springs_saved_ = true;

@@ -271,7 +271,8 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
     ASSERT_LT(near.near.size(), list.pair_count()) << "step " << step;
     // Only the pass's contacts have springs: saving those alone saves every spring.
     contact::SavedPairs among, every;
-    among.save_among(list, p.id, xi_near, near.contacts);
+    ASSERT_FALSE(near.contacts.empty()) << "step " << step;  // else save() scans every pair
+    among.save(list, p.id, xi_near, near.contacts);
     every.save(list, p.id, xi_near);
     ASSERT_EQ(among.size(), every.size()) << "step " << step;
     for (std::size_t s = 0; s < every.size(); ++s) {

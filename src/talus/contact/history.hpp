@@ -65,12 +65,22 @@ inline void add_pair_spring(const neighbor::VerletList& list, std::span<const st
   out.push_back({pair_key(a, b), xi[k] * pair_orientation(a, b)});
 }
 
-// The nonzero springs of a pair list, in list order.
+// Runs of pair indices, each in list order, the runs one after another.
+using PairRuns = std::span<const std::span<const std::uint32_t>>;
+
+// The nonzero springs of a pair list, in list order. Given `among`, the pairs in it only:
+// the contacts of the last pair pass (contact::PairBuffer::contacts), a few of the listed
+// pairs, when every other listed pair's spring is zero; the same entries, in the same order.
 inline void collect_pair_springs(const neighbor::VerletList& list,
                                  std::span<const std::uint32_t> id, std::span<const Vec3> xi,
-                                 std::vector<SavedSpring>& out) {
+                                 std::vector<SavedSpring>& out, PairRuns among = {}) {
   out.clear();
-  for (std::size_t k = 0; k < xi.size(); ++k) add_pair_spring(list, id, xi, k, out);
+  if (among.empty()) {
+    for (std::size_t k = 0; k < xi.size(); ++k) add_pair_spring(list, id, xi, k, out);
+    return;
+  }
+  for (std::span<const std::uint32_t> run : among)
+    for (std::uint32_t k : run) add_pair_spring(list, id, xi, k, out);
 }
 
 // Wall springs across a search for wall candidates (and a re-order, removal or insertion of
@@ -121,19 +131,11 @@ class SavedWalls {
 // with it).
 class SavedPairs {
  public:
-  // Saves the nonzero springs of a list, each oriented from the lower id to the higher.
+  // Saves the nonzero springs of a list, each oriented from the lower id to the higher
+  // (collect_pair_springs, `among` as there).
   void save(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
-            std::span<const Vec3> xi) {
-    collect_pair_springs(list, id, xi, entries_);
-  }
-  // The same when only the pairs in `runs` (each in list order, the runs one after another)
-  // can have a spring: the contacts of the last pair pass (contact::PairBuffer::contacts),
-  // a few of the listed pairs. The same entries, in the same order.
-  void save_among(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
-                  std::span<const Vec3> xi, std::span<const std::span<const std::uint32_t>> runs) {
-    entries_.clear();
-    for (std::span<const std::uint32_t> run : runs)
-      for (std::uint32_t k : run) add_pair_spring(list, id, xi, k, entries_);
+            std::span<const Vec3> xi, PairRuns among = {}) {
+    collect_pair_springs(list, id, xi, entries_, among);
   }
   // The springs saved, for a checkpoint, and put back from one.
   const std::vector<SavedSpring>& entries() const { return entries_; }

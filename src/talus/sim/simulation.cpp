@@ -41,10 +41,7 @@ void Simulation::save_pair_springs() {
   if (pair_springs_saved_) return;
   // After a pair pass on the list as it is, only its contacts can have a spring: a few
   // thousand of the listed pairs, not a pass over all of them.
-  if (!pair_buffer_.contacts.empty())
-    saved_pairs_.save_among(list_, particles_.id, pair_xi_, pair_buffer_.contacts);
-  else
-    saved_pairs_.save(list_, particles_.id, pair_xi_);
+  saved_pairs_.save(list_, particles_.id, pair_xi_, pair_buffer_.contacts);
   pair_springs_saved_ = true;
 }
 
@@ -149,7 +146,7 @@ void Simulation::save(core::ArchiveWriter& out) const {
   if (pair_springs_saved_)
     springs = saved_pairs_.entries();
   else
-    contact::collect_pair_springs(list_, particles_.id, pair_xi_, springs);
+    contact::collect_pair_springs(list_, particles_.id, pair_xi_, springs, pair_buffer_.contacts);
   std::vector<std::uint64_t> spring_keys(springs.size());
   std::vector<Vec3> spring_xi(springs.size());
   for (std::size_t s = 0; s < springs.size(); ++s) {

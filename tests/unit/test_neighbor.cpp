@@ -15,6 +15,7 @@
 
 #include "support.hpp"
 #include "talus/contact/history.hpp"
+#include "talus/core/archive.hpp"
 #include "talus/integrate/velocity_verlet.hpp"
 #include "talus/neighbor/periodic_box.hpp"
 #include "talus/neighbor/verlet_list.hpp"
@@ -423,6 +424,56 @@ TEST(ContactHistory, ARemovalKeepsTheListsWithoutARebuild) {
     for (const auto& pr : touching(s.particles()))
       ASSERT_TRUE(in_list.count(pr))
           << "pair " << pr.first << "-" << pr.second << " at step " << step;
+  }
+}
+
+// After a removal the pair loop goes on from the near pairs and the wall loop from the
+// clearances it had, renumbered: the steps after give the same bits as a copy of the
+// simulation restored from a checkpoint, whose loops start afresh (every pair and every
+// candidate looked at).
+TEST(ContactHistory, ARemovalKeepsTheNearPairsAndClearances) {
+  sim::Simulation s = agitated_box(6, 13);
+  for (int step = 0; step < 20000; ++step) s.step();
+  std::vector<char> flag(s.particles().size());
+  for (std::size_t i = 0; i < flag.size(); ++i) flag[i] = s.particles().id[i] % 5 == 2;
+  s.remove_particles(flag);
+  core::ArchiveWriter out;
+  s.save(out);
+  sim::Simulation fresh = agitated_box(6, 14);
+  core::ArchiveReader in(out.data());
+  fresh.restore(in);
+  const std::size_t builds = s.neighbor_builds();
+  for (int step = 0; step < 300; ++step) {
+    s.step();
+    fresh.step();
+    if (step == 20) {
+      EXPECT_EQ(s.neighbor_builds(), builds);  // on the list kept through it
+    }
+  }
+  ASSERT_EQ(s.particles().size(), fresh.particles().size());
+  for (std::size_t i = 0; i < s.particles().size(); ++i) {
+    ASSERT_EQ(s.particles().x[i], fresh.particles().x[i]) << i;
+    ASSERT_EQ(s.particles().w[i], fresh.particles().w[i]) << i;
+  }
+  EXPECT_EQ(s.pair_history(), fresh.pair_history());
+  EXPECT_EQ(s.wall_history(), fresh.wall_history());
+}
+
+// keep_entries moves runs of entries, found by bisection: the same as a copy entry by entry,
+// whatever was dropped (nothing, everything, the ends, single entries and stretches).
+TEST(NeighborList, KeepEntriesMovesWhatIsLeft) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t n = trial % 50;
+    std::bernoulli_distribution drop(trial % 4 == 0 ? 0.5 : 0.05);
+    std::vector<std::uint32_t> kept;
+    for (std::uint32_t k = 0; k < n; ++k)
+      if (!(trial == 1 || drop(rng))) kept.push_back(k);
+    std::vector<int> a(n), want;
+    std::iota(a.begin(), a.end(), 100);
+    for (std::uint32_t k : kept) want.push_back(a[k]);
+    neighbor::keep_entries(a, kept);
+    EXPECT_EQ(a, want) << trial;
   }
 }
 

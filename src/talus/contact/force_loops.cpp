@@ -513,6 +513,27 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
 
 }  // namespace
 
+void PairBuffer::remove(std::span<const std::uint32_t> kept,
+                        std::span<const std::uint32_t> slot_after) {
+  contacts.clear();
+  next_start.clear();
+  if (!kept.empty() && kept.back() >= touching.size()) return reset(kept.size(), near_skin);
+  neighbor::keep_entries(touching, kept);
+  // The near pairs left, by their new indices: each run of pairs kept together moved down
+  // by one shift (both lists are in list order; those between runs were dropped).
+  std::size_t left = 0, c = 0;
+  neighbor::for_each_kept_run(kept, [&](std::size_t to, std::size_t from, std::size_t length) {
+    while (c < near.size() && near[c] < from) ++c;
+    const auto shift = static_cast<std::uint32_t>(from - to);
+    for (; c < near.size() && near[c] < from + length; ++c) near[left++] = near[c] - shift;
+  });
+  near.resize(left);
+  if (near_at.size() == slot_after.size())
+    state::ParticleStore::keep_slots(near_at, slot_after);
+  else
+    near_fresh = false;
+}
+
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                          const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                          double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts, double spread,

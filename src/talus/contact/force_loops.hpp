@@ -95,6 +95,11 @@ struct PairBuffer {
     near_drift.forget();
     contacts.clear();
   }
+  // For the pairs left after the list lost some with their particles (VerletList::
+  // remove_particles: `kept`, each remaining pair's index before, and `slot_after`, each
+  // slot's new slot): their flags and near pairs, which hold as they did, since no particle
+  // moved. The contacts are forgotten (the next pass finds them) and so is the plan of blocks.
+  void remove(std::span<const std::uint32_t> kept, std::span<const std::uint32_t> slot_after);
 };
 
 // The touching wall candidates, in candidate order, with what the law needs of each: its
@@ -152,6 +157,13 @@ struct WallBuffer {
   void reset(std::size_t n) {
     clear_at.resize(n);
     clearance.assign(n, 0.0);
+  }
+  // For the candidates left after the list lost some with their particles (WallCandidates::
+  // remove_particles' `kept`): each keeps where and by how much it was clear, as it did.
+  void remove(std::span<const std::uint32_t> kept) {
+    if (!kept.empty() && kept.back() >= clearance.size()) return reset(kept.size());
+    neighbor::keep_entries(clear_at, kept);
+    neighbor::keep_entries(clearance, kept);
   }
 };
 

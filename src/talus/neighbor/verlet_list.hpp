@@ -6,6 +6,7 @@
 // in ascending order, and owner[k] is the row of pair k. The list is the same for any thread
 // count. It stays valid until some particle has moved more than half the skin since the build.
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -125,6 +126,39 @@ class VerletList {
   std::vector<Rows> rows_;  // per thread
   std::size_t builds_ = 0;
 };
+
+// The runs of `kept`, the entries left of a list after a removal (remove_particles: entry q
+// was entry kept[q] before, kept increasing), in order: f(to, from, length) for each stretch
+// of entries that stayed together. A removal drops a few entries of thousands, so the runs
+// are found by bisection: kept[q] - q, the count of entries dropped below kept[q], steps up
+// only where a run ends.
+template <class F>
+void for_each_kept_run(std::span<const std::uint32_t> kept, F&& f) {
+  const std::uint32_t* const first = kept.data();
+  for (std::size_t q = 0; q < kept.size();) {
+    const std::size_t shift = kept[q] - q;
+    const std::uint32_t* const end = std::partition_point(
+        first + q, first + kept.size(),
+        [&](const std::uint32_t& k) { return k - static_cast<std::size_t>(&k - first) == shift; });
+    const auto length = static_cast<std::size_t>(end - first) - q;
+    f(q, q + shift, length);
+    q += length;
+  }
+}
+
+// a[q] = a[kept[q]] for each q: an array parallel to a list's pairs or candidates, after the
+// list lost some of them (a few block moves, not a copy entry by entry).
+template <class T>
+void keep_entries(std::vector<T>& a, std::span<const std::uint32_t> kept) {
+  for_each_kept_run(kept, [&a](std::size_t to, std::size_t from, std::size_t length) {
+    const auto src = a.begin() + static_cast<std::ptrdiff_t>(from);
+    // to <= from: a copy forward never overwrites what it is still to read.
+    if (to != from)
+      std::copy(src, src + static_cast<std::ptrdiff_t>(length),
+                a.begin() + static_cast<std::ptrdiff_t>(to));
+  });
+  a.resize(kept.size());
+}
 
 // The figures of the displacements x[i] - ref[i] about `centre` (x and ref of the same
 // size): one pass, four particles at a time, on all threads when there are many.

@@ -25,18 +25,6 @@ std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
   return particles_.add(p, table_.materials()[p.material].density);
 }
 
-namespace {
-
-// a[q] = a[kept[q]] for each q (kept increasing): an array parallel to a list that lost some
-// of its entries.
-template <class T>
-void keep_entries(std::vector<T>& a, const std::vector<std::uint32_t>& kept) {
-  for (std::size_t q = 0; q < kept.size(); ++q) a[q] = a[kept[q]];
-  a.resize(kept.size());
-}
-
-}  // namespace
-
 void Simulation::save_pair_springs() {
   if (pair_springs_saved_) return;
   // After a pair pass on the list as it is, only its contacts can have a spring: a few
@@ -59,14 +47,16 @@ const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector
   particles_.remove_flagged(flag);
   // The lists, less the removed particles, are still good for the others: no rebuild (in the
   // paper's chute, beads leave at the exit at some 5000 steps, and each removal would
-  // otherwise cost a rebuild of the lists). Springs follow their pairs.
+  // otherwise cost a rebuild of the lists). Springs follow their pairs; so do the near pairs
+  // and the wall candidates' clearances, which hold as they did, since nothing moved (in
+  // the Talus-rules chute a removal comes every 23 steps of the flow: finding the near pairs
+  // again and looking at every wall candidate each time would not follow the work).
   list_.remove_particles(slot_after_, kept_);
-  keep_entries(pair_xi_, kept_);
-  pair_buffer_.reset(list_.pair_count(), kNearSkinFraction * settings_.skin);
-  pair_buffer_.next_start.clear();
+  neighbor::keep_entries(pair_xi_, kept_);
+  pair_buffer_.remove(kept_, slot_after_);
   wall_cand_.remove_particles(slot_after_, kept_);
-  keep_entries(wall_xi_, kept_);
-  wall_buffer_.reset(wall_cand_.size());
+  neighbor::keep_entries(wall_xi_, kept_);
+  wall_buffer_.remove(kept_);
   return slot_after_;
 }
 

@@ -41,8 +41,8 @@ with open(results, "a") as f:
 PY
 }
 case_run() {  # name, case, threads: a plain case (no chute)
-  "$talus" run "$2" --out "out/bench/$1" --quiet --threads "$3"
-  /usr/bin/python3 - "$1" "out/bench/$1/summary.json" "$now" "$rev" "$results" "$3" <<'PY'
+  "$talus" run "$2" --out "out/bench/$1-$3" --quiet --threads "$3"
+  /usr/bin/python3 - "$1" "out/bench/$1-$3/summary.json" "$now" "$rev" "$results" "$3" <<'PY'
 import json, sys
 name, path, now, rev, results, threads = sys.argv[1:7]
 s = json.load(open(path))
@@ -57,6 +57,14 @@ PY
 if [ -f ../shared/bench/dense-periodic-initial.dump.gz ]; then
   case_run dense-periodic bench/dense-periodic.toml 1
   case_run dense-periodic bench/dense-periodic.toml 2
+  # Parallel efficiency: the time on 1 thread over twice the time on 2, from the timed steps
+  # (the phases), beside what a stand-alone kick and drift gets (BM_KickDrift, below).
+  /usr/bin/python3 - out/bench/dense-periodic-1/summary.json out/bench/dense-periodic-2/summary.json <<'PY'
+import json, sys
+t1, t2 = (sum(json.load(open(p))["phase_seconds"].values()) for p in sys.argv[1:3])
+print(f"dense-periodic on 2 threads: {t1 / t2:.2f}x, parallel efficiency {100 * t1 / (2 * t2):.0f} % "
+      f"(timed steps {t1:.1f} s and {t2:.1f} s)")
+PY
 else
   echo "dense-periodic skipped: ../shared/bench/dense-periodic-initial.dump.gz not found"
 fi

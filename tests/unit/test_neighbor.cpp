@@ -1,10 +1,12 @@
 // The Verlet list against a brute-force N^2 search, on random dense packings of mixed sizes,
 // before and after many rebuilds; contact history across rebuilds and removals.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <omp.h>
 #include <algorithm>
+#include <array>
 
 #include <limits>
 #include <map>
@@ -542,6 +544,43 @@ TEST(VerletList, PeriodicBoxMatchesMinimumImageBruteForce) {
     l.build(p, 0.0003 * trial, box);
     EXPECT_EQ(listed(p, l), brute_force_periodic(p, 0.0003 * trial, box))
         << "trial " << trial << ", in cell order";
+  }
+}
+
+// The grid numbers its cells with the axis of most cells slowest, whichever that is and
+// whichever axes are periodic: the list is the brute force's for a box long along each axis
+// in turn, under each set of periodic axes, in cell order (half the stencil) and not.
+TEST(VerletList, MatchesBruteForceWhicheverAxisIsLongest) {
+  std::mt19937 rng(9);
+  const std::array<std::array<bool, 3>, 5> periods = {{{true, true, false},
+                                                       {true, false, true},
+                                                       {false, true, true},
+                                                       {true, true, true},
+                                                       {false, false, false}}};
+  const double skin = 0.0003;
+  for (int longest = 0; longest < 3; ++longest) {
+    for (const auto& periodic : periods) {
+      neighbor::PeriodicBox box;
+      box.periodic = periodic;
+      for (int a = 0; a < 3; ++a) box.hi[a] = a == longest ? 0.036 : 0.016;
+      state::ParticleStore p;
+      std::uniform_real_distribution<double> u(0.0, 1.0), rad(0.0005, 0.0015);
+      for (int i = 0; i < 900; ++i)
+        p.add({0, 0, rad(rng), {u(rng) * box.hi.x, u(rng) * box.hi.y, u(rng) * box.hi.z}, {}, {}},
+              2500.0);
+      neighbor::CellGrid grid;
+      grid.build(p, neighbor::VerletList::cutoff(p, skin), box);
+      EXPECT_EQ(grid.axis(2), longest);
+      const PairSet bf = brute_force_periodic(p, skin, box);
+      neighbor::VerletList l;
+      put_in_cell_order(p, skin, box);
+      l.build(p, skin, box);
+      const std::string what =
+          fmt::format("longest along {}, periodic {}{}{}", "xyz"[longest], periodic[0] ? "x" : "",
+                      periodic[1] ? "y" : "", periodic[2] ? "z" : "");
+      EXPECT_EQ(listed(p, l), bf) << what;
+      EXPECT_EQ(l.pair_count(), bf.size()) << what;
+    }
   }
 }
 

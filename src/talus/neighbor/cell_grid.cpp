@@ -19,20 +19,22 @@ int cell_count(double cells, double max_cells) {
 
 void CellGrid::build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box) {
   const std::size_t n = p.size();
-  core::Vec3 hi;
+  // First by world axis.
+  core::Vec3 lo, hi, width;
+  int dims[3];
   for (int a = 0; a < 3; ++a) {
-    lo_[a] = std::numeric_limits<double>::max();
+    lo[a] = std::numeric_limits<double>::max();
     hi[a] = -std::numeric_limits<double>::max();
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (int a = 0; a < 3; ++a) {
-      lo_[a] = std::min(lo_[a], p.x[i][a]);
+      lo[a] = std::min(lo[a], p.x[i][a]);
       hi[a] = std::max(hi[a], p.x[i][a]);
     }
   }
-  if (n == 0) lo_ = hi = {};
+  if (n == 0) lo = hi = {};
   for (int a = 0; a < 3; ++a) {
-    if (!std::isfinite(hi[a] - lo_[a]))
+    if (!std::isfinite(hi[a] - lo[a]))
       throw core::SimulationError(fmt::format(
           "a particle's position along {} is not finite: the state has blown up", "xyz"[a]));
   }
@@ -43,17 +45,29 @@ void CellGrid::build(const state::ParticleStore& p, double min_cell, const Perio
     for (int a = 0; a < 3; ++a) {
       if (box.periodic[a]) {
         // Whole cells across the period, each at least `cell` wide.
-        lo_[a] = box.lo[a];
-        dims_[a] = cell_count(std::floor(box.length(a) / cell), max_cells);
-        cell_[a] = box.length(a) / dims_[a];
+        lo[a] = box.lo[a];
+        dims[a] = cell_count(std::floor(box.length(a) / cell), max_cells);
+        width[a] = box.length(a) / dims[a];
       } else {
-        dims_[a] = cell_count(std::floor((hi[a] - lo_[a]) / cell) + 1.0, max_cells);
-        cell_[a] = cell;
+        dims[a] = cell_count(std::floor((hi[a] - lo[a]) / cell) + 1.0, max_cells);
+        width[a] = cell;
       }
-      total *= dims_[a];
+      total *= dims[a];
     }
     if (total <= max_cells) break;
     cell *= 1.5;
+  }
+  // The axis of most cells slowest (the later one on a tie), the other two in world order.
+  int slowest = 2;
+  for (int a = 1; a >= 0; --a)
+    if (dims[a] > dims[slowest]) slowest = a;
+  for (int a = 0, g = 0; a < 3; ++a)
+    if (a != slowest) axis_[g++] = a;
+  axis_[2] = slowest;
+  for (int g = 0; g < 3; ++g) {
+    lo_[g] = lo[axis_[g]];
+    cell_[g] = width[axis_[g]];
+    dims_[g] = dims[axis_[g]];
   }
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   cell_of_.resize(n);

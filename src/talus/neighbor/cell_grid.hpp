@@ -2,6 +2,13 @@
 // A uniform grid of cells over the particles' bounding box, filled by a counting sort. It
 // serves the neighbour search (cells at least one cut-off wide) and the re-ordering of the
 // particles in cell order for memory locality.
+//
+// The cells are numbered along the grid's axes 0 (fastest), 1 and 2 (slowest), which are the
+// world's axes with the one of most cells last: a cell's neighbours along the slowest axis
+// are then the fewest cells away in the numbering (a chute's beads in slabs across it, a flat
+// bed's in columns), so that in cell order a particle's partners lie nearer it in memory, and
+// a split of the particles in two for two threads cuts the cloud across its longest side,
+// where the fewest partners fall on either side of the cut.
 
 #include <cstdint>
 #include <vector>
@@ -19,21 +26,27 @@ class CellGrid {
   // it), with cells of at least min_cell; elsewhere the particles' bounding box.
   void build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box = {});
 
-  int coord(const core::Vec3& x, int a) const {
+  // The world axis (0 x, 1 y, 2 z) of grid axis g.
+  int axis(int g) const { return axis_[g]; }
+  // The cell coordinate of x along grid axis g.
+  int coord(const core::Vec3& x, int g) const {
     // Clamped before the conversion: a position far outside (or not a number) has no int.
-    const double c = (x[a] - lo_[a]) / cell_[a];
+    const double c = (x[axis_[g]] - lo_[g]) / cell_[g];
     if (!(c >= 0.0)) return 0;
-    return c >= dims_[a] ? dims_[a] - 1 : static_cast<int>(c);
+    return c >= dims_[g] ? dims_[g] - 1 : static_cast<int>(c);
   }
-  std::size_t index(int cx, int cy, int cz) const {
-    return (static_cast<std::size_t>(cz) * dims_[1] + cy) * dims_[0] + cx;
+  // The cell at coordinates c0, c1, c2 along grid axes 0, 1, 2.
+  std::size_t index(int c0, int c1, int c2) const {
+    return (static_cast<std::size_t>(c2) * dims_[1] + c1) * dims_[0] + c0;
   }
-  int dim(int a) const { return dims_[a]; }
+  int dim(int g) const { return dims_[g]; }  // cells along grid axis g
   // Particles of cell c: items()[start()[c] .. start()[c + 1]), in slot order.
   const std::vector<std::uint32_t>& start() const { return start_; }
   const std::vector<std::uint32_t>& items() const { return items_; }
 
  private:
+  // By grid axis.
+  int axis_[3] = {0, 1, 2};
   core::Vec3 lo_;
   core::Vec3 cell_{1.0, 1.0, 1.0};
   int dims_[3] = {1, 1, 1};

@@ -35,9 +35,10 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   // at least one cut-off wide.
   const double reach = cutoff(p, skin);
   grid_.build(p, reach, box);
-  for (int a = 0; a < 3; ++a) {
+  for (int g = 0; g < 3; ++g) {
     // With fewer than 3 cells a neighbour cell would be visited twice through the period.
-    if (box.periodic[a] && grid_.dim(a) < 3)
+    const int a = grid_.axis(g);
+    if (box.periodic[a] && grid_.dim(g) < 3)
       throw core::SimulationError(
           fmt::format("the periodic box is {:.4g} m along axis {}, less than 3 cut-offs "
                       "({:.4g} m each)",
@@ -52,7 +53,10 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   // slots start[c] .. start[c + 1] themselves.
   bool cell_order = true;
   for (std::size_t k = 0; k < n && cell_order; ++k) cell_order = items[k] == k;
-  const int nx = grid_.dim(0);
+  // Along the grid's axes (CellGrid: 0 the fastest), with their periods.
+  const int n0 = grid_.dim(0);
+  const bool periodic[3] = {box.periodic[grid_.axis(0)], box.periodic[grid_.axis(1)],
+                            box.periodic[grid_.axis(2)]};
   // Rows are independent: each thread finds those of a contiguous block of particles into
   // its own buffer, and once all are found puts its block in place after the blocks before
   // it, so the list is the same for any thread count. Each thread writes only its own block's
@@ -103,30 +107,30 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
       if (own != runs_of) {
         runs_of = own;
         n_runs = 0;
-        // The 27 cells around as 9 rows along x, wrapped through the period where an
-        // axis is periodic. Cells next to each other along x are next to each other in the
-        // grid, so a row's cells hold one contiguous run of candidates (split where x
-        // wraps).
-        for (int dz = -1; dz <= 1; ++dz) {
-          for (int dy = -1; dy <= 1; ++dy) {
-            int cell[3] = {0, c[1] + dy, c[2] + dz}, shift[3] = {0, 0, 0};
+        // The 27 cells around as 9 rows along grid axis 0, wrapped through the period
+        // where an axis is periodic. Cells next to each other along axis 0 are next to each
+        // other in the grid, so a row's cells hold one contiguous run of candidates (split
+        // where the row wraps).
+        for (int d2 = -1; d2 <= 1; ++d2) {
+          for (int d1 = -1; d1 <= 1; ++d1) {
+            int cell[3] = {0, c[1] + d1, c[2] + d2}, shift[3] = {0, 0, 0};
             bool inside = true;
-            for (int a = 1; a < 3; ++a) {
-              if (cell[a] < 0 || cell[a] >= grid_.dim(a)) {
-                if (!box.periodic[a]) inside = false;
-                shift[a] = cell[a] < 0 ? -1 : 1;
-                cell[a] -= shift[a] * grid_.dim(a);
+            for (int g = 1; g < 3; ++g) {
+              if (cell[g] < 0 || cell[g] >= grid_.dim(g)) {
+                if (!periodic[g]) inside = false;
+                shift[g] = cell[g] < 0 ? -1 : 1;
+                cell[g] -= shift[g] * grid_.dim(g);
               }
             }
             if (!inside) continue;
             const std::size_t row = grid_.index(0, cell[1], cell[2]);
-            // Cells [xa, xb] of the row without a shift along x, and the wrapped ones.
-            const int xa = std::max(c[0] - 1, 0), xb = std::min(c[0] + 1, nx - 1);
+            // Cells [c_lo, c_hi] of the row without a shift along it, and the wrapped ones.
+            const int c_lo = std::max(c[0] - 1, 0), c_hi = std::min(c[0] + 1, n0 - 1);
             struct Run {
-              int a, b, sx;
-            } runs[3] = {{xa, xb, 0}, {nx - 1, nx - 1, -1}, {0, 0, 1}};
-            const bool wrap_lo = c[0] == 0 && box.periodic[0];
-            const bool wrap_hi = c[0] == nx - 1 && box.periodic[0];
+              int a, b, shift;
+            } runs[3] = {{c_lo, c_hi, 0}, {n0 - 1, n0 - 1, -1}, {0, 0, 1}};
+            const bool wrap_lo = c[0] == 0 && periodic[0];
+            const bool wrap_hi = c[0] == n0 - 1 && periodic[0];
             for (int r = 0; r < 3; ++r) {
               if ((r == 1 && !wrap_lo) || (r == 2 && !wrap_hi)) continue;
               std::size_t ca = row + runs[r].a;
@@ -135,8 +139,13 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
                 if (cb < own) continue;
                 ca = std::max(ca, own);
               }
+              // The image shift by world axis.
+              int by_axis[3];
+              by_axis[grid_.axis(0)] = runs[r].shift;
+              by_axis[grid_.axis(1)] = shift[1];
+              by_axis[grid_.axis(2)] = shift[2];
               cell_runs[n_runs++] = {ca, cb,
-                                     PeriodicBox::image_code(runs[r].sx, shift[1], shift[2])};
+                                     PeriodicBox::image_code(by_axis[0], by_axis[1], by_axis[2])};
             }
           }
         }

@@ -167,8 +167,9 @@ void put(double* x, double* y, double* z, std::size_t l, const Vec3& a) {
 // The law on lanes [0, m) of a run of pair or wall contacts: kinematics(l) gives a lane's
 // contact, emit(l, kin, force) takes its result, and its spring is updated in place. kSame:
 // every lane has the coefficients `same` (one material pair in the whole table, the usual
-// case), which the gather then need not copy into each lane.
-template <bool kSame, class L, class Kin, class Emit>
+// case), which the gather then need not copy into each lane. kRolling false: no lane has
+// rolling friction (the default), and no lane works out its zero rolling torque.
+template <bool kSame, bool kRolling, class L, class Kin, class Emit>
 [[gnu::always_inline]] inline void law_over_lanes(L& b, std::size_t m, double dt,
                                                   const state::PairCoefficients& same,
                                                   Kin&& kinematics, Emit&& emit) {
@@ -184,12 +185,12 @@ template <bool kSame, class L, class Kin, class Emit>
       c.rolling_friction = b.rolling[l];
     }
     Vec3 xi{b.sx[l], b.sy[l], b.sz[l]};
-    emit(l, kin, hertz_mindlin(c, kin, dt, xi));
+    emit(l, kin, hertz_mindlin<kRolling>(c, kin, dt, xi));
     put(b.sx, b.sy, b.sz, l, xi);
   }
 }
 
-template <bool kSame>
+template <bool kSame, bool kRolling>
 [[gnu::always_inline]] inline void law_loop(Lanes& b, std::size_t m, double dt, const LawOut& out,
                                             const state::PairCoefficients& same) {
   const auto kinematics = [&b](std::size_t l) {
@@ -217,7 +218,7 @@ template <bool kSame>
     put(out.tjx, out.tjy, out.tjz, l, tj);
     b.ratio[l] = kin.overlap / (2.0 * std::min(ri, rj));
   };
-  law_over_lanes<kSame>(b, m, dt, same, kinematics, emit);
+  law_over_lanes<kSame, kRolling>(b, m, dt, same, kinematics, emit);
 }
 
 // The law on lanes [0, m), compiled for each vector width (core/vector_clones.hpp). Each
@@ -225,10 +226,12 @@ template <bool kSame>
 TALUS_VECTOR_CLONES
 void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out,
                   const state::PairCoefficients* same) {
-  if (same)
-    law_loop<true>(b, m, dt, out, *same);
+  if (same && same->rolling_friction == 0.0)
+    law_loop<true, false>(b, m, dt, out, *same);
+  else if (same)
+    law_loop<true, true>(b, m, dt, out, *same);
   else
-    law_loop<false>(b, m, dt, out, {});
+    law_loop<false, true>(b, m, dt, out, {});
 }
 
 // The same for wall contacts: a wall is a partner of infinite radius and mass, at rest
@@ -246,7 +249,7 @@ struct WallLanes {
   double tx[kSize], ty[kSize], tz[kSize];  // out: torque on the sphere
 };
 
-template <bool kSame>
+template <bool kSame, bool kRolling>
 [[gnu::always_inline]] inline void wall_law_loop(WallLanes& b, std::size_t m, double dt,
                                                  const state::PairCoefficients& same) {
   const auto kinematics = [&b](std::size_t l) {
@@ -266,16 +269,18 @@ template <bool kSame>
     put(b.fx, b.fy, b.fz, l, f.force);
     put(b.tx, b.ty, b.tz, l, t);
   };
-  law_over_lanes<kSame>(b, m, dt, same, kinematics, emit);
+  law_over_lanes<kSame, kRolling>(b, m, dt, same, kinematics, emit);
 }
 
 TALUS_VECTOR_CLONES
 void wall_law_on_lanes(WallLanes& b, std::size_t m, double dt,
                        const state::PairCoefficients* same) {
-  if (same)
-    wall_law_loop<true>(b, m, dt, *same);
+  if (same && same->rolling_friction == 0.0)
+    wall_law_loop<true, false>(b, m, dt, *same);
+  else if (same)
+    wall_law_loop<true, true>(b, m, dt, *same);
   else
-    wall_law_loop<false>(b, m, dt, {});
+    wall_law_loop<false, true>(b, m, dt, {});
 }
 
 // Pass 2, over a share's contacts: the contact law, a run of Lanes::kSize contacts at a

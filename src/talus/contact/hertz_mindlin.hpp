@@ -91,6 +91,9 @@ inline Vec3 rolling_resistance(const state::PairCoefficients& c, const Vec3& n, 
   return {rolls ? torque.x : 0.0, rolls ? torque.y : 0.0, rolls ? torque.z : 0.0};
 }
 
+// kRolling false: for coefficients known to have no rolling friction, whose rolling torque is
+// zero; the same result without the work of finding it (a square root and a division).
+template <bool kRolling = true>
 inline ContactForce hertz_mindlin(const state::PairCoefficients& c, const Kinematics& k, double dt,
                                   Vec3& xi) {
   const Vec3& n = k.normal;
@@ -106,7 +109,8 @@ inline ContactForce hertz_mindlin(const state::PairCoefficients& c, const Kinema
   out.normal_force = normal.force;
   out.force = ft - n * normal.force;
   out.n_cross_ft = core::cross(n, ft);
-  out.rolling_torque = rolling_resistance(c, n, k.w_rel, k.r_eff, normal.force);
+  if constexpr (kRolling)
+    out.rolling_torque = rolling_resistance(c, n, k.w_rel, k.r_eff, normal.force);
   return out;
 }
 

@@ -110,4 +110,29 @@ static void BM_KickDrift(benchmark::State& state) {
 }
 BENCHMARK(BM_KickDrift)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
+// Arithmetic alone on Arg(0) threads, each the same work on its own registers: 16 chains of
+// 50,000 dependent multiply-adds a thread and iteration (about 90 us, against the region's
+// 3 us), nothing shared, no memory. The time on 2 threads against 1 is what two threads lose
+// here to the cores themselves (one physical core shared as two, a lower clock with both
+// busy); what the dense case loses beyond that is its data crossing between the cores and
+// its waits.
+static void BM_ArithmeticOnEachCore(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  if (omp_get_num_procs() < threads) return state.SkipWithError("fewer cores than threads");
+  constexpr int kChains = 16;
+  constexpr int kLength = 50000;
+  for (auto _ : state) {
+#pragma omp parallel num_threads(threads)
+    {
+      double a[kChains];
+      for (int c = 0; c < kChains; ++c) a[c] = 1.0 + c;
+      for (int k = 0; k < kLength; ++k) {
+        for (int c = 0; c < kChains; ++c) a[c] = a[c] * 0.999999 + 1e-7;
+      }
+      benchmark::DoNotOptimize(a);
+    }
+  }
+}
+BENCHMARK(BM_ArithmeticOnEachCore)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK_MAIN();

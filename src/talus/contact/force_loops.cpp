@@ -397,13 +397,14 @@ void time_threads(std::span<const ContactShare> shares, std::vector<double>& uni
   }
 }
 
-// Where the next call's blocks of particles start, so that each thread takes as long: block
-// t holds a share of this call's work (its near pairs, and its contacts by kContactWeight) in
-// proportion to its thread's speed. Equal blocks of particles would not balance the threads:
-// the contacts are where the packing is dense (in space-filling-curve order, the bottom of a
-// bed first), and on a shared machine one core may run slower than the other for minutes.
-// The splits are particle indices, which the blocks are made of: a reorder or a removal in
-// between makes the split less even, never wrong, since any split gives the same forces.
+// Where the next call's blocks of particles start, so that each thread takes as long to the
+// barrier before the sums (pair_loop): block t holds a share of this call's work (its near
+// pairs, and its contacts by kContactWeight) in proportion to its thread's speed. Equal blocks of
+// particles would not balance the threads: the contacts are where the packing is dense (in
+// space-filling-curve order, the bottom of a bed first), and on a shared machine one core may run
+// slower than the other for minutes. The splits are particle indices, which the blocks are made of:
+// a reorder or a removal in between makes the split less even, never wrong, since any split gives
+// the same forces.
 void plan_blocks(const neighbor::VerletList& list, PairBuffer& buf, std::size_t blocks,
                  std::size_t n) {
   buf.next_start.clear();
@@ -489,13 +490,16 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
           find_contacts<kPeriodic, false, false>(p, list, xi, buf, shifts, lo, hi, own);
         own.max_ratio = apply_law<kPeriodic>(p, list, table, xi, dt, shifts, own);
         // Before the wait, not after it: the sums take the longer on the block with more
-        // particles, and the blocks are planned on the whole work.
+        // particles, and the blocks are planned on the work before the barrier.
         start_forces(p, lo, hi, gravity);
-        const double waits = omp_get_wtime();
+        // Timed up to the barrier, where the threads wait for each other: planned on the whole
+        // work, the blocks would even out the threads' totals while the later block, whose
+        // sums also take in the contacts of the blocks before it that reach into it, came to
+        // the barrier early and waited, and the other waited as long at the end (dense
+        // periodic case on 2 threads: the sums took 50 and 60 us a step).
+        own.busy = omp_get_wtime() - began;
 #pragma omp barrier
-        const double resumes = omp_get_wtime();
         sum_forces(p, list, shares.first(t), own, lo, hi);
-        own.busy = (waits - began) + (omp_get_wtime() - resumes);
       });
   if (all) {
     buf.near.clear();

@@ -47,7 +47,7 @@ struct alignas(64) ContactShare {
   std::array<std::vector<double>, 9> law;
   double max_ratio = 0.0;
   // The work done (in the units of the cost model in force_loops.cpp), and how long the
-  // thread took for it, not counting the wait for the others.
+  // thread took for it up to the barrier before the sums.
   std::size_t work = 0;
   double busy = 0.0;  // s
 };

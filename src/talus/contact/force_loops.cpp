@@ -325,12 +325,24 @@ double apply_law(const state::ParticleStore& p, const neighbor::VerletList& list
   return most;
 }
 
+// The results of the share's contacts that reach beyond its block (`cross`), packed for the
+// thread that sums their second particles.
+void pack_cross(const neighbor::VerletList& list, ContactShare& share) {
+  if (share.cross_results.size() < share.cross.size) share.cross_results.resize(share.cross.size);
+  for (std::size_t x = 0; x < share.cross.size; ++x) {
+    const std::size_t c = share.cross.data[x];
+    share.cross_results[x] = {list.second[share.pair.data[c]],
+                              {share.law[0][c], share.law[1][c], share.law[2][c]},
+                              {share.law[6][c], share.law[7][c], share.law[8][c]}};
+  }
+}
+
 // Pass 3, for particles [lo, hi), given every share of the blocks before this one: their
 // sums, in contact order, as one thread adding up the contacts one after the other would make
 // them. First what the contacts of earlier blocks give its particles (those contacts' second
-// particle is here: they are in the earlier shares' `cross`), then its own contacts. That is
-// contact order for every particle, since a pair's owner comes before its second particle,
-// and the contacts are in the order of their owners. The sums start from start_forces.
+// particle is here: they are in the earlier shares' `cross_results`), then its own contacts. That
+// is contact order for every particle, since a pair's owner comes before its second particle, and
+// the contacts are in the order of their owners. The sums start from start_forces.
 void sum_forces(state::ParticleStore& p, const neighbor::VerletList& list,
                 std::span<const ContactShare> earlier, const ContactShare& own, std::size_t lo,
                 std::size_t hi) {
@@ -350,11 +362,10 @@ void sum_forces(state::ParticleStore& p, const neighbor::VerletList& list,
   };
   for (const ContactShare& s : earlier) {
     for (std::size_t x = 0; x < s.cross.size; ++x) {
-      const std::size_t c = s.cross.data[x];
-      const std::uint32_t j = second[s.pair.data[c]];
-      if (j >= lo && j < hi) {
-        f[j] -= force(s, c);
-        tq[j] += torque_j(s, c);
+      const CrossResult& r = s.cross_results[x];
+      if (r.j >= lo && r.j < hi) {
+        f[r.j] -= r.force;
+        tq[r.j] += r.torque_j;
       }
     }
   }
@@ -489,6 +500,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
         else
           find_contacts<kPeriodic, false, false>(p, list, xi, buf, shifts, lo, hi, own);
         own.max_ratio = apply_law<kPeriodic>(p, list, table, xi, dt, shifts, own);
+        pack_cross(list, own);
         // Before the wait, not after it: the sums take the longer on the block with more
         // particles, and the blocks are planned on the work before the barrier.
         start_forces(p, lo, hi, gravity);

@@ -38,10 +38,23 @@ struct ScratchRow {
 // One thread's share of the pair loop: the contacts owned by its block of particles, and the
 // law's results for them. Aligned to a cache line, so that threads filling their shares do
 // not share a line.
+// What a contact whose second particle lies beyond its block gives that particle, for the
+// thread that sums it.
+struct CrossResult {
+  std::uint32_t j = 0;  // the second particle
+  Vec3 force;           // on i (j gets minus it)
+  Vec3 torque_j;
+};
+
 struct alignas(64) ContactShare {
   ScratchRow pair;   // per contact: the listed pair, in list order
   ScratchRow cross;  // the contacts (positions in `pair`) whose second particle is beyond the block
-  ScratchRow near;   // on a pass over every pair: the near pairs found
+  // Their results, in the same order, one after the other: the thread that sums them reads
+  // them from the other core as one stream, not scattered over the law's arrays (dense
+  // periodic case on 2 threads: that thread's sums took 1.30-1.34 times the other's, packed
+  // 1.13-1.22 times).
+  std::vector<CrossResult> cross_results;
+  ScratchRow near;  // on a pass over every pair: the near pairs found
   // Per contact: the force on i, the torque on i, the torque on j, one array per component
   // (the law writes them a vector register at a time); room kept between steps.
   std::array<std::vector<double>, 9> law;

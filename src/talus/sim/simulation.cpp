@@ -70,7 +70,12 @@ void Simulation::rebuild_neighbors() {
   save_pair_springs();
   saved_walls_.save(wall_cand_.key, wall_xi_);
   if (settings_.box.any()) {
-    for (Vec3& x : particles_.x) x = settings_.box.wrap(x);
+    // On the threads' halves, as the kick leaves the positions in their cores' caches.
+    core::in_blocks(particles_.size(), core::team_for(particles_.size(), 4096),
+                    [&](std::size_t, std::size_t lo, std::size_t hi) {
+                      for (std::size_t i = lo; i < hi; ++i)
+                        particles_.x[i] = settings_.box.wrap(particles_.x[i]);
+                    });
   }
   if (settings_.reorder_every > 0 && list_.builds() % settings_.reorder_every == 0)
     reorder_particles();

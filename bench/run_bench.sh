@@ -58,13 +58,17 @@ if [ -f ../shared/bench/dense-periodic-initial.dump.gz ]; then
   case_run dense-periodic bench/dense-periodic.toml 1
   case_run dense-periodic bench/dense-periodic.toml 2
   # Parallel efficiency: the time on 1 thread over twice the time on 2, from the timed steps
-  # (the phases), beside what a stand-alone kick and drift gets (BM_KickDrift, below).
+  # (the phases) of the two runs, which ran minutes apart on a machine whose speed moves; and
+  # from one run switching between 1 and 2 threads every 50 steps (talus_scaling_bench),
+  # which compares the thread counts on the same machine. Beside them, what the machine
+  # itself allows: BM_KickDrift and BM_ArithmeticOnEachCore, below.
   /usr/bin/python3 - out/bench/dense-periodic-1/summary.json out/bench/dense-periodic-2/summary.json <<'PY'
 import json, sys
 t1, t2 = (sum(json.load(open(p))["phase_seconds"].values()) for p in sys.argv[1:3])
 print(f"dense-periodic on 2 threads: {t1 / t2:.2f}x, parallel efficiency {100 * t1 / (2 * t2):.0f} % "
-      f"(timed steps {t1:.1f} s and {t2:.1f} s)")
+      f"(timed steps {t1:.1f} s and {t2:.1f} s, in two runs)")
 PY
+  build/release/bench/talus_scaling_bench bench/dense-periodic.toml 6000 50
 else
   echo "dense-periodic skipped: ../shared/bench/dense-periodic-initial.dump.gz not found"
 fi

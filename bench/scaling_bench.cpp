@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
     // up or slowing down over a pair favours neither. The step after a switch (the other
     // thread woken, the blocks planned afresh) is not timed.
     std::vector<double> t1, t2, ratio;
+    // Per phase and thread count (index 1 or 2), the seconds of the timed steps.
+    constexpr std::size_t kPhases = talus::sim::kPhaseNames.size();
+    double phase[3][kPhases] = {};
     const int pairs = steps / (2 * segment);
     for (int k = 0; k < pairs; ++k) {
       double t[3] = {0.0, 0.0, 0.0};
@@ -61,9 +64,14 @@ int main(int argc, char** argv) {
         const int threads = (k + half) % 2 == 0 ? 1 : 2;
         omp_set_num_threads(threads);
         s.step();
+        const talus::sim::PhaseTimes before = s.phase_times();
         const auto a = std::chrono::steady_clock::now();
         for (int n = 1; n < segment; ++n) s.step();
         t[threads] = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+        for (std::size_t q = 0; q < kPhases; ++q) {
+          const auto ph = static_cast<talus::sim::Phase>(q);
+          phase[threads][q] += s.phase_times().seconds(ph) - before.seconds(ph);
+        }
       }
       t1.push_back(t[1]);
       t2.push_back(t[2]);
@@ -86,6 +94,12 @@ int main(int argc, char** argv) {
         "quartiles {:.0f}-{:.0f} %\n",
         100.0 * sum1 / (2.0 * sum2), 100.0 * quantile(ratio, 0.5), 100.0 * quantile(ratio, 0.25),
         100.0 * quantile(ratio, 0.75));
+    for (std::size_t q = 0; q < kPhases; ++q) {
+      if (phase[1][q] < 1e-3 * sum1) continue;  // a phase of no weight here
+      fmt::print("  {:<12} {:7.1f} us a step on 1 thread, {:7.1f} on 2: {:.0f} %\n",
+                 talus::sim::kPhaseNames[q], 1e6 * phase[1][q] / per_step,
+                 1e6 * phase[2][q] / per_step, 100.0 * phase[1][q] / (2.0 * phase[2][q]));
+    }
   } catch (const std::exception& e) {
     fmt::print(stderr, "talus_scaling_bench: {}\n", e.what());
     return 1;

@@ -35,9 +35,6 @@ struct ScratchRow {
   }
 };
 
-// One thread's share of the pair loop: the contacts owned by its block of particles, and the
-// law's results for them. Aligned to a cache line, so that threads filling their shares do
-// not share a line.
 // What a contact whose second particle lies beyond its block gives that particle, for the
 // thread that sums it.
 struct CrossResult {
@@ -46,6 +43,9 @@ struct CrossResult {
   Vec3 torque_j;
 };
 
+// One thread's share of the pair loop: the contacts owned by its block of particles, and the
+// law's results for them. Aligned to a cache line, so that threads filling their shares do
+// not share a line.
 struct alignas(64) ContactShare {
   ScratchRow pair;   // per contact: the listed pair, in list order
   ScratchRow cross;  // the contacts (positions in `pair`) whose second particle is beyond the block

@@ -71,7 +71,8 @@ void Simulation::rebuild_neighbors() {
   saved_walls_.save(wall_cand_.key, wall_xi_);
   if (settings_.box.any()) {
     // On the threads' halves, as the kick leaves the positions in their cores' caches.
-    core::in_blocks(particles_.size(), core::team_for(particles_.size(), 4096),
+    core::in_blocks(particles_.size(),
+                    core::team_for(particles_.size(), neighbor::kParallelBuildMin),
                     [&](std::size_t, std::size_t lo, std::size_t hi) {
                       for (std::size_t i = lo; i < hi; ++i)
                         particles_.x[i] = settings_.box.wrap(particles_.x[i]);

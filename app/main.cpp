@@ -7,13 +7,13 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "talus/chute/chute_output.hpp"
+#include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
 #include "talus/core/stop_signal.hpp"
 #include "talus/core/version.hpp"
-#include "talus/io/case_file.hpp"
-#include "talus/io/check_report.hpp"
-#include "talus/io/chute_output.hpp"
-#include "talus/sim/run_case.hpp"
+#include "talus/run/check_report.hpp"
+#include "talus/run/run_case.hpp"
 #include "talus/sweep/sweep.hpp"
 
 namespace {
@@ -30,18 +30,18 @@ int run(const std::string& case_file, std::string out, const std::string& resume
           "--resume", 0, "--resume DIR writes into DIR: leave --out out or give the same");
     out = resume;
   }
-  const talus::io::Case c = talus::io::load_case(case_file, sets);
+  const talus::config::Case c = talus::config::load_case(case_file, sets);
   for (const std::string& w : c.warnings) fmt::print(stderr, "warning: {}\n", w);
-  talus::sim::RunOptions opt;
+  talus::run::RunOptions opt;
   opt.out_dir = out.empty() ? std::filesystem::path("out") / std::filesystem::path(case_file).stem()
                             : std::filesystem::path(out);
   opt.threads = threads;
   opt.progress = !quiet && isatty(fileno(stderr));
   opt.figures = figures;
   opt.resume = !resume.empty();
-  const talus::sim::CaseResult r = talus::sim::run_case(c, opt);
+  const talus::run::CaseResult r = talus::run::run_case(c, opt);
   if (!quiet) {
-    if (c.chute) fmt::print("{}\n", talus::io::chute_report(r.summary));
+    if (c.chute) fmt::print("{}\n", talus::chute::chute_report(r.summary));
     if (!r.figures.empty()) fmt::print("{}\n", r.figures);
     fmt::print(
         "{}: {} steps to t = {:.6g} s in {:.3g} s wall time, {:.3g} particle-steps/s "
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
       return what.rfind("figures in", 0) == 0 ? 0 : 3;
     }
     if (check_cmd->parsed()) {
-      fmt::print("{}", talus::io::check_report(talus::io::load_case(case_file, sets)));
+      fmt::print("{}", talus::run::check_report(talus::config::load_case(case_file, sets)));
       return 0;
     }
   } catch (const talus::core::InputError& e) {

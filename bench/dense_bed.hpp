@@ -6,13 +6,13 @@
 #include <random>
 #include <vector>
 
-#include "talus/sim/simulation.hpp"
+#include "talus/engine/simulation.hpp"
 
 namespace talus::bench {
 
-inline sim::Simulation dense_bed(int per_side = 16, int layers = 40, int settle_steps = 20000) {
+inline engine::Simulation dense_bed(int per_side = 16, int layers = 40, int settle_steps = 20000) {
   const double spacing = 0.00305, side = per_side * spacing;
-  state::PairTable table({state::Material{"glass", 2500.0, 5e6, 0.45}});
+  contact::PairTable table({state::Material{"glass", 2500.0, 5e6, 0.45}});
   table.set(0, 0, {0.9, 0.3, 0.0});
   std::vector<geometry::Wall> walls;
   auto add_plane = [&](core::Vec3 p, core::Vec3 n) {
@@ -25,14 +25,14 @@ inline sim::Simulation dense_bed(int per_side = 16, int layers = 40, int settle_
   add_plane({side, 0, 0}, {-1, 0, 0});
   add_plane({0, 0, 0}, {0, 1, 0});
   add_plane({0, side, 0}, {0, -1, 0});
-  sim::Simulation s(std::move(table), std::move(walls),
-                    sim::Settings{.time_step = 1e-5,
-                                  .gravity = {0, 0, -9.81},
-                                  .skin = 0.0006,
-                                  .max_overlap = 0.2,
-                                  .box = {},
-                                  .domain_lo = {},
-                                  .domain_hi = {}});
+  engine::Simulation s(std::move(table), std::move(walls),
+                       engine::Settings{.time_step = 1e-5,
+                                        .gravity = {0, 0, -9.81},
+                                        .skin = 0.0006,
+                                        .max_overlap = 0.2,
+                                        .box = {},
+                                        .domain_lo = {},
+                                        .domain_hi = {}});
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int k = 0; k < layers; ++k)

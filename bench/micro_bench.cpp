@@ -13,7 +13,7 @@
 using namespace talus;
 
 static void BM_HertzMindlinContact(benchmark::State& state) {
-  state::PairTable table({state::Material{"glass", 2500.0, 5e6, 0.45}});
+  contact::PairTable table({state::Material{"glass", 2500.0, 5e6, 0.45}});
   table.set(0, 0, {0.9, 0.3, 0.0});
   contact::Kinematics k;
   k.overlap = 1e-5;
@@ -34,7 +34,7 @@ static void BM_HertzMindlinContact(benchmark::State& state) {
 BENCHMARK(BM_HertzMindlinContact);
 
 static void BM_NeighborBuild(benchmark::State& state) {
-  sim::Simulation s = bench::dense_bed(16, 40, 0);
+  engine::Simulation s = bench::dense_bed(16, 40, 0);
   neighbor::VerletList list;
   for (auto _ : state) {
     list.build(s.particles(), 0.0006);
@@ -45,7 +45,7 @@ static void BM_NeighborBuild(benchmark::State& state) {
 BENCHMARK(BM_NeighborBuild)->Unit(benchmark::kMillisecond);
 
 static void BM_DenseBedStep(benchmark::State& state) {
-  sim::Simulation s = bench::dense_bed();
+  engine::Simulation s = bench::dense_bed();
   for (auto _ : state) s.step();
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(s.particles().size()));
 }

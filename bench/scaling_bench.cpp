@@ -15,8 +15,8 @@
 #include <exception>
 #include <vector>
 
-#include "talus/io/case_file.hpp"
-#include "talus/sim/run_case.hpp"
+#include "talus/config/case_file.hpp"
+#include "talus/run/run_case.hpp"
 
 namespace {
 
@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    const talus::io::Case c = talus::io::load_case(argv[1]);
-    talus::sim::Simulation s = talus::sim::build_simulation(c);
+    const talus::config::Case c = talus::config::load_case(argv[1]);
+    talus::engine::Simulation s = talus::run::build_simulation(c);
     omp_set_num_threads(2);
     for (int n = 0; n < warmup; ++n) s.step();
     // Pairs of stretches, 1 then 2 threads and 2 then 1 in turn, so that a machine speeding
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     // thread woken, the blocks planned afresh) is not timed.
     std::vector<double> t1, t2, ratio;
     // Per phase and thread count (index 1 or 2), the seconds of the timed steps.
-    constexpr std::size_t kPhases = talus::sim::kPhaseNames.size();
+    constexpr std::size_t kPhases = talus::engine::kPhaseNames.size();
     double phase[3][kPhases] = {};
     const int pairs = steps / (2 * segment);
     for (int k = 0; k < pairs; ++k) {
@@ -64,12 +64,12 @@ int main(int argc, char** argv) {
         const int threads = (k + half) % 2 == 0 ? 1 : 2;
         omp_set_num_threads(threads);
         s.step();
-        const talus::sim::PhaseTimes before = s.phase_times();
+        const talus::engine::PhaseTimes before = s.phase_times();
         const auto a = std::chrono::steady_clock::now();
         for (int n = 1; n < segment; ++n) s.step();
         t[threads] = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
         for (std::size_t q = 0; q < kPhases; ++q) {
-          const auto ph = static_cast<talus::sim::Phase>(q);
+          const auto ph = static_cast<talus::engine::Phase>(q);
           phase[threads][q] += s.phase_times().seconds(ph) - before.seconds(ph);
         }
       }
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     for (std::size_t q = 0; q < kPhases; ++q) {
       if (phase[1][q] < 1e-3 * sum1) continue;  // a phase of no weight here
       fmt::print("  {:<12} {:7.1f} us a step on 1 thread, {:7.1f} on 2: {:.0f} %\n",
-                 talus::sim::kPhaseNames[q], 1e6 * phase[1][q] / per_step,
+                 talus::engine::kPhaseNames[q], 1e6 * phase[1][q] / per_step,
                  1e6 * phase[2][q] / per_step, 100.0 * phase[1][q] / (2.0 * phase[2][q]));
     }
   } catch (const std::exception& e) {

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "talus/geometry/chute.hpp"
-#include "talus/io/case_file.hpp"
+#include "talus/config/case_file.hpp"
 
 namespace talus_fuzz {
 
@@ -41,8 +41,8 @@ normal = [0.0, 0.0, 1.0]
 material = "glass"
 )";
 
-inline const talus::io::Case& fuzz_case() {
-  static const talus::io::Case c = talus::io::parse_case(kCase, "fuzz-checkpoint.toml");
+inline const talus::config::Case& fuzz_case() {
+  static const talus::config::Case c = talus::config::parse_case(kCase, "fuzz-checkpoint.toml");
   return c;
 }
 

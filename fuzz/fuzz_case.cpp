@@ -6,12 +6,12 @@
 #include <string>
 
 #include "talus/core/error.hpp"
-#include "talus/io/case_file.hpp"
+#include "talus/config/case_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    (void)talus::io::parse_case(text, "fuzz.toml");
+    (void)talus::config::parse_case(text, "fuzz.toml");
   } catch (const talus::core::InputError&) {
   }
   return 0;

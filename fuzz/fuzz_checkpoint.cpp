@@ -15,12 +15,12 @@
 #include "checkpoint_setup.hpp"
 #include "talus/core/error.hpp"
 #include "talus/geometry/chute.hpp"
-#include "talus/insert/exit_removal.hpp"
-#include "talus/io/case_file.hpp"
+#include "talus/chute/exit_removal.hpp"
+#include "talus/config/case_file.hpp"
 #include "talus/io/checkpoint_file.hpp"
-#include "talus/io/vtk_writer.hpp"
-#include "talus/measure/section_monitor.hpp"
-#include "talus/sim/simulation.hpp"
+#include "talus/output/vtk_writer.hpp"
+#include "talus/chute/section_monitor.hpp"
+#include "talus/engine/simulation.hpp"
 
 using talus_fuzz::fuzz_case;
 using talus_fuzz::fuzz_chute;
@@ -35,11 +35,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     return 0;
   }
-  const talus::io::Case& c = fuzz_case();
-  talus::sim::Simulation sim(c.table, c.walls, c.settings);
-  talus::insert::ExitRemoval exit(fuzz_chute());
-  talus::measure::SectionMonitor monitor(talus::sim::MonitorSpec{}, 2, 0);
-  talus::io::VtkWriter vtk(std::filesystem::temp_directory_path() / "talus-fuzz-vtk", 1000);
+  const talus::config::Case& c = fuzz_case();
+  talus::engine::Simulation sim(c.table, c.walls, c.settings);
+  talus::chute::ExitRemoval exit(fuzz_chute());
+  talus::chute::SectionMonitor monitor(talus::chute::MonitorSpec{}, 2, 0);
+  talus::output::VtkWriter vtk(std::filesystem::temp_directory_path() / "talus-fuzz-vtk", 1000);
   try {
     talus::core::ArchiveReader in(bytes);
     sim.restore(in);

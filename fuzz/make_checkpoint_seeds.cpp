@@ -9,11 +9,11 @@
 #include <fstream>
 
 #include "checkpoint_setup.hpp"
-#include "talus/insert/exit_removal.hpp"
+#include "talus/chute/exit_removal.hpp"
 #include "talus/io/checkpoint_file.hpp"
-#include "talus/io/vtk_writer.hpp"
-#include "talus/measure/section_monitor.hpp"
-#include "talus/sim/simulation.hpp"
+#include "talus/output/vtk_writer.hpp"
+#include "talus/chute/section_monitor.hpp"
+#include "talus/engine/simulation.hpp"
 
 namespace {
 
@@ -32,13 +32,13 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path dir = argv[1];
   std::filesystem::create_directories(dir);
-  const talus::io::Case& c = talus_fuzz::fuzz_case();
-  talus::sim::Simulation sim(c.table, c.walls, c.settings);
+  const talus::config::Case& c = talus_fuzz::fuzz_case();
+  talus::engine::Simulation sim(c.table, c.walls, c.settings);
   for (const auto& p : c.particles) sim.add_particle(p);
-  talus::insert::ExitRemoval exit(talus_fuzz::fuzz_chute());
-  talus::measure::SectionMonitor monitor(talus::sim::MonitorSpec{0.1, 0.02, 0.001}, 2, 0);
+  talus::chute::ExitRemoval exit(talus_fuzz::fuzz_chute());
+  talus::chute::SectionMonitor monitor(talus::chute::MonitorSpec{0.1, 0.02, 0.001}, 2, 0);
   monitor.set_release_time(0.0);
-  talus::io::VtkWriter vtk(std::filesystem::temp_directory_path() / "talus-fuzz-vtk", 1000);
+  talus::output::VtkWriter vtk(std::filesystem::temp_directory_path() / "talus-fuzz-vtk", 1000);
   for (int stage = 0; stage < 3; ++stage) {
     for (int k = 0; k < 1500; ++k) {
       sim.step();

@@ -68,6 +68,8 @@ endif()
 add_test(NAME cli.checkpoint_resume
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_resume.py ${TALUS_BIN}
           ${CMAKE_CURRENT_BINARY_DIR}/resume ${TALUS_RESUME_SIZE})
+add_test(NAME style.layers
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/style/check_layers.py ${PROJECT_SOURCE_DIR}/src/talus)
 add_test(NAME style.clang_format
   COMMAND make -s -C ${PROJECT_SOURCE_DIR} format-check)
 # ctest runs tests side by side: one OpenMP thread each keeps the cores from being oversubscribed.

@@ -3,32 +3,32 @@
 
 #include <vector>
 
-#include "talus/sim/simulation.hpp"
-#include "talus/state/pair_table.hpp"
+#include "talus/contact/pair_table.hpp"
+#include "talus/engine/simulation.hpp"
 
 namespace talus::test {
 
 inline state::Material glass() { return {"glass", 2500.0, 5e6, 0.45}; }
 
 // A table with one material (glass) and the given pair properties.
-inline state::PairTable glass_table(double restitution, double friction,
-                                    double rolling_friction = 0.0) {
-  state::PairTable t({glass()});
+inline contact::PairTable glass_table(double restitution, double friction,
+                                      double rolling_friction = 0.0) {
+  contact::PairTable t({glass()});
   t.set(0, 0, {restitution, friction, rolling_friction});
   return t;
 }
 
-inline sim::Settings settings(double dt, core::Vec3 gravity, double skin) {
-  sim::Settings s;
+inline engine::Settings settings(double dt, core::Vec3 gravity, double skin) {
+  engine::Settings s;
   s.time_step = dt;
   s.gravity = gravity;
   s.skin = skin;
   return s;
 }
 
-inline sim::Simulation make_sim(state::PairTable table, std::vector<geometry::Wall> walls,
-                                double dt, core::Vec3 gravity = {}, double skin = 2e-4) {
-  return sim::Simulation(std::move(table), std::move(walls), settings(dt, gravity, skin));
+inline engine::Simulation make_sim(contact::PairTable table, std::vector<geometry::Wall> walls,
+                                   double dt, core::Vec3 gravity = {}, double skin = 2e-4) {
+  return engine::Simulation(std::move(table), std::move(walls), settings(dt, gravity, skin));
 }
 
 inline geometry::Wall floor_wall(double z = 0.0) {

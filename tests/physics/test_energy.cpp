@@ -19,7 +19,7 @@ using core::Vec3;
 
 namespace {
 
-double kinetic(const sim::Simulation& s) {
+double kinetic(const engine::Simulation& s) {
   const auto& p = s.particles();
   double k = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -28,7 +28,7 @@ double kinetic(const sim::Simulation& s) {
   return k;
 }
 
-double elastic(const sim::Simulation& s) {
+double elastic(const engine::Simulation& s) {
   const auto& p = s.particles();
   const double y = s.pair_table()(0, 0).youngs_eff;
   double u = 0.0;

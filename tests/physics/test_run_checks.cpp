@@ -8,15 +8,15 @@
 #include <limits>
 
 #include "support.hpp"
+#include "talus/chute/exit_removal.hpp"
 #include "talus/core/error.hpp"
 #include "talus/geometry/chute.hpp"
-#include "talus/insert/exit_removal.hpp"
 
 using namespace talus;
 
 namespace {
 
-std::string run_until_error(sim::Simulation& s, int steps) {
+std::string run_until_error(engine::Simulation& s, int steps) {
   try {
     for (int n = 0; n < steps; ++n) s.step();
   } catch (const core::SimulationError& e) {
@@ -65,8 +65,8 @@ TEST(RunChecks, TheBadParticleIsFoundAmongMany) {
     auto settings = test::settings(1e-5, {}, 2e-4);
     settings.domain_lo = {-1.0, -1.0, -1.0};
     settings.domain_hi = {1.0, 1.0, 1.0};
-    sim::Simulation nan(test::glass_table(0.9, 0.3), {}, settings);
-    sim::Simulation out(test::glass_table(0.9, 0.3), {}, settings);
+    engine::Simulation nan(test::glass_table(0.9, 0.3), {}, settings);
+    engine::Simulation out(test::glass_table(0.9, 0.3), {}, settings);
     for (std::uint32_t k = 0; k < 11; ++k) {
       const double x = 0.01 * k;
       const double v = k == bad ? std::numeric_limits<double>::quiet_NaN() : 0.0;
@@ -96,7 +96,7 @@ TEST(RunChecks, AParticleLeavingTheDomainIsCaught) {
   auto settings = test::settings(1e-5, {}, 2e-4);
   settings.domain_lo = {-0.1, -0.1, -0.1};
   settings.domain_hi = {0.1, 0.1, 0.1};
-  sim::Simulation s(test::glass_table(0.9, 0.3), {}, settings);
+  engine::Simulation s(test::glass_table(0.9, 0.3), {}, settings);
   s.add_particle({0, 0, 0.001, {0.09, 0, 0}, {5.0, 0, 0}, {}});
   const std::string msg = run_until_error(s, 1000);
   EXPECT_NE(msg.find("particle 0 left the domain"), std::string::npos) << msg;
@@ -115,10 +115,10 @@ TEST(RunChecks, ATunnellingBeadStopsAChuteRun) {
   const geometry::Chute chute(spec);
   // No walls in the simulation: the classification alone is under test (the wall's own
   // overlap check would stop a bead that deep in it first).
-  sim::Simulation s(test::glass_table(0.9, 0.3), {}, test::settings(1e-5, {}, 2e-4));
+  engine::Simulation s(test::glass_table(0.9, 0.3), {}, test::settings(1e-5, {}, 2e-4));
   // Below the chute's wall: through it.
   s.add_particle({0, 0, 0.001, {0.3, 0.0, -0.01}, {0, 0, -1.0}, {}});
-  insert::ExitRemoval exit(chute);
+  chute::ExitRemoval exit(chute);
   s.step();
   try {
     exit.update(s);
@@ -129,9 +129,9 @@ TEST(RunChecks, ATunnellingBeadStopsAChuteRun) {
         << e.what();
   }
   // Over the rim is a bounce, counted, not an error.
-  sim::Simulation s2(test::glass_table(0.9, 0.3), {}, test::settings(1e-5, {}, 2e-4));
+  engine::Simulation s2(test::glass_table(0.9, 0.3), {}, test::settings(1e-5, {}, 2e-4));
   s2.add_particle({0, 0, 0.001, {0.3, 0.06, 0.05}, {}, {}});
-  insert::ExitRemoval exit2(chute);
+  chute::ExitRemoval exit2(chute);
   s2.step();
   exit2.update(s2);
   ASSERT_EQ(exit2.escapes().size(), 1u);

@@ -5,10 +5,10 @@
 
 #include <string>
 
+#include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
-#include "talus/io/case_file.hpp"
-#include "talus/io/check_report.hpp"
 #include "talus/io/toml_reader.hpp"
+#include "talus/run/check_report.hpp"
 
 using namespace talus;
 
@@ -64,7 +64,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 void expect_error(const std::string& text, std::initializer_list<std::string> parts, int line = -1,
                   const std::vector<std::string>& overrides = {}) {
   try {
-    io::parse_case(text, "case.toml", overrides);
+    config::parse_case(text, "case.toml", overrides);
     ADD_FAILURE() << "no error; expected one mentioning " << *parts.begin();
   } catch (const core::InputError& e) {
     const std::string msg = e.what();
@@ -79,7 +79,7 @@ void expect_error(const std::string& text, std::initializer_list<std::string> pa
 }  // namespace
 
 TEST(CaseFile, TheIssueExampleIsValid) {
-  const io::Case c = io::parse_case(kValid, "case.toml");
+  const config::Case c = config::parse_case(kValid, "case.toml");
   EXPECT_EQ(c.particles.size(), 2u);
   EXPECT_EQ(c.walls.size(), 1u);
   EXPECT_EQ(c.settings.time_step, 1e-6);
@@ -167,18 +167,18 @@ TEST(CaseFile, OverlappingParticlesNameBoth) {
 TEST(CaseFile, TimeStepTooLargeIsAnErrorAndLargeIsAWarning) {
   expect_error(replace(kValid, "time_step = 1e-6", "time_step = 1e-4"),
                {"simulation.time_step", "cannot resolve a contact"}, 2);
-  const io::Case c =
-      io::parse_case(replace(kValid, "time_step = 1e-6", "time_step = 3e-5"), "case.toml");
+  const config::Case c =
+      config::parse_case(replace(kValid, "time_step = 1e-6", "time_step = 3e-5"), "case.toml");
   ASSERT_FALSE(c.warnings.empty());
   EXPECT_NE(c.warnings[0].find("Rayleigh"), std::string::npos) << c.warnings[0];
-  EXPECT_TRUE(io::parse_case(kValid, "case.toml").warnings.empty());
+  EXPECT_TRUE(config::parse_case(kValid, "case.toml").warnings.empty());
 }
 
 TEST(CaseFile, PeriodicBox) {
   const std::string per =
       "end_time = 0.002\nperiodic = { axes = [\"x\", \"y\"], lo = [-0.05, -0.05, 0.0], hi = [0.05, "
       "0.05, 0.1] }";
-  const io::Case c = io::parse_case(replace(kValid, "end_time = 0.002", per), "case.toml");
+  const config::Case c = config::parse_case(replace(kValid, "end_time = 0.002", per), "case.toml");
   EXPECT_TRUE(c.settings.box.periodic[0] && c.settings.box.periodic[1] &&
               !c.settings.box.periodic[2]);
   EXPECT_EQ(c.settings.box.length(0), 0.1);
@@ -204,7 +204,7 @@ TEST(CaseFile, SyntaxErrorAndGarbage) {
 }
 
 TEST(CaseFile, OverridesApplyAndAreValidated) {
-  const io::Case c = io::parse_case(
+  const config::Case c = config::parse_case(
       kValid, "case.toml",
       {"simulation.end_time=0.01", "materials.0.density=2600", "walls.0.name=floor"});
   EXPECT_EQ(c.end_time, 0.01);
@@ -218,7 +218,7 @@ TEST(CaseFile, OverridesApplyAndAreValidated) {
 }
 
 TEST(CaseFile, CheckReportShowsDerivedQuantities) {
-  const std::string r = io::check_report(io::parse_case(kValid, "case.toml"));
+  const std::string r = run::check_report(config::parse_case(kValid, "case.toml"));
   EXPECT_NE(r.find("T_Rayleigh"), std::string::npos) << r;
   EXPECT_NE(r.find("0.0001259"), std::string::npos) << r;  // T_R of the 2 mm bead
   EXPECT_NE(r.find("2 particles"), std::string::npos) << r;
@@ -233,12 +233,12 @@ TEST(EditDistance, Basics) {
 
 TEST(CaseFile, DomainAndCheckpointKeys) {
   // The default domain: the particles' box with at least a metre of margin.
-  const io::Case c = io::parse_case(kValid, "case.toml");
+  const config::Case c = config::parse_case(kValid, "case.toml");
   EXPECT_DOUBLE_EQ(c.settings.domain_lo.x, -1.0);
   EXPECT_DOUBLE_EQ(c.settings.domain_hi.x, 1.01);
   const std::string domain =
       "gravity = [0.0, 0.0, -9.81]\ndomain = { lo = [-0.1, -0.1, -0.1], hi = ";
-  const io::Case d = io::parse_case(
+  const config::Case d = config::parse_case(
       replace(kValid, "gravity = [0.0, 0.0, -9.81]", domain + "[0.1, 0.1, 0.1] }"), "case.toml");
   EXPECT_DOUBLE_EQ(d.settings.domain_hi.z, 0.1);
   expect_error(replace(kValid, "gravity = [0.0, 0.0, -9.81]", domain + "[0.005, 0.1, 0.1] }"),

@@ -24,7 +24,7 @@ std::string decode_error(const std::string& bytes, const std::string& fingerprin
   return "";
 }
 
-sim::Simulation bed(std::uint32_t seed) {
+engine::Simulation bed(std::uint32_t seed) {
   std::vector<geometry::Wall> walls{test::floor_wall()};
   auto s = test::make_sim(test::glass_table(0.9, 0.3, 0.01), walls, 1e-5, {0.5, 0.0, -9.81}, 3e-4);
   std::mt19937 rng(seed);
@@ -76,13 +76,13 @@ TEST(Checkpoint, KeepsTheNewest) {
 }
 
 TEST(Checkpoint, ARestoredSimulationGoesOnBitForBit) {
-  sim::Simulation a = bed(5);
+  engine::Simulation a = bed(5);
   for (int n = 0; n < 10000; ++n) a.step();  // settled into a bed on the floor
   ASSERT_GT(a.contact_count(), 30u);
   core::ArchiveWriter w;
   a.save(w);
 
-  sim::Simulation b = bed(6);  // other positions: everything must come from the archive
+  engine::Simulation b = bed(6);  // other positions: everything must come from the archive
   core::ArchiveReader r(w.data());
   b.restore(r);
   EXPECT_TRUE(r.at_end());
@@ -102,7 +102,7 @@ TEST(Checkpoint, ARestoredSimulationGoesOnBitForBit) {
 }
 
 TEST(Checkpoint, AnArchiveOfAnotherSetUpIsRefused) {
-  sim::Simulation a = bed(5);
+  engine::Simulation a = bed(5);
   a.step();
   core::ArchiveWriter w;
   a.save(w);
@@ -112,7 +112,7 @@ TEST(Checkpoint, AnArchiveOfAnotherSetUpIsRefused) {
   EXPECT_THROW(other.restore(r), core::ArchiveError);
   // Cut short anywhere: refused, never read past the end.
   for (std::size_t cut : {std::size_t{3}, w.data().size() / 2, w.data().size() - 1}) {
-    sim::Simulation c = bed(5);
+    engine::Simulation c = bed(5);
     core::ArchiveReader t(std::string_view(w.data()).substr(0, cut));
     EXPECT_THROW(c.restore(t), core::ArchiveError) << cut;
   }

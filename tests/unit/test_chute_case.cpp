@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "talus/chute/chute_run.hpp"
+#include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
-#include "talus/io/case_file.hpp"
-#include "talus/sim/chute_run.hpp"
 
 using namespace talus;
 
@@ -32,7 +32,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 
 void expect_error(const std::string& text, std::initializer_list<std::string> parts) {
   try {
-    io::parse_case(text, "chute.toml");
+    config::parse_case(text, "chute.toml");
     ADD_FAILURE() << "no error; expected one mentioning " << *parts.begin();
   } catch (const core::InputError& e) {
     const std::string msg = e.what();
@@ -46,7 +46,7 @@ void expect_error(const std::string& text, std::initializer_list<std::string> pa
 }  // namespace
 
 TEST(ChuteCase, ThePaperExampleIsThePaperSetup) {
-  const io::Case c = io::parse_case(kPaper, "paper-chute.toml");
+  const config::Case c = config::parse_case(kPaper, "paper-chute.toml");
   ASSERT_TRUE(c.chute);
   const auto& ch = c.chute->chute;
   EXPECT_EQ(ch.length, 1.3);
@@ -116,9 +116,9 @@ TEST(ChuteCase, GravityIsSetByTheInclination) {
 TEST(ChuteCase, AFillThatDoesNotFitIsAnInputError) {
   // 20000 large beads cannot lie loosely in the 0.3 m reservoir.
   std::string text = replace(kPaper, "fraction = 0.4\n", "count = 200000\n");
-  const io::Case c = io::parse_case(text, "chute.toml");
+  const config::Case c = config::parse_case(text, "chute.toml");
   try {
-    sim::run_chute(c, {});
+    chute::run_chute(c.chute_input(), {});
     ADD_FAILURE() << "no error";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("does not fit behind the gate"), std::string::npos)
@@ -127,7 +127,7 @@ TEST(ChuteCase, AFillThatDoesNotFitIsAnInputError) {
 }
 
 TEST(ChuteCase, BedVolumeOfALevelSurface) {
-  const io::Case c = io::parse_case(kPaper, "paper-chute.toml");
+  const config::Case c = config::parse_case(kPaper, "paper-chute.toml");
   const geometry::Chute chute(c.chute->chute);
   // Against a direct integral: depth h(x) = 0.03 - (0.3 - x) tan 30 over the wedge.
   double expect = 0.0;
@@ -136,5 +136,5 @@ TEST(ChuteCase, BedVolumeOfALevelSurface) {
     const double x = 0.3 * (k + 0.5) / n, h = 0.03 - (0.3 - x) * std::tan(M_PI / 6);
     if (h > 0) expect += c.chute->chute.section->area_below(h) * 0.3 / n;
   }
-  EXPECT_NEAR(sim::bed_volume(chute, 0.4), expect, 2e-3 * expect);
+  EXPECT_NEAR(chute::bed_volume(chute, 0.4), expect, 2e-3 * expect);
 }

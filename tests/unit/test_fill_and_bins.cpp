@@ -6,10 +6,10 @@
 #include <cmath>
 #include <memory>
 
+#include "talus/chute/collection.hpp"
 #include "talus/core/constants.hpp"
 #include "talus/insert/composition.hpp"
 #include "talus/insert/random_fill.hpp"
-#include "talus/measure/collection.hpp"
 #include "talus/measure/segregation.hpp"
 
 using namespace talus;
@@ -84,8 +84,8 @@ TEST(Segregation, PhiAndSAgainstHandValues) {
 }
 
 namespace {
-insert::ExitRecord record(double t, std::uint16_t species, double height, double vs = 1.0) {
-  insert::ExitRecord r;
+chute::ExitRecord record(double t, std::uint16_t species, double height, double vs = 1.0) {
+  chute::ExitRecord r;
   r.time = t;
   r.species = species;
   r.radius = species == 0 ? 0.001 : 0.0015;
@@ -99,9 +99,9 @@ insert::ExitRecord record(double t, std::uint16_t species, double height, double
 
 TEST(Collection, TallyGivesPhiAndS) {
   // Bin 1: 2 small + 1 large; bin 2: 1 large; bin 3: 1 small.
-  const std::vector<insert::ExitRecord> recs = {record(0, 0, 0), record(0, 0, 0), record(0, 1, 0),
-                                                record(0, 1, 0), record(0, 0, 0)};
-  const auto c = measure::tally("test", recs, {0, 0, 0, 1, 2}, 3, 2, 0, 0.3);
+  const std::vector<chute::ExitRecord> recs = {record(0, 0, 0), record(0, 0, 0), record(0, 1, 0),
+                                               record(0, 1, 0), record(0, 0, 0)};
+  const auto c = chute::tally("test", recs, {0, 0, 0, 1, 2}, 3, 2, 0, 0.3);
   const double v1 = core::sphere_volume(0.001), v2 = core::sphere_volume(0.0015);
   EXPECT_NEAR(c.bins[0].phi, 2 * v1 / (2 * v1 + v2), 1e-14);
   EXPECT_EQ(c.bins[1].phi, 0.0);
@@ -115,26 +115,26 @@ TEST(Collection, TallyGivesPhiAndS) {
 TEST(Collection, LayersSplitTheLocalDepth) {
   // 40 grains crossing at once, heights spread evenly over 0..10 mm: the depth is the 90th
   // percentile of their tops, and the bins are thirds of it.
-  std::vector<insert::ExitRecord> recs;
+  std::vector<chute::ExitRecord> recs;
   for (int k = 0; k < 40; ++k) recs.push_back(record(0.5, 1, 0.010 * k / 39.0));
-  const auto bins = measure::layer_bins(recs, 3);
+  const auto bins = chute::layer_bins(recs, 3);
   EXPECT_EQ(bins.front(), 0);
   EXPECT_EQ(bins.back(), 2);
   // One grain thrown far above does not move the depth.
   auto high = recs;
   high.push_back(record(0.5, 1, 0.2));
-  const auto bins2 = measure::layer_bins(high, 3);
+  const auto bins2 = chute::layer_bins(high, 3);
   for (int k = 0; k < 40; ++k) EXPECT_EQ(bins2[k], bins[k]) << k;
 }
 
 TEST(Collection, LayersAreSizeNeutralForGrainsOnTheWall) {
   // A single layer of small and large grains, all lying on the wall: one layer, S = 0.
-  std::vector<insert::ExitRecord> recs;
+  std::vector<chute::ExitRecord> recs;
   for (int k = 0; k < 60; ++k)
     recs.push_back(k % 2 ? record(0.1, 0, 0.001) : record(0.1, 1, 0.0015));
-  const auto bins = measure::layer_bins(recs, 3);
+  const auto bins = chute::layer_bins(recs, 3);
   for (int b : bins) EXPECT_EQ(b, 0);
-  const auto c = measure::tally("layers", recs, bins, 3, 2, 0, 0.3);
+  const auto c = chute::tally("layers", recs, bins, 3, 2, 0, 0.3);
   EXPECT_EQ(c.segregation_intensity, std::fabs(c.bins[0].phi - 0.3));  // empty bins left out
   EXPECT_EQ(c.bins[1].counts[0] + c.bins[1].counts[1], 0u);
 }
@@ -148,23 +148,23 @@ TEST(Collection, BallisticLandingIsTheProjectile) {
   spec.base = std::make_shared<geometry::BaseProfile>(geometry::BaseProfile::straight());
   const geometry::Chute chute(spec);
   // Leaving the lip at 2 m/s along the chute (30 degrees below horizontal), dropping 0.1 m.
-  const auto x = measure::landing_distances({record(0, 0, 0.0, 2.0)}, chute, 0.1);
+  const auto x = chute::landing_distances({record(0, 0, 0.0, 2.0)}, chute, 0.1);
   const double vx = 2.0 * std::cos(core::kPi / 6), vz = -2.0 * 0.5, g = 9.81;
   const double t = (vz + std::sqrt(vz * vz + 2 * g * 0.1)) / g;
   EXPECT_NEAR(x[0], vx * t, 1e-12);
-  EXPECT_EQ(measure::ballistic_bins({0.01, 0.05, 0.2}, {0.03, 0.1}), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(chute::ballistic_bins({0.01, 0.05, 0.2}, {0.03, 0.1}), (std::vector<int>{0, 1, 2}));
 }
 
 TEST(Collection, EqualMassWallsSplitTheMass) {
-  std::vector<insert::ExitRecord> recs;
+  std::vector<chute::ExitRecord> recs;
   std::vector<double> landing;
   for (int k = 0; k < 90; ++k) {
     recs.push_back(record(0, 1, 0));
     landing.push_back(0.001 * k);
   }
-  const auto walls = measure::equal_mass_walls(recs, landing, 3);
+  const auto walls = chute::equal_mass_walls(recs, landing, 3);
   ASSERT_EQ(walls.size(), 2u);
-  const auto bins = measure::ballistic_bins(landing, walls);
+  const auto bins = chute::ballistic_bins(landing, walls);
   EXPECT_EQ(std::count(bins.begin(), bins.end(), 0), 30);
   EXPECT_EQ(std::count(bins.begin(), bins.end(), 1), 30);
   EXPECT_EQ(std::count(bins.begin(), bins.end(), 2), 30);

@@ -10,16 +10,16 @@ using namespace talus;
 using core::Vec3;
 
 TEST(History, PairKeyIsSymmetricAndOrientationFlips) {
-  EXPECT_EQ(contact::pair_key(3, 7), contact::pair_key(7, 3));
-  EXPECT_NE(contact::pair_key(3, 7), contact::pair_key(3, 8));
-  EXPECT_EQ(contact::pair_orientation(3, 7), 1.0);
-  EXPECT_EQ(contact::pair_orientation(7, 3), -1.0);
+  EXPECT_EQ(neighbor::pair_key(3, 7), neighbor::pair_key(7, 3));
+  EXPECT_NE(neighbor::pair_key(3, 7), neighbor::pair_key(3, 8));
+  EXPECT_EQ(neighbor::pair_orientation(3, 7), 1.0);
+  EXPECT_EQ(neighbor::pair_orientation(7, 3), -1.0);
 }
 
 // Wall springs follow their particle by id through a re-order and a removal; a spring whose
 // key no longer matches (another wall, another primitive) and a new candidate start at zero.
 TEST(History, WallSpringsFollowTheirParticle) {
-  using contact::wall_key;
+  using neighbor::wall_key;
   state::ParticleStore p;
   for (std::uint32_t k = 0; k < 4; ++k) p.add({0, 0, 0.001, {0.01 * k, 0, 0}, {}, {}}, 2500.0);
   // Candidates: particle ids 0, 1, 2 on wall 0, id 1 on wall 1 too; id 2's spring is zero.
@@ -49,7 +49,7 @@ TEST(History, WallSpringsFollowTheirParticle) {
 }
 
 TEST(History, WallKeysSeparateWallsAndParticles) {
-  EXPECT_NE(contact::wall_key(0, 0, 5), contact::wall_key(1, 0, 5));
-  EXPECT_NE(contact::wall_key(0, 0, 5), contact::wall_key(0, 0, 6));
-  EXPECT_NE(contact::wall_key(0, 1, 5), contact::wall_key(0, 0, 5));
+  EXPECT_NE(neighbor::wall_key(0, 0, 5), neighbor::wall_key(1, 0, 5));
+  EXPECT_NE(neighbor::wall_key(0, 0, 5), neighbor::wall_key(0, 0, 6));
+  EXPECT_NE(neighbor::wall_key(0, 1, 5), neighbor::wall_key(0, 0, 5));
 }

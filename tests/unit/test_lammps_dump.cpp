@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
-#include "talus/io/case_file.hpp"
 #include "talus/io/lammps_dump.hpp"
 
 using namespace talus;
@@ -92,7 +92,7 @@ TEST(LammpsDump, ReadsColumnsByName) {
 }
 
 TEST(LammpsDump, InitialStateMapsTypesToMaterials) {
-  const io::Case c = io::parse_case(case_text(write_gzip("b.dump.gz", kDump)), "case.toml");
+  const config::Case c = config::parse_case(case_text(write_gzip("b.dump.gz", kDump)), "case.toml");
   ASSERT_EQ(c.particles.size(), 3u);
   EXPECT_TRUE(c.particles[0].fixed);
   EXPECT_FALSE(c.particles[1].fixed);
@@ -130,7 +130,7 @@ TEST(LammpsDump, UnmappedTypeIsAnInputError) {
   const std::string entry = "{ type = 2, material = \"glass\" },";
   text.replace(text.find(entry), entry.size(), "");
   try {
-    io::parse_case(text, "case.toml");
+    config::parse_case(text, "case.toml");
     ADD_FAILURE() << "no error";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("atoms of type 2"), std::string::npos) << e.what();

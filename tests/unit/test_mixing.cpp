@@ -43,7 +43,7 @@ TEST(Mixing, EffectiveRadiusAndMassOfSmallAndLargeBead) {
 }
 
 TEST(Mixing, PairTableHoldsMixedCoefficients) {
-  const state::PairTable t = test::glass_table(0.9, 0.3, 0.01);
+  const contact::PairTable t = test::glass_table(0.9, 0.3, 0.01);
   EXPECT_NEAR(t(0, 0).youngs_eff, 3134796.2382445, 1e-6);
   EXPECT_NEAR(t(0, 0).shear_eff, 556173.52614016, 1e-6);
   EXPECT_NEAR(t(0, 0).beta, -0.033518449105676, 1e-14);

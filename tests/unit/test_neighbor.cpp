@@ -103,11 +103,11 @@ TEST(VerletList, AFarOutlierDoesNotBlowUpTheGrid) {
 namespace {
 
 // A dense, agitated mixture of 2 mm and 3 mm beads in a closed box under gravity.
-sim::Simulation agitated_box(int n_side, std::uint32_t seed, std::size_t reorder_every = 0) {
+engine::Simulation agitated_box(int n_side, std::uint32_t seed, std::size_t reorder_every = 0) {
   const std::vector<geometry::Wall> walls = test::closed_box(0.004 * n_side);
-  sim::Settings settings = test::settings(1e-5, {0.0, 0.0, -9.81}, 3e-4);
+  engine::Settings settings = test::settings(1e-5, {0.0, 0.0, -9.81}, 3e-4);
   settings.reorder_every = reorder_every;
-  sim::Simulation s(test::glass_table(0.9, 0.3), walls, settings);
+  engine::Simulation s(test::glass_table(0.9, 0.3), walls, settings);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jit(-0.0002, 0.0002), vel(-0.5, 0.5);
   for (int i = 0; i < n_side; ++i)
@@ -133,7 +133,7 @@ sim::Simulation agitated_box(int n_side, std::uint32_t seed, std::size_t reorder
 // were found. Most steps the tests answer from bounds on the drift (DriftBound) without
 // looking at the particles: after every step of an agitated box, no particle is beyond either.
 TEST(VerletList, NoParticleEverStraysBeyondHalfTheSkin) {
-  sim::Simulation s = agitated_box(8, 7);
+  engine::Simulation s = agitated_box(8, 7);
   const double half_skin = 0.5 * s.settings().skin;
   double worst = 0.0, worst_wall = 0.0;
   for (int step = 0; step < 2000; ++step) {
@@ -164,8 +164,8 @@ TEST(VerletList, NoParticleEverStraysBeyondHalfTheSkin) {
 // moves; and no contact is missed.
 TEST(VerletList, AFlowMovingAsOneKeepsItsList) {
   // Neighbours just touching, with no relative motion, sliding along x at 1 m/s, no gravity.
-  sim::Simulation moving(test::glass_table(0.9, 0.3), {},
-                         test::settings(1e-5, {0.0, 0.0, 0.0}, 3e-4));
+  engine::Simulation moving(test::glass_table(0.9, 0.3), {},
+                            test::settings(1e-5, {0.0, 0.0, 0.0}, 3e-4));
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j)
       for (int k = 0; k < 6; ++k)
@@ -257,7 +257,7 @@ TEST(Displacements, AreThoseOfAPlainLoopForAnyCount) {
 }
 
 TEST(VerletList, NeverMissesAContactAcrossManyRebuilds) {
-  sim::Simulation s = agitated_box(8, 7);
+  engine::Simulation s = agitated_box(8, 7);
   std::size_t seen_contacts = 0;
   for (int step = 0; step < 3000; ++step) {
     s.step();
@@ -279,7 +279,7 @@ TEST(VerletList, NeverMissesAContactAcrossManyRebuilds) {
 }
 
 namespace {
-std::map<std::uint64_t, Vec3> history_by_key(const sim::Simulation& s) {
+std::map<std::uint64_t, Vec3> history_by_key(const engine::Simulation& s) {
   // Oriented from the lower id to the higher, as stored.
   std::map<std::uint64_t, Vec3> m;
   const auto& p = s.particles();
@@ -287,8 +287,8 @@ std::map<std::uint64_t, Vec3> history_by_key(const sim::Simulation& s) {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = l.first[i]; k < l.first[i + 1]; ++k)
       if (!(s.pair_history()[k] == Vec3{}))
-        m[contact::pair_key(p.id[i], p.id[l.second[k]])] =
-            s.pair_history()[k] * contact::pair_orientation(p.id[i], p.id[l.second[k]]);
+        m[neighbor::pair_key(p.id[i], p.id[l.second[k]])] =
+            s.pair_history()[k] * neighbor::pair_orientation(p.id[i], p.id[l.second[k]]);
   return m;
 }
 
@@ -313,7 +313,7 @@ std::size_t expect_springs_kept(const std::map<std::uint64_t, Vec3>& before,
 
 TEST(ContactHistory, SurvivesARebuildUnchanged) {
   // Settled for 0.2 s: a bed with many sticking contacts.
-  sim::Simulation s = agitated_box(6, 11);
+  engine::Simulation s = agitated_box(6, 11);
   for (int step = 0; step < 20000; ++step) s.step();
   const auto before = history_by_key(s);
   ASSERT_GT(before.size(), 50u) << "the test needs sticking contacts";
@@ -324,7 +324,7 @@ TEST(ContactHistory, SurvivesARebuildUnchanged) {
 TEST(ContactHistory, FollowsTheParticlesWhenTheyAreReordered) {
   // Re-ordered in cell order at every rebuild: slots change, springs stay with their pairs,
   // and the list is still exactly the brute-force set.
-  sim::Simulation s = agitated_box(6, 17, 1);
+  engine::Simulation s = agitated_box(6, 17, 1);
   for (int step = 0; step < 20000; ++step) s.step();
   const auto before = history_by_key(s);
   ASSERT_GT(before.size(), 50u) << "the test needs sticking contacts";
@@ -340,7 +340,7 @@ TEST(ContactHistory, FollowsTheParticlesWhenTheyAreReordered) {
 }
 
 TEST(ContactHistory, SurvivesRemovalOfOtherParticles) {
-  sim::Simulation s = agitated_box(6, 13);
+  engine::Simulation s = agitated_box(6, 13);
   for (int step = 0; step < 20000; ++step) s.step();
   const auto before = history_by_key(s);
   // Remove every particle with an odd id: contacts between even ids keep their springs.
@@ -357,7 +357,7 @@ TEST(ContactHistory, SurvivesRemovalOfOtherParticles) {
 // by id, are saved at the first removal, while the list's slots still name the particles, and
 // not again at the second, when they no longer do. Those of pairs left survive the rebuild.
 TEST(ContactHistory, SurvivesRemovalsBeforeAPendingRebuild) {
-  sim::Simulation s = agitated_box(6, 13);
+  engine::Simulation s = agitated_box(6, 13);
   for (int step = 0; step < 20000; ++step) s.step();
   const auto before = history_by_key(s);
   const double side = 0.004 * 6;
@@ -378,7 +378,7 @@ TEST(ContactHistory, SurvivesRemovalsBeforeAPendingRebuild) {
 // renumbered, and no contact missed in the steps after (beads leave the paper's chute at
 // thousands of steps).
 TEST(ContactHistory, ARemovalKeepsTheListsWithoutARebuild) {
-  sim::Simulation s = agitated_box(6, 13, 1);
+  engine::Simulation s = agitated_box(6, 13, 1);
   for (int step = 0; step < 20000; ++step) s.step();
   const std::size_t builds = s.neighbor_builds();
   const auto before = history_by_key(s);
@@ -434,14 +434,14 @@ TEST(ContactHistory, ARemovalKeepsTheListsWithoutARebuild) {
 // simulation restored from a checkpoint, whose loops start afresh (every pair and every
 // candidate looked at).
 TEST(ContactHistory, ARemovalKeepsTheNearPairsAndClearances) {
-  sim::Simulation s = agitated_box(6, 13);
+  engine::Simulation s = agitated_box(6, 13);
   for (int step = 0; step < 20000; ++step) s.step();
   std::vector<char> flag(s.particles().size());
   for (std::size_t i = 0; i < flag.size(); ++i) flag[i] = s.particles().id[i] % 5 == 2;
   s.remove_particles(flag);
   core::ArchiveWriter out;
   s.save(out);
-  sim::Simulation fresh = agitated_box(6, 14);
+  engine::Simulation fresh = agitated_box(6, 14);
   core::ArchiveReader in(out.data());
   fresh.restore(in);
   const std::size_t builds = s.neighbor_builds();
@@ -585,11 +585,11 @@ TEST(VerletList, MatchesBruteForceWhicheverAxisIsLongest) {
 }
 
 TEST(PeriodicBox, AGasConservesMomentumAcrossTheBoundaries) {
-  sim::Settings st = test::settings(1e-5, {}, 3e-4);
+  engine::Settings st = test::settings(1e-5, {}, 3e-4);
   st.box.periodic = {true, true, true};
   st.box.lo = {0.0, 0.0, 0.0};
   st.box.hi = {0.02, 0.02, 0.02};
-  sim::Simulation s(test::glass_table(1.0, 0.3), {}, st);
+  engine::Simulation s(test::glass_table(1.0, 0.3), {}, st);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> vel(-0.5, 0.5);
   for (int i = 0; i < 8; ++i)

@@ -31,7 +31,7 @@ struct Expected {
 // Forces, torques and springs as one contact at a time through hertz_mindlin(), added in the
 // list's order (the order the pair loop promises).
 Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList& list,
-                       const state::PairTable& table, std::vector<Vec3> xi, double dt,
+                       const contact::PairTable& table, std::vector<Vec3> xi, double dt,
                        Vec3 gravity) {
   Expected e{std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()), {}};
   for (std::size_t i = 0; i < p.size(); ++i) e.f[i] = gravity * p.mass[i];
@@ -52,7 +52,7 @@ Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList
     kin.w_rel = p.w[i] - p.w[j];
     kin.r_eff = contact::harmonic(ri, rj);
     kin.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-    const state::PairCoefficients& c = table(p.material[i], p.material[j]);
+    const contact::PairCoefficients& c = table(p.material[i], p.material[j]);
     const Vec3 before = xi[k] + (kin.v_rel + core::cross(kin.w_lever, kin.normal)) * dt;
     const contact::ContactForce f = contact::hertz_mindlin(c, kin, dt, xi[k]);
     // Sliding shortens the spring to the Coulomb limit; sticking keeps its projected length.
@@ -72,7 +72,7 @@ Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList
 
 // A loose random heap of mixed sizes, some beads fixed, random springs (some beyond the
 // Coulomb limit): the pair loop on 1, 2 and 3 threads against the law one contact at a time.
-static void expect_the_bits_of_the_law_alone(const state::PairTable& table) {
+static void expect_the_bits_of_the_law_alone(const contact::PairTable& table) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   state::ParticleStore p;
@@ -132,13 +132,13 @@ static void expect_the_bits_of_the_law_alone(const state::PairTable& table) {
 
 TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
   // Two materials with unlike coefficients, one pair with rolling friction.
-  state::PairTable two({{"glass", 2500.0, 5e6, 0.45}, {"steel", 7800.0, 2e7, 0.3}});
+  contact::PairTable two({{"glass", 2500.0, 5e6, 0.45}, {"steel", 7800.0, 2e7, 0.3}});
   two.set(0, 0, {0.9, 0.3, 0.0});
   two.set(0, 1, {0.6, 0.5, 0.02});
   two.set(1, 1, {0.8, 0.2, 0.1});
   expect_the_bits_of_the_law_alone(two);
   // One material: the loop takes its coefficients once, not per contact.
-  state::PairTable one({{"glass", 2500.0, 5e6, 0.45}});
+  contact::PairTable one({{"glass", 2500.0, 5e6, 0.45}});
   one.set(0, 0, {0.7, 0.4, 0.05});
   expect_the_bits_of_the_law_alone(one);
 }
@@ -147,7 +147,7 @@ TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {
   // Spheres jostling near a floor and a half pipe, within the skin, touching and parting:
   // the loop that skips a sphere while it has moved less than its clearance must give the
   // same forces and springs, step by step, as one that looks at every candidate every time.
-  state::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
+  contact::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
   table.set(0, 0, {0.9, 0.3, 0.05});
   std::vector<geometry::Wall> walls(2);
   walls[0].shape = geometry::Plane{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
@@ -202,7 +202,7 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
   // both when it measures how far the beads have moved and when it is told a bound on each
   // step's drift instead (then it measures only once the bounds add up to the limit), a bound
   // on the whole drift or one about the heap's common flow.
-  state::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
+  contact::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
   table.set(0, 0, {0.9, 0.3, 0.05});
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

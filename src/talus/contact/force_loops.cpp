@@ -143,7 +143,7 @@ struct LawOut {
 
 // A lane's coefficients, filled in by the gather when they are not all the same.
 template <class L>
-void set_lane_coefficients(L& b, std::size_t l, const state::PairCoefficients& c) {
+void set_lane_coefficients(L& b, std::size_t l, const contact::PairCoefficients& c) {
   b.youngs[l] = c.youngs_eff;
   b.shear[l] = c.shear_eff;
   b.beta[l] = c.beta;
@@ -153,7 +153,7 @@ void set_lane_coefficients(L& b, std::size_t l, const state::PairCoefficients& c
 
 // The coefficients every contact has when the table holds one material (the usual case, in
 // which the gathers need not copy coefficients into each lane); else null.
-const state::PairCoefficients* only_coefficients(const state::PairTable& table) {
+const contact::PairCoefficients* only_coefficients(const contact::PairTable& table) {
   return table.materials().size() == 1 ? &table(0, 0) : nullptr;
 }
 
@@ -171,12 +171,12 @@ void put(double* x, double* y, double* z, std::size_t l, const Vec3& a) {
 // rolling friction (the default), and no lane works out its zero rolling torque.
 template <bool kSame, bool kRolling, class L, class Kin, class Emit>
 [[gnu::always_inline]] inline void law_over_lanes(L& b, std::size_t m, double dt,
-                                                  const state::PairCoefficients& same,
+                                                  const contact::PairCoefficients& same,
                                                   Kin&& kinematics, Emit&& emit) {
   TALUS_IVDEP
   for (std::size_t l = 0; l < m; ++l) {
     const Kinematics kin = kinematics(l);
-    state::PairCoefficients c = same;
+    contact::PairCoefficients c = same;
     if constexpr (!kSame) {
       c.youngs_eff = b.youngs[l];
       c.shear_eff = b.shear[l];
@@ -192,7 +192,7 @@ template <bool kSame, bool kRolling, class L, class Kin, class Emit>
 
 template <bool kSame, bool kRolling>
 [[gnu::always_inline]] inline void law_loop(Lanes& b, std::size_t m, double dt, const LawOut& out,
-                                            const state::PairCoefficients& same) {
+                                            const contact::PairCoefficients& same) {
   const auto kinematics = [&b](std::size_t l) {
     const Vec3 d{b.dx[l], b.dy[l], b.dz[l]};
     const Vec3 wi{b.wix[l], b.wiy[l], b.wiz[l]};
@@ -225,7 +225,7 @@ template <bool kSame, bool kRolling>
 // lane computes exactly what hertz_mindlin() computes for that contact on its own.
 TALUS_VECTOR_CLONES
 void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out,
-                  const state::PairCoefficients* same) {
+                  const contact::PairCoefficients* same) {
   if (same && same->rolling_friction == 0.0)
     law_loop<true, false>(b, m, dt, out, *same);
   else if (same)
@@ -251,7 +251,7 @@ struct WallLanes {
 
 template <bool kSame, bool kRolling>
 [[gnu::always_inline]] inline void wall_law_loop(WallLanes& b, std::size_t m, double dt,
-                                                 const state::PairCoefficients& same) {
+                                                 const contact::PairCoefficients& same) {
   const auto kinematics = [&b](std::size_t l) {
     const Vec3 w{b.wx[l], b.wy[l], b.wz[l]};
     Kinematics kin;
@@ -274,7 +274,7 @@ template <bool kSame, bool kRolling>
 
 TALUS_VECTOR_CLONES
 void wall_law_on_lanes(WallLanes& b, std::size_t m, double dt,
-                       const state::PairCoefficients* same) {
+                       const contact::PairCoefficients* same) {
   if (same && same->rolling_friction == 0.0)
     wall_law_loop<true, false>(b, m, dt, *same);
   else if (same)
@@ -289,13 +289,13 @@ void wall_law_on_lanes(WallLanes& b, std::size_t m, double dt,
 // overlap ratio.
 template <bool kPeriodic>
 double apply_law(const state::ParticleStore& p, const neighbor::VerletList& list,
-                 const state::PairTable& table, std::span<Vec3> xi, double dt,
+                 const contact::PairTable& table, std::span<Vec3> xi, double dt,
                  const std::array<Vec3, 27>* shifts, ContactShare& share) {
   const std::size_t nc = share.pair.size;
   for (std::vector<double>& column : share.law)
     if (column.size() < nc) column.resize(nc);
   const std::uint32_t* const pair = share.pair.data.data();
-  const state::PairCoefficients* const same = only_coefficients(table);
+  const contact::PairCoefficients* const same = only_coefficients(table);
   double most = 0.0;
   for (std::size_t c0 = 0; c0 < nc; c0 += Lanes::kSize) {
     const std::size_t m = std::min(Lanes::kSize, nc - c0);
@@ -464,7 +464,7 @@ void plan_blocks(const neighbor::VerletList& list, PairBuffer& buf, std::size_t 
 
 template <bool kPeriodic>
 ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list,
-                       const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
+                       const contact::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                        double dt, const std::array<Vec3, 27>* shifts, Vec3 gravity) {
   if (buf.touching.size() != list.pair_count()) buf.reset(list.pair_count(), buf.near_skin);
   // The near pairs are good while every particle has moved less than half the near skin
@@ -556,7 +556,7 @@ void PairBuffer::remove(std::span<const std::uint32_t> kept,
 }
 
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
-                         const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
+                         const contact::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                          double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts, double spread,
                          Vec3 common) {
   buf.near_drift.drifted(spread, common);
@@ -565,7 +565,7 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
 }
 
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,
-                         const std::vector<geometry::Wall>& walls, const state::PairTable& table,
+                         const std::vector<geometry::Wall>& walls, const contact::PairTable& table,
                          std::span<Vec3> xi, WallBuffer& buf, double dt) {
   const std::size_t nc = cand.size();
   if (buf.clearance.size() != nc) buf.reset(nc);
@@ -686,7 +686,7 @@ ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates
   // Pass 2: the law, a run of lanes at a time (see pair_loop). Pass 3: the sums, in
   // candidate order, on one thread (a particle may touch several walls): on a team, after
   // pass 2 from its results; else as each run's results come, in the same order.
-  const state::PairCoefficients* const same = only_coefficients(table);
+  const contact::PairCoefficients* const same = only_coefficients(table);
   const std::size_t runs = (contacts + WallLanes::kSize - 1) / WallLanes::kSize;
   const bool on_team = core::worth_a_team(contacts, kParallelMin);
   if (on_team) {

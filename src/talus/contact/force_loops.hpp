@@ -9,10 +9,10 @@
 #include <span>
 #include <vector>
 
+#include "talus/contact/pair_table.hpp"
 #include "talus/geometry/wall.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 #include "talus/neighbor/wall_candidates.hpp"
-#include "talus/state/pair_table.hpp"
 #include "talus/state/particle_store.hpp"
 
 namespace talus::contact {
@@ -193,13 +193,13 @@ struct ContactStats {
 // from `common` since the last call with this buffer (VerletList::drifted), which spares a
 // pass over the particles to tell whether the near pairs are still good (infinity: unknown).
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,
-                         const state::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
+                         const contact::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                          double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts = nullptr,
                          double spread = std::numeric_limits<double>::infinity(), Vec3 common = {});
 
 // Forces between particles and walls; xi parallel to the candidates.
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,
-                         const std::vector<geometry::Wall>& walls, const state::PairTable& table,
+                         const std::vector<geometry::Wall>& walls, const contact::PairTable& table,
                          std::span<Vec3> xi, WallBuffer& buf, double dt);
 
 }  // namespace talus::contact

@@ -8,8 +8,8 @@
 
 #include <cmath>
 
+#include "talus/contact/pair_table.hpp"
 #include "talus/core/vec3.hpp"
-#include "talus/state/pair_table.hpp"
 
 namespace talus::contact {
 
@@ -42,7 +42,7 @@ struct NormalResult {
 
 // Hertz spring k_n = 4/3 Y* sqrt(R* delta) with damping gamma_n = -2 sqrt(5/6) beta
 // sqrt(S_n m*), S_n = 2 Y* sqrt(R* delta). approach_speed = (v_i - v_j) . n.
-inline NormalResult hertz_normal(const state::PairCoefficients& c, double overlap, double sqrt_rd,
+inline NormalResult hertz_normal(const contact::PairCoefficients& c, double overlap, double sqrt_rd,
                                  double m_eff, double approach_speed) {
   const double s_n = 2.0 * c.youngs_eff * sqrt_rd;
   const double k_n = (2.0 / 3.0) * s_n;
@@ -57,7 +57,7 @@ inline NormalResult hertz_normal(const state::PairCoefficients& c, double overla
 // Both outcomes are computed and one is selected, with no branch: the pair loop applies the
 // law to many contacts at once in vector registers, where a branch cannot be taken per lane.
 // The selected result has the same bits as a branch would give.
-inline Vec3 mindlin_tangential(const state::PairCoefficients& c, double sqrt_rd, double m_eff,
+inline Vec3 mindlin_tangential(const contact::PairCoefficients& c, double sqrt_rd, double m_eff,
                                const Vec3& n, const Vec3& slip_velocity, double normal_force,
                                double dt, Vec3& xi) {
   Vec3 spring = xi + slip_velocity * dt;
@@ -82,7 +82,7 @@ inline Vec3 mindlin_tangential(const state::PairCoefficients& c, double sqrt_rd,
 // Constant directional torque of magnitude mu_r R* |F_n| opposing the relative rolling
 // angular velocity (the part of w_i - w_j perpendicular to n); zero without rolling friction
 // or rolling (selected, not branched, as above).
-inline Vec3 rolling_resistance(const state::PairCoefficients& c, const Vec3& n, const Vec3& w_rel,
+inline Vec3 rolling_resistance(const contact::PairCoefficients& c, const Vec3& n, const Vec3& w_rel,
                                double r_eff, double normal_force) {
   const Vec3 w_roll = w_rel - n * core::dot(w_rel, n);
   const double mag = core::norm(w_roll);
@@ -94,8 +94,8 @@ inline Vec3 rolling_resistance(const state::PairCoefficients& c, const Vec3& n, 
 // kRolling false: for coefficients known to have no rolling friction, whose rolling torque is
 // zero; the same result without the work of finding it (a square root and a division).
 template <bool kRolling = true>
-inline ContactForce hertz_mindlin(const state::PairCoefficients& c, const Kinematics& k, double dt,
-                                  Vec3& xi) {
+inline ContactForce hertz_mindlin(const contact::PairCoefficients& c, const Kinematics& k,
+                                  double dt, Vec3& xi) {
   const Vec3& n = k.normal;
   const double sqrt_rd = std::sqrt(k.r_eff * k.overlap);
   const double v_n = core::dot(k.v_rel, n);

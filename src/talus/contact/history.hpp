@@ -17,6 +17,7 @@
 
 #include "talus/core/parallel.hpp"
 #include "talus/core/vec3.hpp"
+#include "talus/neighbor/contact_key.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 #include "talus/state/particle_store.hpp"
 
@@ -24,20 +25,8 @@ namespace talus::contact {
 
 using core::Vec3;
 
-inline std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
-  const std::uint32_t lo = std::min(id_a, id_b), hi = std::max(id_a, id_b);
-  return (static_cast<std::uint64_t>(lo) << 32) | hi;
-}
-// +1 when the list's (a, b) order is the stored (low id, high id) orientation.
-inline double pair_orientation(std::uint32_t id_a, std::uint32_t id_b) {
-  return id_a < id_b ? 1.0 : -1.0;
-}
-inline std::uint64_t wall_key(std::uint32_t wall, std::uint32_t primitive,
-                              std::uint32_t particle_id) {
-  // 16 bits of wall, 16 of primitive, 32 of particle id.
-  return (static_cast<std::uint64_t>(wall) << 48) |
-         (static_cast<std::uint64_t>(primitive & 0xffffu) << 32) | particle_id;
-}
+using neighbor::pair_key;
+using neighbor::pair_orientation;
 
 struct SavedSpring {
   std::uint64_t key;

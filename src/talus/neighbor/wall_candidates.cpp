@@ -1,6 +1,6 @@
 #include "talus/neighbor/wall_candidates.hpp"
 
-#include "talus/contact/history.hpp"
+#include "talus/neighbor/contact_key.hpp"
 
 namespace talus::neighbor {
 
@@ -27,7 +27,7 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
       if (sp.distance < p.radius[i] + skin) {
         particle.push_back(static_cast<std::uint32_t>(i));
         wall.push_back(static_cast<std::uint16_t>(w));
-        key.push_back(contact::wall_key(static_cast<std::uint32_t>(w), sp.primitive, p.id[i]));
+        key.push_back(wall_key(static_cast<std::uint32_t>(w), sp.primitive, p.id[i]));
       }
     }
   }

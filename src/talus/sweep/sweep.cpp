@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
 #include "talus/core/stop_signal.hpp"
-#include "talus/io/case_file.hpp"
-#include "talus/io/figures.hpp"
+#include "talus/run/figures.hpp"
 #include "talus/sweep/sweep_table.hpp"
 
 namespace talus::sweep {
@@ -43,7 +43,7 @@ int dry_run(const std::filesystem::path& file) {
   int bad = 0;
   for (const RunSpec& r : expand(spec)) {
     try {
-      io::load_case(spec.base.string(), r.overrides);
+      config::load_case(spec.base.string(), r.overrides);
       fmt::print("{}: {}\n", r.name, fmt::join(r.overrides, " "));
     } catch (const core::InputError& e) {
       fmt::print("{}: {}\n  invalid: {}\n", r.name, fmt::join(r.overrides, " "), e.what());
@@ -56,8 +56,8 @@ int dry_run(const std::filesystem::path& file) {
 }
 
 std::string plot_command(const std::filesystem::path& dir) {
-  if (std::filesystem::exists(dir / "sweep.csv")) return io::draw_figures("plot_sweep.py", dir);
-  if (std::filesystem::exists(dir / "bins.csv")) return io::draw_chute_figures(dir);
+  if (std::filesystem::exists(dir / "sweep.csv")) return run::draw_figures("plot_sweep.py", dir);
+  if (std::filesystem::exists(dir / "bins.csv")) return run::draw_chute_figures(dir);
   throw core::InputError(
       "", 0,
       fmt::format("{}: neither a sweep folder (sweep.csv) nor a chute run (bins.csv)",

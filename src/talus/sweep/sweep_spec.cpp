@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "talus/io/case_file.hpp"
+#include "talus/config/case_file.hpp"
 #include "talus/io/toml_reader.hpp"
 
 namespace talus::sweep {
@@ -108,7 +108,7 @@ SweepSpec load_sweep(const std::filesystem::path& file) {
   }
 
   // The seed key: as given, or the base case's fill or inflow seed.
-  const io::Case base_case = io::load_case(spec.base.string());
+  const config::Case base_case = config::load_case(spec.base.string());
   const std::string default_key = base_case.chute && base_case.chute->fill     ? "fill.seed"
                                   : base_case.chute && base_case.chute->inflow ? "inflow.seed"
                                                                                : "";

@@ -1,0 +1,227 @@
+#include "talus/chute/chute_output.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "talus/io/atomic_file.hpp"
+
+namespace talus::chute {
+
+namespace {
+
+toml::table collection_table(const chute::Collection& col, const std::vector<std::string>& labels) {
+  toml::array bins;
+  for (std::size_t b = 0; b < col.bins.size(); ++b) {
+    toml::table counts;
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      counts.insert(labels[k], static_cast<std::int64_t>(col.bins[b].counts[k]));
+    bins.push_back(toml::table{{"index", static_cast<std::int64_t>(b + 1)},
+                               {"mass", col.bins[b].mass},
+                               {"counts", counts},
+                               {"phi", col.bins[b].phi}});
+  }
+  toml::table t{
+      {"method", col.method}, {"segregation_intensity", col.segregation_intensity}, {"bins", bins}};
+  if (col.method == "ballistic") {
+    toml::array walls;
+    for (double w : col.walls) walls.push_back(w);
+    t.insert("walls", walls);
+    t.insert("walls_from", col.walls_from_mass_split ? "equal mass split" : "case file");
+  }
+  return t;
+}
+
+}  // namespace
+
+std::vector<std::string> species_labels(const ChuteInput& c) {
+  std::vector<std::string> out;
+  for (const state::Species& s : c.species)
+    out.push_back(fmt::format("{}_{:g}mm", c.table.materials()[s.material].name, 1e3 * s.diameter));
+  return out;
+}
+
+void write_chute_files(const std::filesystem::path& dir, const ChuteInput& c,
+                       const ChuteResult& r) {
+  const auto labels = species_labels(c);
+  {
+    std::string out = "method,bin,mass";
+    for (const auto& l : labels) out += ",count_" + l;
+    out += ",phi\n";
+    for (const chute::Collection* col : {&r.layers, &r.ballistic}) {
+      for (std::size_t b = 0; b < col->bins.size(); ++b) {
+        out += fmt::format("{},{},{:.9g}", col->method, b + 1, col->bins[b].mass);
+        for (std::size_t k = 0; k < labels.size(); ++k)
+          out += fmt::format(",{}", col->bins[b].counts[k]);
+        out += fmt::format(",{:.6g}\n", col->bins[b].phi);
+      }
+    }
+    io::write_file_atomically(dir / "bins.csv", out);
+  }
+  {
+    std::string out = "time,id,species,mass,s,t,n,vs,vt,vn,height\n";
+    for (const auto& e : r.records)
+      out += fmt::format("{:.7g},{},{},{:.6g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}\n",
+                         e.time, e.id, labels[e.species], e.mass, e.position.x, e.position.y,
+                         e.position.z, e.velocity.x, e.velocity.y, e.velocity.z, e.height);
+    io::write_file_atomically(dir / "exit.csv", out);
+  }
+  {
+    // Mass out of the exit against time, every 10 ms from the release.
+    std::vector<double> times;
+    for (const auto& e : r.records) times.push_back(e.time);
+    std::string out = "time,mass_out,count_out\n";
+    std::vector<std::size_t> order(r.records.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(),
+              [&](auto a, auto b) { return r.records[a].time < r.records[b].time; });
+    double mass = 0.0;
+    std::size_t k = 0;
+    const int samples = static_cast<int>(std::ceil(r.flow_time / 0.01));
+    for (int s = 0; s <= samples; ++s) {
+      const double t = 0.01 * s;
+      while (k < order.size() && r.records[order[k]].time <= t) mass += r.records[order[k++]].mass;
+      out += fmt::format("{:.4f},{:.9g},{}\n", t, mass, k);
+    }
+    io::write_file_atomically(dir / "discharge.csv", out);
+  }
+  for (std::size_t m = 0; m < r.monitors.size(); ++m) {
+    std::string out = "time,phi";
+    for (const auto& l : labels) out += fmt::format(",count_{0},vs_{0},vt_{0},vn_{0}", l);
+    out += "\n";
+    for (const auto& s : r.monitors[m].samples()) {
+      out += fmt::format("{:.6g},{:.6g}", s.time, s.phi);
+      for (std::size_t k = 0; k < labels.size(); ++k)
+        out += fmt::format(",{},{:.6g},{:.6g},{:.6g}", s.count[k], s.mean_velocity[k].x,
+                           s.mean_velocity[k].y, s.mean_velocity[k].z);
+      out += "\n";
+    }
+    io::write_file_atomically(dir / fmt::format("monitor_{}.csv", m + 1), out);
+  }
+  io::write_file_atomically(dir / "chute.vtp", chute_vtp(geometry::Chute(c.chute.chute)));
+}
+
+toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
+  const auto labels = species_labels(c);
+  const chute::Collection& chosen =
+      c.chute.collection.method == chute::CollectionSpec::Method::kLayers ? r.layers : r.ballistic;
+  toml::table fill{{"achieved_fraction", r.fill.achieved_fraction},
+                   {"mass", r.fill.mass},
+                   {"count", static_cast<std::int64_t>(r.fill.count)},
+                   {"phi_bar", r.fill.phi_bar}};
+  if (c.chute.fill) {
+    if (r.fill.target_fraction) fill.insert("target_fraction", *r.fill.target_fraction);
+    fill.insert("attempts", r.fill.attempts);
+    fill.insert("settle_time", r.fill.settle_time);
+    fill.insert("settled", r.fill.settled);
+  } else {
+    fill.insert_or_assign("mass", r.inflow_mass);
+    fill.insert_or_assign("count", static_cast<std::int64_t>(r.particles.inserted));
+  }
+  const auto& a = r.particles;
+  toml::table t = collection_table(chosen, labels);
+  t.insert("fill", fill);
+  t.insert("particles",
+           toml::table{
+               {"inserted", static_cast<std::int64_t>(a.inserted)},
+               {"in_chute", static_cast<std::int64_t>(a.in_chute)},
+               {"collected", static_cast<std::int64_t>(a.collected)},
+               {"escaped", static_cast<std::int64_t>(a.escaped)},
+               {"escaped_through_wall", static_cast<std::int64_t>(a.escaped_through_wall)},
+               {"escaped_over_rim", static_cast<std::int64_t>(a.escaped_over_rim)},
+               {"escaped_behind_upper_end", static_cast<std::int64_t>(a.escaped_behind_upper_end)},
+               {"roughness_spheres", static_cast<std::int64_t>(a.roughness_spheres)},
+               {"balanced", a.balanced()}});
+  t.insert("collection_methods", toml::table{{"layers", collection_table(r.layers, labels)},
+                                             {"ballistic", collection_table(r.ballistic, labels)}});
+  t.insert("flow_time", r.flow_time);
+  t.insert("emptied", r.emptied);
+  toml::array species;
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    species.push_back(toml::table{{"index", static_cast<std::int64_t>(k)},
+                                  {"label", labels[k]},
+                                  {"material", c.table.materials()[c.species[k].material].name},
+                                  {"diameter", c.species[k].diameter}});
+  t.insert("species", species);
+  t.insert("small_species", labels[c.chute.small_species]);
+  return t;
+}
+
+std::string chute_vtp(const geometry::Chute& chute, int sections) {
+  const auto& spec = chute.spec();
+  const std::vector<geometry::Point2> outline = spec.section->outline();
+  const std::size_t m = outline.size();
+  std::string pts, polys, offsets;
+  std::size_t n_points = 0, n_polys = 0;
+  for (int k = 0; k <= sections; ++k) {
+    const double s = spec.length * k / sections, b = spec.base->elevation(s);
+    for (const auto& q : outline) {
+      pts += fmt::format("{:.6g} {:.6g} {:.6g}\n", s, q.t, q.n + b);
+      ++n_points;
+    }
+  }
+  for (int k = 0; k < sections; ++k)
+    for (std::size_t j = 0; j + 1 < m; ++j) {
+      const std::size_t a = k * m + j;
+      polys += fmt::format("{} {} {} {}\n", a, a + 1, a + 1 + m, a + m);
+      offsets += fmt::format("{}\n", 4 * ++n_polys);
+    }
+  return fmt::format(
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n  <PolyData>\n    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" "
+      "NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"{}\">\n      <Points>\n        "
+      "<DataArray "
+      "type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n{}        </DataArray>\n      "
+      "</Points>\n"
+      "      <Polys>\n        <DataArray type=\"Int64\" Name=\"connectivity\" "
+      "format=\"ascii\">\n{}        "
+      "</DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n{}      "
+      "  "
+      "</DataArray>\n      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n",
+      n_points, n_polys, pts, polys, offsets);
+}
+
+}  // namespace talus::chute
+
+namespace talus::chute {
+
+std::string chute_report(const toml::table& s) {
+  std::string out;
+  const auto& fill = *s["fill"].as_table();
+  if (fill.contains("target_fraction"))
+    out += fmt::format(
+        "fill: target f = {:.3f}, achieved f = {:.3f} ({} attempt(s), settled for {:.3f} s)\n",
+        fill["target_fraction"].value_or(0.0), fill["achieved_fraction"].value_or(0.0),
+        fill["attempts"].value_or(0), fill["settle_time"].value_or(0.0));
+  out += fmt::format("mixture: {} particles, {:.4g} kg, small-particle fraction phi_bar = {:.4f}\n",
+                     fill["count"].value_or(0), fill["mass"].value_or(0.0),
+                     fill["phi_bar"].value_or(0.0));
+  const std::string chosen = s["method"].value_or(std::string());
+  for (const char* method : {"ballistic", "layers"}) {
+    const auto& col = *s["collection_methods"][method].as_table();
+    out += fmt::format("\n{} bins{}:\n", method, method == chosen ? " (the case's method)" : "");
+    out += fmt::format("{:>4} {:>10} {:>8} {:>8}\n", "bin", "mass/g", "count", "phi");
+    for (const auto& b : *col["bins"].as_array()) {
+      const auto& t = *b.as_table();
+      std::int64_t count = 0;
+      for (auto&& [k, v] : *t["counts"].as_table()) count += v.value_or<std::int64_t>(0);
+      out += fmt::format("{:>4} {:>10.2f} {:>8} {:>8.4f}\n", t["index"].value_or(0),
+                         1e3 * t["mass"].value_or(0.0), count, t["phi"].value_or(0.0));
+    }
+    out += fmt::format("segregation intensity S = {:.4f}\n",
+                       col["segregation_intensity"].value_or(0.0));
+  }
+  const auto& p = *s["particles"].as_table();
+  out += fmt::format("\nparticles: {} inserted = {} collected + {} in the chute + {} escaped{}\n",
+                     p["inserted"].value_or(0), p["collected"].value_or(0),
+                     p["in_chute"].value_or(0), p["escaped"].value_or(0),
+                     p["balanced"].value_or(false) ? "" : "  (DOES NOT BALANCE)");
+  out += fmt::format("flow time {:.3f} s{}; largest overlap {:.3g} of a diameter\n",
+                     s["flow_time"].value_or(0.0),
+                     s["emptied"].value_or(false) ? " (chute empty)" : " (end time reached)",
+                     s["max_overlap_ratio"].value_or(0.0));
+  return out;
+}
+
+}  // namespace talus::chute

@@ -1,0 +1,428 @@
+#include "talus/chute/chute_run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "talus/chute/fill_depth.hpp"
+#include "talus/chute/inflow.hpp"
+#include "talus/chute/roughness.hpp"
+#include "talus/core/constants.hpp"
+#include "talus/core/error.hpp"
+#include "talus/insert/random_fill.hpp"
+#include "talus/output/progress.hpp"
+
+namespace talus::chute {
+
+namespace {
+
+// Random loose packing aimed at when placing the fill (it then collapses and settles), and
+// the solid fraction of the level-surface bed volume assumed for the first estimate of the
+// material needed. A random close packing is about 0.6, but the settled surface is not quite
+// level: with 0.6 the paper's chute reached f = 0.423 for 0.4 (and a small chute the same),
+// and since the bed volume grows as h^2.5, 0.55 aims at the target.
+constexpr double kLooseFraction = 0.25;
+constexpr double kSettledFraction = 0.55;
+
+double rms_speed(const engine::Simulation& s) {
+  const auto& p = s.particles();
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fixed(i)) continue;
+    sum += core::norm2(s.velocity(i));
+    ++n;
+  }
+  return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+}
+
+engine::Simulation empty_chute(const ChuteInput& c, const geometry::Chute& chute,
+                               std::size_t& roughness) {
+  engine::Simulation s(c.table, chute.walls(), c.settings);
+  roughness = 0;
+  if (c.chute.roughness) {
+    for (const auto& p : roughness_spheres(chute, *c.chute.roughness)) {
+      s.add_particle(p);
+      ++roughness;
+    }
+  }
+  return s;
+}
+
+double solid_volume(const std::vector<insert::MixSpecies>& mix, const std::vector<std::size_t>& n) {
+  double v = 0.0;
+  for (std::size_t k = 0; k < mix.size(); ++k)
+    v += static_cast<double>(n[k]) * core::sphere_volume(0.5 * mix[k].diameter);
+  return v;
+}
+
+// Places the fill loosely against the gate, over as much of the reservoir as it needs: a
+// stretch holding it at a loose packing, widened towards the upper end while it does not fit.
+void place_fill(engine::Simulation& s, const geometry::Chute& chute, const FillSpec& fill,
+                const std::vector<std::size_t>& counts, core::Rng& rng) {
+  const auto& c = *chute.spec().section;
+  const double gate = chute.spec().gate;
+  double d_max = 0.0;
+  for (const auto& m : fill.mix) d_max = std::max(d_max, m.diameter);
+  const double volume = solid_volume(fill.mix, counts);
+  double reach = std::min(gate - d_max, volume / (kLooseFraction * c.area_below(c.depth())));
+  for (;;) {
+    insert::Region region;
+    region.lo = {gate - reach - 0.5 * d_max, -c.half_width(c.depth()), 0.0};
+    region.hi = {gate - 0.5 * d_max, c.half_width(c.depth()), c.depth()};
+    region.contains = [&](const core::Vec3& x, double r) {
+      return x.x > r && c.contains(x.y, x.z - chute.spec().base->elevation(x.x), r);
+    };
+    try {
+      for (const auto& p : insert::random_fill(fill.mix, counts, region, s.particles(), rng))
+        s.add_particle(p);
+      return;
+    } catch (const insert::FillError&) {
+      if (reach >= gate - d_max) throw;
+      reach = std::min(gate - d_max, 1.5 * reach);
+    }
+  }
+}
+
+}  // namespace
+
+double bed_volume(const geometry::Chute& chute, double fraction) {
+  const auto& c = *chute.spec().section;
+  const double gate = chute.spec().gate, h_gate = fraction * c.depth();
+  const double tan_t = std::tan(chute.spec().inclination_deg * core::kPi / 180.0);
+  // Level surface: the depth falls by tan(theta) per metre upstream of the gate.
+  const int n = 400;
+  double v = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double x = gate * (k + 0.5) / n;
+    const double h = h_gate - (gate - x) * tan_t;
+    if (h > 0.0) v += c.area_below(h) * gate / n;
+  }
+  return v;
+}
+
+namespace {
+
+// The experiment as a sequence of stages (fill attempts with settling, then the flow), its
+// state held here so that a checkpoint can save it and a resumed run pick it up mid-stage.
+class ChuteRun {
+ public:
+  ChuteRun(const ChuteInput& c, const ChuteRunOptions& options)
+      : c_(c),
+        cc_(c.chute),
+        chute_(cc_.chute),
+        opt_(options),
+        rng_(cc_.fill ? cc_.fill->seed : 0) {}
+
+  ChuteResult run();
+
+ private:
+  enum class Stage : std::uint8_t { kSettle, kFlow };
+
+  void start_attempt();
+  bool settle();  // settles the current fill; true when it must be filled again
+  void finish_fill();
+  void start_flow(double release_time);
+  void flow();
+  ChuteResult result();
+  std::uint64_t save(core::ArchiveWriter& out, const engine::RunResult& so_far) const;
+  void restore(std::string_view state);
+  bool empty(const engine::Simulation& s) const;
+  engine::Loop loop(std::span<engine::Updater* const> updaters,
+                    std::span<engine::Observer* const> observers, bool finish) {
+    engine::Loop l{updaters, observers, {}, finish, opt_.checkpoint};
+    return l;
+  }
+
+  const ChuteInput& c_;
+  const ChuteCase& cc_;
+  const geometry::Chute chute_;
+  ChuteRunOptions opt_;
+  ChuteResult out_;
+  Stage stage_ = Stage::kSettle;
+  std::optional<engine::Simulation> sim_;
+  std::unique_ptr<ExitRemoval> exit_;
+  std::unique_ptr<Inflow> inflow_;
+  std::size_t roughness_ = 0;
+  // The fill: attempt number, solid volume aimed at, particle counts, the settling test's
+  // next time, and the placement's random stream.
+  int attempt_ = 0;
+  double volume_ = 0.0;
+  std::vector<std::size_t> counts_;
+  double next_check_ = 0.0;
+  core::Rng rng_;
+};
+
+void ChuteRun::start_attempt() {
+  const FillSpec& fill = *cc_.fill;
+  switch (fill.mode) {
+    case FillSpec::Mode::kFraction:
+      counts_ = insert::counts_for_volume(fill.mix, volume_);
+      break;
+    case FillSpec::Mode::kMass:
+      counts_ = insert::counts_for_mass(fill.mix, fill.target);
+      break;
+    case FillSpec::Mode::kCount:
+      counts_ = insert::counts_for_total(fill.mix, static_cast<std::size_t>(fill.target));
+      break;
+  }
+  sim_.emplace(empty_chute(c_, chute_, roughness_));
+  try {
+    place_fill(*sim_, chute_, fill, counts_, rng_);
+  } catch (const insert::FillError& e) {
+    throw core::InputError("fill", 0,
+                           fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}",
+                                       c_.file, chute_.spec().gate, e.what()));
+  }
+  exit_ = std::make_unique<ExitRemoval>(chute_);
+  next_check_ = 0.05;
+}
+
+bool ChuteRun::settle() {
+  const FillSpec& fill = *cc_.fill;
+  engine::Updater* updaters[] = {exit_.get()};
+  std::unique_ptr<output::ProgressLine> progress;
+  std::vector<engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
+  const double t_end = fill.settle_time > 0.0 ? fill.settle_time : fill.max_settle_time;
+  if (opt_.progress) {
+    progress = std::make_unique<output::ProgressLine>(fmt::format("settling (fill {})", attempt_),
+                                                      0.0, t_end, stderr);
+    observers.push_back(progress.get());
+  }
+  engine::Loop l = loop(updaters, observers, false);
+  if (fill.settle_time <= 0.0) {
+    l.done = [&](const engine::Simulation& s) {
+      if (s.time() < next_check_) return false;
+      next_check_ += 0.01;
+      return rms_speed(s) < fill.rest_speed;
+    };
+  }
+  out_.settle += engine::run_until(*sim_, t_end, l);
+  if (progress) progress->finish(*sim_);
+  out_.fill.settle_time = sim_->time();
+  out_.fill.settled = fill.settle_time > 0.0 || rms_speed(*sim_) < fill.rest_speed;
+  out_.fill.achieved_fraction = fill_fraction_at_gate(sim_->particles(), chute_);
+  out_.fill.attempts = attempt_;
+  if (out_.settle.interrupted) return false;
+  // Refill only from a bed judged at rest: a fixed settling time may end before the bed
+  // has collapsed, and its depth then says nothing about the material needed.
+  const bool at_rest = fill.settle_time <= 0.0 && out_.fill.settled;
+  if (fill.mode != FillSpec::Mode::kFraction || attempt_ >= fill.max_attempts || !at_rest ||
+      std::fabs(out_.fill.achieved_fraction - fill.target) <= fill.tolerance)
+    return false;
+  // The bed keeps its shape closely enough that scaling by the bed volume converges; the
+  // step is bounded so that one odd measurement cannot run away.
+  volume_ *= std::clamp(bed_volume(chute_, fill.target) /
+                            std::max(1e-12, bed_volume(chute_, out_.fill.achieved_fraction)),
+                        0.5, 2.0);
+  return true;
+}
+
+// What was filled in: counts, mass and mixture (also for a run stopped while settling).
+void ChuteRun::finish_fill() {
+  const FillSpec& fill = *cc_.fill;
+  out_.fill.count = 0;
+  out_.fill.mass = 0.0;
+  for (std::size_t k = 0; k < fill.mix.size(); ++k) {
+    out_.fill.count += counts_[k];
+    out_.fill.mass += static_cast<double>(counts_[k]) *
+                      core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
+  }
+  out_.fill.phi_bar = insert::volume_fraction(fill.mix, counts_, cc_.small_mix);
+  out_.particles.inserted = out_.fill.count;
+}
+
+// t = 0: the gate opens (or the inflow starts).
+void ChuteRun::start_flow(double release_time) {
+  stage_ = Stage::kFlow;
+  out_.release_time = release_time;
+  exit_->set_release_time(release_time);
+  out_.monitors.clear();
+  for (const MonitorSpec& m : cc_.monitors)
+    out_.monitors.emplace_back(m, c_.species.size(), cc_.small_species);
+  for (auto& m : out_.monitors) m.set_release_time(release_time);
+  if (cc_.inflow) inflow_ = std::make_unique<Inflow>(chute_, *cc_.inflow);
+}
+
+void ChuteRun::flow() {
+  std::vector<engine::Updater*> updaters;
+  if (inflow_) updaters.push_back(inflow_.get());
+  updaters.push_back(exit_.get());
+  std::vector<engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
+  for (auto& m : out_.monitors) observers.push_back(&m);
+  std::unique_ptr<output::ProgressLine> progress;
+  if (opt_.progress) {
+    progress = std::make_unique<output::ProgressLine>("flow", out_.release_time,
+                                                      out_.release_time + c_.end_time, stderr);
+    observers.push_back(progress.get());
+  }
+  engine::Loop l = loop(updaters, observers, true);
+  const engine::RunResult before = out_.flow;  // what a resumed run had done already
+  if (cc_.collection.stop_when_empty)
+    l.done = [&](const engine::Simulation& s) { return empty(s); };
+  out_.flow = engine::run_until(*sim_, out_.release_time + c_.end_time, l);
+  out_.flow += before;
+}
+
+ChuteResult ChuteRun::run() {
+  if (opt_.resume_state) {
+    restore(*opt_.resume_state);
+  } else if (cc_.fill) {
+    if (cc_.fill->mode == FillSpec::Mode::kFraction) {
+      volume_ = kSettledFraction * bed_volume(chute_, cc_.fill->target);
+      out_.fill.target_fraction = cc_.fill->target;
+    }
+    attempt_ = 1;
+    start_attempt();
+  } else {
+    sim_.emplace(empty_chute(c_, chute_, roughness_));
+    exit_ = std::make_unique<ExitRemoval>(chute_);
+    start_flow(sim_->time());
+  }
+  if (opt_.checkpoint)
+    opt_.checkpoint->set_save([this](core::ArchiveWriter& a, const engine::RunResult& so_far) {
+      return save(a, so_far);
+    });
+  if (stage_ == Stage::kSettle) {
+    while (settle()) {
+      ++attempt_;
+      start_attempt();
+    }
+    finish_fill();
+    if (!out_.settle.interrupted) {
+      sim_->deactivate_wall(geometry::Chute::kGateWall);
+      start_flow(sim_->time());
+    }
+  }
+  // Stopped while settling: no flow; the files say what there is.
+  if (stage_ == Stage::kFlow && !out_.settle.interrupted) flow();
+  return result();
+}
+
+bool ChuteRun::empty(const engine::Simulation& s) const {
+  if (inflow_ && !inflow_->finished(s.time() - out_.release_time)) return false;
+  const std::size_t inserted = inflow_ ? inflow_->inserted() : out_.particles.inserted;
+  const std::size_t left = s.particles().mobile_count() - exit_->pending();
+  return static_cast<double>(left) <= cc_.collection.empty_fraction * static_cast<double>(inserted);
+}
+
+ChuteResult ChuteRun::result() {
+  ChuteResult& out = out_;
+  const engine::Simulation& sim = *sim_;
+  const std::size_t n_species = c_.species.size();
+  out.interrupted = out.settle.interrupted || out.flow.interrupted;
+  out.flow_time = stage_ == Stage::kFlow ? sim.time() - out.release_time : 0.0;
+
+  out.records = exit_->records();
+  out.escapes = exit_->escapes();
+  if (inflow_) {
+    out.particles.inserted = inflow_->inserted();
+    out.inflow_mass = inflow_->inserted_mass();
+  }
+  out.particles.roughness_spheres = roughness_;
+  out.particles.in_chute = sim.particles().mobile_count() - exit_->pending();
+  out.particles.collected = out.records.size();
+  out.particles.escaped = out.escapes.size();
+  out.particles.escaped_through_wall = 0;
+  out.particles.escaped_over_rim = 0;
+  out.particles.escaped_behind_upper_end = 0;
+  for (const auto& e : out.escapes) {
+    out.particles.escaped_through_wall += e.place == geometry::Place::kThroughWall;
+    out.particles.escaped_over_rim += e.place == geometry::Place::kOverRim;
+    out.particles.escaped_behind_upper_end += e.place == geometry::Place::kBehindUpperEnd;
+  }
+  out.emptied = stage_ == Stage::kFlow && empty(sim);
+
+  double phi_bar = out.fill.phi_bar;
+  if (inflow_) {
+    // The mixture as fed: the small species' share of the inserted volume.
+    phi_bar = insert::volume_fraction(cc_.inflow->mix, inflow_->inserted_counts(), cc_.small_mix);
+    out.fill.phi_bar = phi_bar;
+  }
+  out.layers = collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kLayers,
+                       n_species, cc_.small_species, phi_bar);
+  out.ballistic = collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kBallistic,
+                          n_species, cc_.small_species, phi_bar);
+  out.max_overlap_ratio = sim.max_overlap_ratio();
+  out.phase_times = sim.phase_times();
+  out.neighbor_builds = sim.neighbor_builds();
+  return out;
+}
+
+std::uint64_t ChuteRun::save(core::ArchiveWriter& a, const engine::RunResult& so_far) const {
+  a.section("chute-run");
+  a.put(stage_);
+  a.put(attempt_);
+  a.put(volume_);
+  a.put_vector(std::vector<std::uint64_t>(counts_.begin(), counts_.end()));
+  a.put(next_check_);
+  a.put(rng_.state());
+  a.put(static_cast<std::uint64_t>(roughness_));
+  a.put(out_.fill);
+  a.put(out_.release_time);
+  engine::RunResult settle = out_.settle, flow = out_.flow;
+  (stage_ == Stage::kSettle ? settle : flow) += so_far;
+  a.put(settle);
+  a.put(flow);
+  sim_->save(a);
+  exit_->save(a);
+  a.put<std::uint8_t>(inflow_ != nullptr);
+  if (inflow_) inflow_->save(a);
+  a.put<std::uint64_t>(out_.monitors.size());
+  for (const auto& m : out_.monitors) m.save(a);
+  a.put<std::uint64_t>(opt_.observers.size());
+  for (const engine::Observer* o : opt_.observers) o->save(a);
+  return settle.steps + flow.steps;
+}
+
+void ChuteRun::restore(std::string_view state) {
+  core::ArchiveReader a(state);
+  a.expect_section("chute-run");
+  a.get(stage_);
+  if (stage_ != Stage::kSettle && stage_ != Stage::kFlow)
+    throw core::ArchiveError("an unknown stage of the chute run");
+  if (stage_ == Stage::kSettle && !cc_.fill)
+    throw core::ArchiveError("saved while settling a fill this case does not have");
+  a.get(attempt_);
+  a.get(volume_);
+  const auto counts = a.get_vector<std::uint64_t>();
+  counts_.assign(counts.begin(), counts.end());
+  if (cc_.fill && counts_.size() != cc_.fill->mix.size())
+    throw core::ArchiveError("saved for a fill of a different mixture");
+  a.get(next_check_);
+  rng_ = core::Rng::from_state(a.get<std::uint64_t>());
+  std::size_t roughness = 0;
+  sim_.emplace(empty_chute(c_, chute_, roughness));
+  roughness_ = a.get<std::uint64_t>();
+  a.get(out_.fill);
+  const double release_time = a.get<double>();
+  a.get(out_.settle);
+  a.get(out_.flow);
+  sim_->restore(a);
+  exit_ = std::make_unique<ExitRemoval>(chute_);
+  if (stage_ == Stage::kFlow) {
+    if (cc_.fill) finish_fill();
+    start_flow(release_time);
+  }
+  exit_->restore(a);
+  const bool has_inflow = a.get<std::uint8_t>() != 0;
+  if (has_inflow != (inflow_ != nullptr)) throw core::ArchiveError("saved with a different inflow");
+  if (inflow_) inflow_->restore(a);
+  if (a.get<std::uint64_t>() != out_.monitors.size())
+    throw core::ArchiveError("saved with a different number of monitors");
+  for (auto& m : out_.monitors) m.restore(a);
+  if (a.get<std::uint64_t>() != opt_.observers.size())
+    throw core::ArchiveError("saved with different output writers");
+  for (engine::Observer* o : opt_.observers) o->restore(a);
+  if (!a.at_end()) throw core::ArchiveError("trailing data after the chute run's state");
+}
+
+}  // namespace
+
+ChuteResult run_chute(const ChuteInput& c, const ChuteRunOptions& options) {
+  return ChuteRun(c, options).run();
+}
+
+}  // namespace talus::chute

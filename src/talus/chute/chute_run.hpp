@@ -1,0 +1,79 @@
+#pragma once
+// The paper's experiment end to end (PHYSICS.md sections 3 to 5): build the chute, fill the
+// reservoir behind the gate and let it settle (or feed an inflow), open the gate at t = 0,
+// record every particle that leaves, and stop when the chute is empty or at the end time.
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "talus/chute/chute_case.hpp"
+#include "talus/chute/collection.hpp"
+#include "talus/chute/exit_removal.hpp"
+#include "talus/chute/section_monitor.hpp"
+#include "talus/engine/runner.hpp"
+#include "talus/engine/simulation.hpp"
+#include "talus/geometry/chute.hpp"
+
+namespace talus::chute {
+
+struct FillReport {
+  std::optional<double> target_fraction;
+  double achieved_fraction = 0.0;
+  double mass = 0.0;  // kg
+  std::size_t count = 0;
+  int attempts = 0;
+  double settle_time = 0.0;  // s of settling before the release
+  bool settled = false;      // the rest criterion was met (or a fixed time was asked for)
+  double phi_bar = 0.0;      // the mixture's small-particle volume fraction as inserted
+};
+
+struct Accounting {
+  std::size_t inserted = 0;
+  std::size_t in_chute = 0;
+  std::size_t collected = 0;
+  std::size_t escaped = 0;
+  std::size_t escaped_through_wall = 0;
+  std::size_t escaped_over_rim = 0;
+  std::size_t escaped_behind_upper_end = 0;
+  std::size_t roughness_spheres = 0;
+  bool balanced() const { return inserted == in_chute + collected + escaped; }
+};
+
+struct ChuteResult {
+  engine::RunResult settle;
+  engine::RunResult flow;
+  double release_time = 0.0;  // simulation time of t = 0
+  double flow_time = 0.0;     // s from release to the end
+  bool emptied = false;       // ended because the chute emptied
+  bool interrupted = false;   // stopped by SIGINT or SIGTERM: partial results
+  FillReport fill;
+  double inflow_mass = 0.0;
+  std::vector<chute::ExitRecord> records;
+  std::vector<chute::Escape> escapes;
+  std::vector<chute::SectionMonitor> monitors;
+  chute::Collection layers;
+  chute::Collection ballistic;
+  Accounting particles;
+  double max_overlap_ratio = 0.0;
+  engine::PhaseTimes phase_times;
+  std::size_t neighbor_builds = 0;
+};
+
+struct ChuteRunOptions {
+  std::span<engine::Observer* const> observers;  // writers: see every step of both phases
+  bool progress = false;
+  engine::Checkpoints* checkpoint = nullptr;  // writes checkpoints (none when null)
+  // A checkpoint's state to go on from (see Checkpointer); restoring throws ArchiveError,
+  // before any step, when it does not fit the case.
+  const std::string* resume_state = nullptr;
+};
+
+// Throws InputError when the fill cannot be placed (it does not fit behind the gate).
+ChuteResult run_chute(const ChuteInput& c, const ChuteRunOptions& options);
+
+// The volume of a bed filled to fraction f at the gate with a level (horizontal) free
+// surface, held by the gate on the inclined base (m^3, bulk, not solid).
+double bed_volume(const geometry::Chute& chute, double fraction);
+
+}  // namespace talus::chute

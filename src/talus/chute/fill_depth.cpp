@@ -1,0 +1,31 @@
+#include "talus/chute/fill_depth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace talus::chute {
+
+double fill_depth_at_gate(const state::ParticleStore& p, const geometry::Chute& chute) {
+  double d_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fixed(i)) d_max = std::max(d_max, 2.0 * p.radius[i]);
+  }
+  if (d_max == 0.0) return 0.0;
+  const double gate = chute.spec().gate;
+  std::map<long, double> top;  // highest grain top per transverse cell
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fixed(i) || p.x[i].x < gate - 2.0 * d_max || p.x[i].x > gate) continue;
+    const long cell = std::lround(std::floor(p.x[i].y / d_max));
+    // Along n from the section's lowest point at the gate.
+    const double h = p.x[i].z + p.radius[i] - chute.spec().base->elevation(gate);
+    auto [it, fresh] = top.emplace(cell, h);
+    if (!fresh) it->second = std::max(it->second, h);
+  }
+  if (top.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& [cell, h] : top) sum += h;
+  return sum / static_cast<double>(top.size());
+}
+
+}  // namespace talus::chute

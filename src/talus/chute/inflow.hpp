@@ -1,0 +1,43 @@
+#pragma once
+// Continuous inflow, the paper's numerical mode (PHYSICS.md section 4): particles enter
+// through an inlet slab at a given s at a mass flow rate with given mass fractions, for a
+// duration, without overlaps. Every batch interval the mass due is converted to particles;
+// the fractional remainder of each species is carried to the next batch, so the mass ratio
+// holds exactly over the run.
+
+#include <vector>
+
+#include "talus/chute/chute_case.hpp"
+#include "talus/core/rng.hpp"
+#include "talus/engine/updater.hpp"
+#include "talus/geometry/chute.hpp"
+
+namespace talus::chute {
+
+class Inflow : public engine::Updater {
+ public:
+  Inflow(const geometry::Chute& chute, chute::InflowSpec spec, double batch_interval = 0.002);
+  void update(engine::Simulation& sim) override;
+  void save(core::ArchiveWriter& out) const override;
+  void restore(core::ArchiveReader& in) override;
+
+  bool finished(double time) const { return time >= spec_.duration && backlog_empty(); }
+  double inserted_mass() const { return inserted_mass_; }
+  std::size_t inserted() const { return inserted_; }
+  const std::vector<std::size_t>& inserted_counts() const { return inserted_counts_; }
+
+ private:
+  bool backlog_empty() const;
+  const geometry::Chute& chute_;
+  chute::InflowSpec spec_;
+  double interval_;
+  double next_batch_ = 0.0;
+  double last_batch_ = 0.0;
+  std::vector<double> owed_;  // kg per species not yet inserted
+  core::Rng rng_;
+  double inserted_mass_ = 0.0;
+  std::size_t inserted_ = 0;
+  std::vector<std::size_t> inserted_counts_;  // per species of the mix
+};
+
+}  // namespace talus::chute

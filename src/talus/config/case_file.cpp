@@ -1,0 +1,495 @@
+#include "talus/config/case_file.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+
+#include "talus/config/case_readers.hpp"
+#include "talus/config/chute_case.hpp"
+#include "talus/contact/mixing.hpp"
+#include "talus/core/error.hpp"
+#include "talus/io/lammps_dump.hpp"
+#include "talus/io/toml_reader.hpp"
+#include "talus/neighbor/verlet_list.hpp"
+
+namespace talus::config {
+
+using core::Vec3;
+
+std::uint16_t material_index(io::TableReader& r, std::string_view key,
+                             const std::vector<state::Material>& materials) {
+  const std::string name = r.string(key);
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    if (materials[i].name == name) return static_cast<std::uint16_t>(i);
+  }
+  std::string names;
+  for (const auto& m : materials) names += (names.empty() ? "'" : ", '") + m.name + "'";
+  r.fail(key,
+         fmt::format("no material named '{}' (defined: {})", name, names.empty() ? "none" : names));
+}
+
+std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t material,
+                            double diameter) {
+  for (std::size_t s = 0; s < species.size(); ++s) {
+    if (species[s].material == material && species[s].diameter == diameter)
+      return static_cast<std::uint16_t>(s);
+  }
+  species.push_back({material, diameter});
+  return static_cast<std::uint16_t>(species.size() - 1);
+}
+
+namespace {
+
+void read_initial_state(io::TableReader& r, Case& c, const std::vector<state::Material>& materials,
+                        double& d_max) {
+  const std::string format = r.string("format");
+  if (format != "lammps-dump")
+    r.fail("format", fmt::format("unknown format '{}'; allowed: lammps-dump", format));
+  std::filesystem::path file = r.string("file");
+  if (file.is_relative()) file = std::filesystem::path(c.file).parent_path() / file;
+  struct TypeMap {
+    std::uint16_t material;
+    bool fixed;
+  };
+  std::map<int, TypeMap> types;
+  for (io::TableReader& t : r.tables("types")) {
+    const std::int64_t type = t.integer_or("type", -1);
+    if (type < 0) t.fail("type", "required: the dump's type number");
+    types[static_cast<int>(type)] = {material_index(t, "material", materials),
+                                     t.boolean_or("fixed", false)};
+    t.finish();
+  }
+  r.finish();
+  const io::Dump dump = io::read_lammps_dump(file.string());
+  for (const io::DumpAtom& a : dump.atoms) {
+    const auto it = types.find(a.type);
+    if (it == types.end())
+      r.fail(
+          "types",
+          fmt::format("{} has atoms of type {}, which no [[initial_state.types]] entry maps to a "
+                      "material",
+                      file.string(), a.type));
+    state::ParticleInit p;
+    p.material = it->second.material;
+    p.fixed = it->second.fixed;
+    p.radius = a.radius;
+    p.position = a.x;
+    p.velocity = a.v;
+    p.angular_velocity = a.w;
+    p.species = species_index(c.species, p.material, 2.0 * a.radius);
+    d_max = std::max(d_max, 2.0 * a.radius);
+    c.particles.push_back(p);
+  }
+  // The dump's periodic axes ("pp") and box, unless [simulation.periodic] gave them.
+  if (!c.settings.box.any()) {
+    c.settings.box.periodic = dump.periodic;
+    c.settings.box.lo = dump.box_lo;
+    c.settings.box.hi = dump.box_hi;
+  }
+}
+
+state::Material read_material(io::TableReader& r) {
+  state::Material m;
+  m.name = r.string("name");
+  m.density = r.number("density");
+  m.youngs_modulus = r.number("youngs_modulus");
+  m.poisson_ratio = r.number("poisson_ratio");
+  if (!(m.density > 0.0)) r.fail("density", fmt::format("must be > 0 kg/m^3, got {}", m.density));
+  if (!(m.youngs_modulus > 0.0))
+    r.fail("youngs_modulus", fmt::format("must be > 0 Pa, got {}", m.youngs_modulus));
+  if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
+    r.fail("poisson_ratio", fmt::format("must be in (-1, 0.5), got {}", m.poisson_ratio));
+  r.finish();
+  return m;
+}
+
+Vec3 unit(io::TableReader& r, std::string_view key) {
+  const Vec3 v = r.vec3(key);
+  const double n = core::norm(v);
+  if (!(n > 0.0)) r.fail(key, "must be a non-zero vector");
+  return v / n;
+}
+
+geometry::Wall read_wall(io::TableReader& r, const std::vector<state::Material>& materials) {
+  geometry::Wall w;
+  const std::string type = r.string("type");
+  if (type == "plane") {
+    w.shape = geometry::Plane{r.vec3("point"), unit(r, "normal")};
+  } else if (type == "rectangle") {
+    const Vec3 c = r.vec3("center");
+    const Vec3 eu = r.vec3("edge_u"), ev = r.vec3("edge_v");
+    const double lu = core::norm(eu), lv = core::norm(ev);
+    if (!(lu > 0.0)) r.fail("edge_u", "must be a non-zero vector");
+    if (!(lv > 0.0)) r.fail("edge_v", "must be a non-zero vector");
+    if (std::fabs(core::dot(eu, ev)) > 1e-9 * lu * lv)
+      r.fail("edge_v", "must be perpendicular to edge_u");
+    w.shape = geometry::Rectangle{c, eu / lu, ev / lv, 0.5 * lu, 0.5 * lv};
+  } else if (type == "cylinder" || type == "half_cylinder") {
+    const Vec3 a = r.vec3("start"), b = r.vec3("end");
+    const double len = core::norm(b - a);
+    if (!(len > 0.0)) r.fail("end", "must differ from start");
+    geometry::Cylinder cyl{a, (b - a) / len, len, r.number("radius"), false, {}};
+    if (!(cyl.radius > 0.0)) r.fail("radius", "must be > 0 m");
+    if (type == "half_cylinder") {
+      Vec3 open = r.vec3("open");
+      open -= cyl.axis * core::dot(open, cyl.axis);
+      if (!(core::norm(open) > 1e-12))
+        r.fail("open", "must have a part perpendicular to the axis (start to end)");
+      cyl.half = true;
+      cyl.open = core::normalized(open);
+    }
+    w.shape = cyl;
+  } else {
+    r.fail("type", fmt::format("unknown wall type '{}'; allowed: plane, rectangle, cylinder, "
+                               "half_cylinder",
+                               type));
+  }
+  w.material = material_index(r, "material", materials);
+  if (const auto t = r.optional_number("remove_at")) {
+    if (!(*t >= 0.0)) r.fail("remove_at", fmt::format("must be >= 0 s, got {}", *t));
+    w.remove_time = *t;
+  }
+  w.name = r.string_or("name", type);
+  r.finish();
+  return w;
+}
+
+void check_particles(const Case& c, std::vector<io::TableReader>& entries) {
+  state::ParticleStore store;
+  // The explicit [[particles]] only: a state read from a dump is mid-run and may overlap.
+  for (std::size_t i = 0; i < entries.size(); ++i) store.add(c.particles[i], 1.0);
+  neighbor::VerletList list;
+  list.build(store, 0.0);
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
+      const std::uint32_t j = list.second[k];
+      entries[j].fail(
+          "position",
+          fmt::format("particle {} overlaps particle {} ({}, line {}): centres {:.6g} m "
+                      "apart, radii add to {:.6g} m",
+                      j, i, entries[i].path(), entries[i].line(),
+                      core::norm(store.x[j] - store.x[i]), store.radius[i] + store.radius[j]));
+    }
+  }
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    for (const geometry::Wall& w : c.walls) {
+      const double d = geometry::nearest(w.shape, store.x[i]).distance;
+      if (d < store.radius[i])
+        entries[i].fail("position",
+                        fmt::format("particle {} overlaps wall '{}' (centre {:.6g} m from it, "
+                                    "radius {:.6g} m)",
+                                    i, w.name, d, store.radius[i]));
+    }
+  }
+}
+
+void check_time_step(const Case& c, io::TableReader& sim) {
+  const TimingReport t = analyse_timing(c);
+  const double dt = c.settings.time_step;
+  for (const SpeciesTiming& s : t.species) {
+    const double steps = s.contact_time / dt;
+    const std::string who = fmt::format("{} spheres of {:.4g} m", s.material, s.diameter);
+    if (steps < kMinStepsPerContact)
+      sim.fail("time_step",
+               fmt::format("{:.3g} s cannot resolve a contact of {}: it lasts {:.3g} s at {:.3g} "
+                           "m/s, only {:.2g} steps (at least {:.0f} needed, {:.0f} advised)",
+                           dt, who, s.contact_time, t.typical_speed, steps, kMinStepsPerContact,
+                           kWarnStepsPerContact));
+  }
+}
+
+void add_warnings(Case& c) {
+  const TimingReport t = analyse_timing(c);
+  const double dt = c.settings.time_step;
+  for (const SpeciesTiming& s : t.species) {
+    const std::string who = fmt::format("{} spheres of {:.4g} m", s.material, s.diameter);
+    if (dt > kWarnRayleighFraction * s.rayleigh_time)
+      c.warnings.push_back(
+          fmt::format("simulation.time_step = {:.3g} s is {:.2f} of the Rayleigh "
+                      "time of {} (advised: below {})",
+                      dt, dt / s.rayleigh_time, who, kWarnRayleighFraction));
+    if (s.contact_time / dt < kWarnStepsPerContact)
+      c.warnings.push_back(
+          fmt::format("a contact of {} spans only {:.1f} steps at {:.3g} m/s "
+                      "(advised: at least {:.0f})",
+                      who, s.contact_time / dt, t.typical_speed, kWarnStepsPerContact));
+  }
+}
+
+}  // namespace
+
+// Without simulation.domain, a box around the initial particles with a margin of 1 m or twice
+// their largest extent on every side, whichever is more: wide enough for any flow the case
+// sets up, narrow enough to stop a particle flung off before its numbers overflow. With one,
+// every initial particle must lie inside.
+void check_domain(Case& c, std::optional<io::TableReader>& domain,
+                  const std::vector<io::TableReader>& entries) {
+  if (c.particles.empty()) return;
+  if (domain) {
+    for (std::size_t i = 0; i < c.particles.size(); ++i) {
+      const Vec3 x = c.particles[i].position;
+      for (int a = 0; a < 3; ++a) {
+        if (c.settings.box.periodic[a]) continue;
+        if (x[a] < c.settings.domain_lo[a] || x[a] > c.settings.domain_hi[a]) {
+          const std::string what =
+              fmt::format("particle {} at ({}, {}, {}) m is outside it", i, x.x, x.y, x.z);
+          if (i < entries.size()) entries[i].fail("position", "outside simulation.domain: " + what);
+          domain->fail("lo", what);
+        }
+      }
+    }
+    return;
+  }
+  Vec3 lo = c.particles[0].position, hi = lo;
+  for (const auto& p : c.particles) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p.position[a]);
+      hi[a] = std::max(hi[a], p.position[a]);
+    }
+  }
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  const double margin = std::max(1.0, 2.0 * extent);
+  for (int a = 0; a < 3; ++a) {
+    c.settings.domain_lo[a] = lo[a] - margin;
+    c.settings.domain_hi[a] = hi[a] + margin;
+  }
+}
+
+Case parse_case(std::string_view text, const std::string& name,
+                const std::vector<std::string>& overrides) {
+  Case c;
+  c.file = name;
+  c.resolved = io::parse_toml_text(text, name);
+  for (const std::string& o : overrides) io::apply_override(c.resolved, o);
+  io::TableReader root(c.resolved, "", name);
+
+  auto sim = root.table("simulation");
+  if (!sim)
+    root.fail("simulation", "the case needs a [simulation] table with time_step and end_time");
+  c.settings.time_step = sim->number("time_step");
+  if (!(c.settings.time_step > 0.0))
+    sim->fail("time_step", fmt::format("must be > 0 s, got {}", c.settings.time_step));
+  c.end_time = sim->number("end_time");
+  if (!(c.end_time > 0.0)) sim->fail("end_time", fmt::format("must be > 0 s, got {}", c.end_time));
+  const bool chute = root.has("chute");
+  if (chute && sim->has("gravity"))
+    sim->fail(
+        "gravity",
+        "a chute case tilts gravity by chute.inclination_deg; set its size with chute.gravity");
+  c.settings.gravity = chute ? Vec3{} : sim->vec3_or("gravity", {0.0, 0.0, -9.81});
+
+  std::vector<state::Material> materials;
+  for (io::TableReader& m : root.tables("materials")) {
+    materials.push_back(read_material(m));
+    for (std::size_t i = 0; i + 1 < materials.size(); ++i) {
+      if (materials[i].name == materials.back().name)
+        m.fail("name", fmt::format("material '{}' is defined twice", materials.back().name));
+    }
+  }
+  if (materials.empty()) root.fail("materials", "at least one [[materials]] entry is needed");
+  c.table = contact::PairTable(materials);
+
+  for (io::TableReader& e : root.tables("contacts")) {
+    const std::vector<std::string> between = e.string_list("between");
+    if (between.size() != 2) e.fail("between", "must name exactly two materials");
+    std::size_t idx[2];
+    for (int s = 0; s < 2; ++s) {
+      const auto it = std::find_if(materials.begin(), materials.end(),
+                                   [&](const auto& m) { return m.name == between[s]; });
+      if (it == materials.end())
+        e.fail("between", fmt::format("no material named '{}'", between[s]));
+      idx[s] = static_cast<std::size_t>(it - materials.begin());
+    }
+    if (c.table.has(idx[0], idx[1]))
+      e.fail("between", fmt::format("the pair '{}'-'{}' is defined twice", between[0], between[1]));
+    state::PairProperties p;
+    p.restitution = e.number("restitution");
+    p.friction = e.number("friction");
+    p.rolling_friction = e.number_or("rolling_friction", 0.0);
+    if (!(p.restitution > 0.0 && p.restitution <= 1.0))
+      e.fail("restitution", fmt::format("must be in (0, 1], got {}", p.restitution));
+    if (!(p.friction >= 0.0)) e.fail("friction", fmt::format("must be >= 0, got {}", p.friction));
+    if (!(p.rolling_friction >= 0.0))
+      e.fail("rolling_friction", fmt::format("must be >= 0, got {}", p.rolling_friction));
+    e.finish();
+    c.table.set(idx[0], idx[1], p);
+  }
+
+  std::vector<io::TableReader> particle_entries = root.tables("particles");
+  double d_max = 0.0;
+  for (io::TableReader& e : particle_entries) {
+    state::ParticleInit p;
+    p.material = material_index(e, "material", materials);
+    const double d = e.number("diameter");
+    if (!(d > 0.0)) e.fail("diameter", fmt::format("must be > 0 m, got {}", d));
+    p.radius = 0.5 * d;
+    d_max = std::max(d_max, d);
+    p.species = species_index(c.species, p.material, d);
+    p.position = e.vec3("position");
+    p.velocity = e.vec3_or("velocity", {});
+    p.angular_velocity = e.vec3_or("angular_velocity", {});
+    e.finish();
+    c.particles.push_back(p);
+  }
+
+  if (auto per = sim->table("periodic")) {
+    const std::vector<std::string> axes = per->string_list("axes");
+    for (const std::string& a : axes) {
+      if (a != "x" && a != "y" && a != "z")
+        per->fail("axes", fmt::format("'{}' is not an axis: x, y or z", a));
+      c.settings.box.periodic[a[0] - 'x'] = true;
+    }
+    c.settings.box.lo = per->vec3("lo");
+    c.settings.box.hi = per->vec3("hi");
+    for (int a = 0; a < 3; ++a) {
+      if (c.settings.box.periodic[a] && !(c.settings.box.hi[a] > c.settings.box.lo[a]))
+        per->fail("hi", "must exceed lo along every periodic axis");
+    }
+    per->finish();
+  }
+  if (auto init = root.table("initial_state")) read_initial_state(*init, c, materials, d_max);
+  for (io::TableReader& e : root.tables("walls")) c.walls.push_back(read_wall(e, materials));
+  if (chute) {
+    if (!c.walls.empty()) root.fail("walls", "a chute case builds its own walls from [chute]");
+    read_chute_case(root, c, materials);
+    for (const state::Species& sp : c.species) d_max = std::max(d_max, sp.diameter);
+  }
+  if (c.walls.size() > 0xffff) root.fail("walls", "at most 65535 walls");
+
+  // Every material pair that can meet needs its contact properties.
+  std::vector<char> used(materials.size(), 0);
+  for (const auto& p : c.particles) used[p.material] = 1;
+  for (std::size_t a = 0; a < materials.size(); ++a) {
+    if (!used[a]) continue;
+    for (std::size_t b = 0; b < materials.size(); ++b) {
+      const bool wall_material = std::any_of(c.walls.begin(), c.walls.end(),
+                                             [&](const auto& w) { return w.material == b; });
+      if ((used[b] || wall_material) && !c.table.has(a, b))
+        root.fail("contacts", fmt::format("no [[contacts]] entry between '{}' and '{}'",
+                                          materials[a].name, materials[b].name));
+    }
+  }
+
+  const double default_skin = d_max > 0.0 ? 0.2 * d_max : 0.0;
+  c.settings.skin = sim->number_or("neighbor_skin", default_skin);
+  // Output names particles by id, so a case run can let their slots follow space.
+  c.settings.reorder_every = engine::kCaseReorderEvery;
+  c.settings.max_overlap = sim->number_or("max_overlap", c.settings.max_overlap);
+  if (c.settings.box.any()) {
+    for (int a = 0; a < 3; ++a) {
+      if (c.settings.box.periodic[a] && c.settings.box.length(a) < 3.0 * (d_max + c.settings.skin))
+        sim->fail("periodic",
+                  fmt::format("the periodic box is {:.4g} m along {}, less than 3 cut-offs of "
+                              "{:.4g} m (largest diameter plus skin)",
+                              c.settings.box.length(a), "xyz"[a], d_max + c.settings.skin));
+    }
+  }
+  if (!(c.settings.max_overlap > 0.0 && c.settings.max_overlap < 1.0))
+    sim->fail("max_overlap", fmt::format("must be in (0, 1) (of the smaller diameter), got {}",
+                                         c.settings.max_overlap));
+  if (!(c.settings.skin >= 0.0))
+    sim->fail("neighbor_skin", fmt::format("must be >= 0 m, got {}", c.settings.skin));
+  std::optional<io::TableReader> domain = sim->table("domain");
+  if (domain) {
+    if (chute)
+      domain->fail("lo", "a chute case's domain is the chute: leave simulation.domain out");
+    c.settings.domain_lo = domain->vec3("lo");
+    c.settings.domain_hi = domain->vec3("hi");
+    for (int a = 0; a < 3; ++a) {
+      if (!(c.settings.domain_lo[a] < c.settings.domain_hi[a]))
+        domain->fail("hi", fmt::format("must exceed lo along {} ({} >= {})", "xyz"[a],
+                                       c.settings.domain_lo[a], c.settings.domain_hi[a]));
+    }
+    domain->finish();
+  }
+  sim->finish();
+
+  if (auto out = root.table("output")) {
+    if (auto traj = out->table("trajectory")) {
+      c.trajectory.enabled = true;
+      for (std::int64_t id : traj->integer_list("particles")) {
+        if (id < 0 || static_cast<std::size_t>(id) >= c.particles.size())
+          traj->fail("particles", fmt::format("no particle with id {} (the case defines {})", id,
+                                              c.particles.size()));
+        c.trajectory.ids.push_back(static_cast<std::uint32_t>(id));
+      }
+      c.trajectory.every = traj->integer_or("every", 1);
+      if (c.trajectory.every < 1) traj->fail("every", "must be >= 1 step");
+      traj->finish();
+    }
+    if (auto vtk = out->table("vtk")) {
+      c.vtk.enabled = true;
+      c.vtk.every = vtk->integer_or("every", 1000);
+      if (c.vtk.every < 1) vtk->fail("every", "must be >= 1 step");
+      vtk->finish();
+    }
+    out->finish();
+  }
+  if (auto ck = root.table("checkpoint")) {
+    c.checkpoint.every = ck->number_or("every", c.checkpoint.every);
+    c.checkpoint.every_wall = ck->number_or("every_wall", c.checkpoint.every_wall);
+    c.checkpoint.keep = static_cast<int>(ck->integer_or("keep", c.checkpoint.keep));
+    if (!(c.checkpoint.every >= 0.0))
+      ck->fail("every", fmt::format("must be >= 0 s of simulated time (0: none), got {}",
+                                    c.checkpoint.every));
+    if (!(c.checkpoint.every_wall >= 0.0))
+      ck->fail("every_wall", fmt::format("must be >= 0 s of wall time (0: none), got {}",
+                                         c.checkpoint.every_wall));
+    if (c.checkpoint.keep < 2 || c.checkpoint.keep > 100)
+      ck->fail("keep", fmt::format("must be 2 to 100 (the newest are kept; a damaged newest "
+                                   "one falls back to the one before), got {}",
+                                   c.checkpoint.keep));
+    ck->finish();
+  }
+  root.finish();
+
+  check_particles(c, particle_entries);
+  if (!chute) check_domain(c, domain, particle_entries);
+  check_time_step(c, *sim);
+  add_warnings(c);
+  return c;
+}
+
+Case load_case(const std::string& file, const std::vector<std::string>& overrides) {
+  return parse_case(io::read_text_file(file), file, overrides);
+}
+
+TimingReport analyse_timing(const Case& c) {
+  TimingReport r;
+  r.typical_speed = 1.0;
+  for (const auto& p : c.particles)
+    r.typical_speed = std::max(r.typical_speed, core::norm(p.velocity));
+  const auto& mats = c.table.materials();
+  for (const state::Species& sp : c.species) {
+    SpeciesTiming s;
+    const state::Material& m = mats[sp.material];
+    const double radius = 0.5 * sp.diameter;
+    s.material = m.name;
+    s.diameter = sp.diameter;
+    s.count = static_cast<std::size_t>(
+        std::count_if(c.particles.begin(), c.particles.end(),
+                      [&](const auto& p) { return &c.species[p.species] == &sp; }));
+    s.rayleigh_time = contact::rayleigh_time(radius, m);
+    const double mass = core::sphere_mass(radius, m.density);
+    // The shortest of its contacts with an equal sphere and with each wall material.
+    s.contact_time = std::numeric_limits<double>::infinity();
+    if (c.table.has(sp.material, sp.material)) {
+      s.contact_time = contact::hertz_contact_time(
+          0.5 * mass, 0.5 * radius, c.table(sp.material, sp.material).youngs_eff, r.typical_speed);
+    }
+    for (const auto& w : c.walls) {
+      s.contact_time =
+          std::min(s.contact_time,
+                   contact::hertz_contact_time(
+                       mass, radius, c.table(sp.material, w.material).youngs_eff, r.typical_speed));
+    }
+    r.species.push_back(s);
+  }
+  return r;
+}
+
+}  // namespace talus::config

@@ -1,0 +1,20 @@
+#pragma once
+// Readers shared by the parts of the case file.
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "talus/config/case_file.hpp"
+#include "talus/io/toml_reader.hpp"
+
+namespace talus::config {
+
+// The index of the material named by `key`; an error lists the defined names.
+std::uint16_t material_index(io::TableReader& r, std::string_view key,
+                             const std::vector<state::Material>& materials);
+// The species of this material and diameter, added when new.
+std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t material,
+                            double diameter);
+
+}  // namespace talus::config

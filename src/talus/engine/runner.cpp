@@ -1,0 +1,60 @@
+#include "talus/engine/runner.hpp"
+
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "talus/core/error.hpp"
+#include "talus/core/stop_signal.hpp"
+
+namespace talus::engine {
+
+RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
+  const auto start = std::chrono::steady_clock::now();
+  RunResult r;
+  auto so_far = [&] {
+    r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  };
+  auto notify = [&] {
+    ScopedPhase timer(sim.phase_times(), Phase::kObservers);
+    for (Observer* o : loop.observers) o->observe(sim);
+  };
+  if (sim.step_count() == 0) notify();
+  // Stop at the step nearest end_time (half a step of tolerance against rounding).
+  const double dt = sim.settings().time_step;
+  while (sim.time() < end_time - 0.5 * dt) {
+    r.particle_steps += static_cast<double>(sim.particles().mobile_count());
+    try {
+      sim.step();
+      ++r.steps;
+      ScopedPhase timer(sim.phase_times(), Phase::kUpdaters);
+      for (Updater* u : loop.updaters) u->update(sim);
+    } catch (const core::SimulationError& e) {
+      if (!loop.checkpoint) throw;
+      throw core::SimulationError(
+          fmt::format("{}\n{}", e.what(), loop.checkpoint->write_failure(sim, so_far())));
+    }
+    notify();
+    if (loop.done && loop.done(sim)) break;
+    // A checkpoint holds a state from which the run goes on: after the end test, so that a
+    // resumed run does not skip it.
+    const bool stop = core::stop_requested();
+    if (loop.checkpoint && (stop || loop.checkpoint->due(sim))) {
+      ScopedPhase timer(sim.phase_times(), Phase::kObservers);
+      loop.checkpoint->write(sim, so_far());
+    }
+    if (stop) {
+      r.interrupted = true;
+      break;
+    }
+  }
+  if (loop.finish_observers) {
+    ScopedPhase timer(sim.phase_times(), Phase::kObservers);
+    for (Observer* o : loop.observers) o->finish(sim);
+  }
+  so_far();
+  return r;
+}
+
+}  // namespace talus::engine

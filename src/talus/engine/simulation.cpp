@@ -1,0 +1,391 @@
+#include "talus/engine/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "talus/core/error.hpp"
+#include "talus/core/parallel.hpp"
+#include "talus/integrate/velocity_verlet.hpp"
+
+namespace talus::engine {
+
+Simulation::Simulation(contact::PairTable table, std::vector<geometry::Wall> walls,
+                       Settings settings)
+    : table_(std::move(table)),
+      walls_(std::move(walls)),
+      wall_active_(walls_.size(), 1),
+      settings_(settings),
+      shifts_(settings.box.shifts()) {}
+
+std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
+  topology_changed_ = true;
+  return particles_.add(p, table_.materials()[p.material].density);
+}
+
+void Simulation::save_pair_springs() {
+  if (pair_springs_saved_) return;
+  // After a pair pass on the list as it is, only its contacts can have a spring: a few
+  // thousand of the listed pairs, not a pass over all of them.
+  saved_pairs_.save(list_, particles_.id, pair_xi_, pair_buffer_.contacts);
+  pair_springs_saved_ = true;
+}
+
+const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector<char>& flag) {
+  slot_after_ = state::ParticleStore::slots_after_removal(flag);
+  if (!prepared_ || topology_changed_) {
+    // The lists are rebuilt at the next step anyway; springs are keyed by id, so saving
+    // before the removal (while the list's slots still name the particles) and rebuilding
+    // after it keeps every surviving contact.
+    save_pair_springs();
+    particles_.remove_flagged(flag);
+    topology_changed_ = true;
+    return slot_after_;
+  }
+  particles_.remove_flagged(flag);
+  // The lists, less the removed particles, are still good for the others: no rebuild (in the
+  // paper's chute, beads leave at the exit at some 5000 steps, and each removal would
+  // otherwise cost a rebuild of the lists). Springs follow their pairs; so do the near pairs
+  // and the wall candidates' clearances, which hold as they did, since nothing moved (in
+  // the Talus-rules chute a removal comes every 23 steps of the flow: finding the near pairs
+  // again and looking at every wall candidate each time would not follow the work).
+  list_.remove_particles(slot_after_, kept_);
+  neighbor::keep_entries(pair_xi_, kept_);
+  pair_buffer_.remove(kept_, slot_after_);
+  wall_cand_.remove_particles(slot_after_, kept_);
+  neighbor::keep_entries(wall_xi_, kept_);
+  wall_buffer_.remove(kept_);
+  return slot_after_;
+}
+
+void Simulation::deactivate_wall(std::size_t w) {
+  if (!wall_active_[w]) return;
+  wall_active_[w] = 0;
+  topology_changed_ = true;
+}
+
+void Simulation::rebuild_neighbors() {
+  save_pair_springs();
+  saved_walls_.save(wall_cand_.key, wall_xi_);
+  if (settings_.box.any()) {
+    // On the threads' halves, as the kick leaves the positions in their cores' caches.
+    core::in_blocks(particles_.size(),
+                    core::team_for(particles_.size(), neighbor::kParallelBuildMin),
+                    [&](std::size_t, std::size_t lo, std::size_t hi) {
+                      for (std::size_t i = lo; i < hi; ++i)
+                        particles_.x[i] = settings_.box.wrap(particles_.x[i]);
+                    });
+  }
+  if (settings_.reorder_every > 0 && list_.builds() % settings_.reorder_every == 0)
+    reorder_particles();
+  build_pair_list();
+  find_wall_candidates();
+  pair_xi_.resize(list_.pair_count());
+  saved_pairs_.restore(particles_, list_, pair_xi_);
+  pair_springs_saved_ = false;
+  wall_xi_.resize(wall_cand_.size());
+  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_xi_);
+  topology_changed_ = false;
+}
+
+void Simulation::reorder_particles() {
+  // The pair and wall loops fetch each partner's state by slot; in cell order a particle's
+  // partners lie within a few cell layers of it in memory instead of anywhere. Springs are
+  // keyed by id, so they follow (rebuild_neighbors saves them before and restores after).
+  order_grid_.build(particles_, neighbor::VerletList::cutoff(particles_, settings_.skin),
+                    settings_.box);
+  particles_.permute(order_grid_.items());
+}
+
+void Simulation::build_pair_list() {
+  list_.build(particles_, settings_.skin, settings_.box);
+  pair_buffer_.reset(list_.pair_count(), kNearSkinFraction * settings_.skin);
+}
+
+void Simulation::find_wall_candidates() {
+  wall_cand_.build(particles_, walls_, wall_active_, settings_.skin);
+  wall_buffer_.reset(wall_cand_.size());
+}
+
+void Simulation::rebuild_wall_candidates() {
+  saved_walls_.save(wall_cand_.key, wall_xi_);
+  find_wall_candidates();
+  wall_xi_.resize(wall_cand_.size());
+  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_xi_);
+}
+
+void Simulation::save(core::ArchiveWriter& out) const {
+  out.section("simulation");
+  out.put(step_);
+  out.put(time_);
+  out.put(settings_.time_step);
+  out.put(static_cast<std::uint8_t>(prepared_));
+  out.put(static_cast<std::uint8_t>(topology_changed_));
+  out.put(static_cast<std::uint8_t>(kicks_behind_));
+  out.put(static_cast<std::uint64_t>(contacts_));
+  out.put(max_overlap_ratio_);
+  out.put(times_);
+  out.put(static_cast<std::uint64_t>(list_.builds()));
+  out.put_vector(wall_active_);
+  particles_.save(out);
+  out.section("contacts");
+  out.put_vector(list_.positions_at_build());
+  out.put(list_.drift_bound());
+  out.put(list_.common_drift());
+  out.put(drift_centre_);
+  out.put_vector(wall_cand_.at_build);
+  out.put(static_cast<std::uint64_t>(wall_cand_.builds));
+  // The pair springs by key: those saved for the next rebuild, or the list's.
+  std::vector<contact::SavedSpring> springs;
+  if (pair_springs_saved_)
+    springs = saved_pairs_.entries();
+  else
+    contact::collect_pair_springs(list_, particles_.id, pair_xi_, springs, pair_buffer_.contacts);
+  std::vector<std::uint64_t> spring_keys(springs.size());
+  std::vector<Vec3> spring_xi(springs.size());
+  for (std::size_t s = 0; s < springs.size(); ++s) {
+    spring_keys[s] = springs[s].key;
+    spring_xi[s] = springs[s].xi;
+  }
+  out.put(static_cast<std::uint64_t>(list_.pair_count()));
+  out.put_vector(spring_keys);
+  out.put_vector(spring_xi);
+  out.put_vector(wall_cand_.particle);
+  out.put_vector(wall_cand_.wall);
+  out.put_vector(wall_cand_.key);
+  out.put_vector(wall_xi_);
+}
+
+void Simulation::restore(core::ArchiveReader& in) {
+  in.expect_section("simulation");
+  in.get(step_);
+  in.get(time_);
+  if (in.get<double>() != settings_.time_step)
+    throw core::ArchiveError("saved with a different time step");
+  prepared_ = in.get<std::uint8_t>() != 0;
+  topology_changed_ = in.get<std::uint8_t>() != 0;
+  kicks_behind_ = in.get<std::uint8_t>() != 0;
+  contacts_ = in.get<std::uint64_t>();
+  in.get(max_overlap_ratio_);
+  in.get(times_);
+  const auto builds = in.get<std::uint64_t>();
+  in.get_vector(wall_active_);
+  if (wall_active_.size() != walls_.size())
+    throw core::ArchiveError("saved with a different number of walls");
+  particles_.restore(in);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (particles_.material[i] >= table_.materials().size())
+      throw core::ArchiveError("a particle of a material the case does not have");
+  }
+  in.expect_section("contacts");
+  auto x_ref = in.get_vector<Vec3>();
+  const auto list_drift = in.get<double>();
+  const auto common_drift = in.get<Vec3>();
+  in.get(drift_centre_);
+  auto wall_ref = in.get_vector<Vec3>();
+  const auto wall_builds = in.get<std::uint64_t>();
+  const auto pair_count = in.get<std::uint64_t>();
+  const auto spring_keys = in.get_vector<std::uint64_t>();
+  const auto spring_xi = in.get_vector<Vec3>();
+  const auto cand_particle = in.get_vector<std::uint32_t>();
+  const auto cand_wall = in.get_vector<std::uint16_t>();
+  const auto cand_key = in.get_vector<std::uint64_t>();
+  in.get_vector(wall_xi_);
+  if (spring_xi.size() != spring_keys.size() || cand_wall.size() != cand_particle.size() ||
+      cand_key.size() != cand_particle.size() || wall_xi_.size() != cand_particle.size())
+    throw core::ArchiveError("contact arrays of different lengths");
+  std::vector<contact::SavedSpring> springs(spring_keys.size());
+  for (std::size_t s = 0; s < springs.size(); ++s) springs[s] = {spring_keys[s], spring_xi[s]};
+  saved_pairs_.set_entries(std::move(springs));
+  if (prepared_ && !topology_changed_) {
+    // The lists as they were: each built from the positions it was built from, with the pair
+    // list's drift as it was (its next tests depend on it).
+    if (x_ref.size() != particles_.size() || wall_ref.size() != particles_.size())
+      throw core::ArchiveError("list positions for a different particle count");
+    // A list is only ever built from finite positions (the build refuses others), so a saved
+    // one that is not finite is a damaged archive, not a blown-up state.
+    for (const auto* ref : {&x_ref, &wall_ref}) {
+      for (const Vec3& x : *ref) {
+        if (!std::isfinite(x[0] + x[1] + x[2]))
+          throw core::ArchiveError("list positions that are not finite");
+      }
+    }
+    std::swap(particles_.x, x_ref);
+    build_pair_list();
+    std::swap(particles_.x, x_ref);
+    std::swap(particles_.x, wall_ref);
+    find_wall_candidates();
+    std::swap(particles_.x, wall_ref);
+    list_.set_drift(list_drift, common_drift);
+    wall_cand_.drift.forget();
+    pair_xi_.resize(list_.pair_count());
+    if (list_.pair_count() != pair_count || wall_cand_.key != cand_key ||
+        saved_pairs_.restore(particles_, list_, pair_xi_) != spring_keys.size())
+      throw core::ArchiveError("the contact lists do not rebuild as saved");
+    pair_springs_saved_ = false;
+  } else {
+    // The next step rebuilds the lists; until then only the springs matter, by key.
+    pair_springs_saved_ = true;
+    pair_xi_.assign(list_.pair_count(), {});
+    wall_cand_.particle = cand_particle;
+    wall_cand_.wall = cand_wall;
+    wall_cand_.key = cand_key;
+  }
+  list_.set_builds(builds);
+  wall_cand_.builds = wall_builds;
+}
+
+double Simulation::compute_forces(double spring_dt, double spread, Vec3 common) {
+  contact::ContactStats pair, wall;
+  {
+    ScopedPhase timer(times_, Phase::kPairForces);
+    pair = contact::pair_forces(particles_, list_, table_, pair_xi_, pair_buffer_, spring_dt,
+                                settings_.gravity, settings_.box.any() ? &shifts_ : nullptr, spread,
+                                common);
+  }
+  {
+    ScopedPhase timer(times_, Phase::kWallForces);
+    wall = contact::wall_forces(particles_, wall_cand_, walls_, table_, wall_xi_, wall_buffer_,
+                                spring_dt);
+  }
+  contacts_ = pair.contacts + wall.contacts;
+  const double step_overlap = std::max(pair.max_overlap_ratio, wall.max_overlap_ratio);
+  max_overlap_ratio_ = std::max(max_overlap_ratio_, step_overlap);
+  return step_overlap;
+}
+
+integrate::Bounds Simulation::domain_bounds() const {
+  // Infinite along a periodic axis, and along all when there is no domain.
+  const bool domain = !(settings_.domain_lo == settings_.domain_hi);
+  integrate::Bounds b;
+  for (int a = 0; a < 3; ++a) {
+    const bool checked = domain && !settings_.box.periodic[a];
+    b.lo[a] = checked ? settings_.domain_lo[a] : -std::numeric_limits<double>::infinity();
+    b.hi[a] = checked ? settings_.domain_hi[a] : std::numeric_limits<double>::infinity();
+  }
+  return b;
+}
+
+void Simulation::check_state(const integrate::BadState& counts, double step_overlap) const {
+  const auto& p = particles_;
+  const double t = static_cast<double>(step_ + 1) * settings_.time_step;
+  auto where = [](const Vec3& x) {
+    return fmt::format("({:.6g}, {:.6g}, {:.6g}) m", x.x, x.y, x.z);
+  };
+  // The counts come from one vectorised pass on all threads; the first bad particle is then
+  // found and named on one.
+  const integrate::Bounds b = domain_bounds();
+  const Vec3 &lo = b.lo, &hi = b.hi;
+  for (std::size_t i = 0; counts.non_finite != 0 && i < p.size(); ++i) {
+    if (integrate::count_bad_state(p, b, i, i + 1).non_finite != 0)
+      throw core::SimulationError(fmt::format(
+          "t = {:.9g} s: particle {} has a non-finite position, velocity or force (at {}, velocity "
+          "({:.3g}, {:.3g}, {:.3g}) m/s)",
+          t, p.id[i], where(p.x[i]), p.v[i].x, p.v[i].y, p.v[i].z));
+  }
+  auto outside = [&](std::size_t i, int a) { return p.x[i][a] < lo[a] || p.x[i][a] > hi[a]; };
+  for (std::size_t i = 0; counts.outside != 0 && i < p.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      if (outside(i, a))
+        throw core::SimulationError(fmt::format(
+            "t = {:.9g} s: particle {} left the domain at {} ({} outside [{:.6g}, {:.6g}] m, "
+            "simulation.domain), velocity ({:.3g}, {:.3g}, {:.3g}) m/s: it passed through a "
+            "wall or was flung off",
+            t, p.id[i], where(p.x[i]), "xyz"[a], lo[a], hi[a], p.v[i].x, p.v[i].y, p.v[i].z));
+    }
+  }
+  if (step_overlap <= settings_.max_overlap) return;
+  // Find the deepest contact to name it.
+  double worst = 0.0;
+  std::string who;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
+      const std::uint32_t j = list_.second[k];
+      const double r =
+          (p.radius[i] + p.radius[j] - core::norm(p.x[j] + shifts_[list_.image[k]] - p.x[i])) /
+          (2.0 * std::min(p.radius[i], p.radius[j]));
+      if (r > worst) {
+        worst = r;
+        who = fmt::format("particles {} and {} at {}", p.id[i], p.id[j], where(p.x[i]));
+      }
+    }
+  }
+  for (std::size_t e = 0; e < wall_cand_.size(); ++e) {
+    const std::uint32_t i = wall_cand_.particle[e];
+    const geometry::Wall& w = walls_[wall_cand_.wall[e]];
+    const double r =
+        (p.radius[i] - geometry::nearest(w.shape, p.x[i]).distance) / (2.0 * p.radius[i]);
+    if (r > worst) {
+      worst = r;
+      who = fmt::format("particle {} and wall '{}' at {}", p.id[i], w.name, where(p.x[i]));
+    }
+  }
+  throw core::SimulationError(fmt::format(
+      "t = {:.9g} s: {} overlap by {:.1f} % of the smaller diameter, beyond the limit "
+      "simulation.max_overlap = {}: the contacts are too fast for this material and time step",
+      t, who, 100.0 * worst, settings_.max_overlap));
+}
+
+void Simulation::prepare() {
+  // New forces replace those the pending half kicks are due from.
+  if (kicks_behind_) {
+    integrate::half_kick(particles_, settings_.time_step);
+    kicks_behind_ = false;
+  }
+  rebuild_neighbors();
+  const double overlap = compute_forces(0.0, std::numeric_limits<double>::infinity(), {});
+  ScopedPhase timer(times_, Phase::kIntegrate);
+  check_state(integrate::count_bad_state(particles_, domain_bounds(), 0, particles_.size()),
+              overlap);
+  prepared_ = true;
+}
+
+void Simulation::step() {
+  if (!prepared_) prepare();
+  const double dt = settings_.time_step;
+  const double t_new = static_cast<double>(step_ + 1) * dt;
+  // No particle moved further from the common drift than the one most off it, nor further
+  // than that and the common drift together: the neighbour, wall and near-pair tests need no
+  // pass over the particles until these bounds add up to their limits.
+  double spread = 0.0;
+  Vec3 common;
+  {
+    ScopedPhase timer(times_, Phase::kIntegrate);
+    const integrate::Drift drift =
+        integrate::kick_drift(particles_, dt, drift_centre_, kicks_behind_, domain_bounds());
+    kicks_behind_ = false;  // at the half step until the forces are found
+    // Before anything reads the new positions (a neighbour build refuses non-finite ones).
+    check_state(drift.bad, 0.0);
+    spread = std::sqrt(drift.figures.spread2) * dt;
+    common = drift_centre_ * dt;
+    list_.drifted(spread, common);
+    wall_cand_.drift.add(spread + core::norm(common));
+    drift_centre_ = (drift.figures.lo + drift.figures.hi) * 0.5;
+  }
+  {
+    // Updaters: a gate whose time has come is removed.
+    ScopedPhase timer(times_, Phase::kUpdaters);
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      if (walls_[w].remove_time <= t_new) deactivate_wall(w);
+    }
+  }
+  {
+    ScopedPhase timer(times_, Phase::kNeighbor);
+    if (topology_changed_ || list_.needs_rebuild(particles_))
+      rebuild_neighbors();
+    else if (wall_cand_.needs_rebuild(particles_))
+      rebuild_wall_candidates();
+  }
+  const double overlap = compute_forces(dt, spread, common);
+  // The second half kicks wait for the next step's pass (also for whoever reads a state the
+  // overlap check refuses), which checks the forces too.
+  kicks_behind_ = true;
+  check_state({}, overlap);
+  ++step_;
+  time_ = t_new;
+}
+
+}  // namespace talus::engine

@@ -1,0 +1,175 @@
+#pragma once
+// The simulation: particles, walls, the mixed pair table, neighbour lists and contact
+// history, and the time step. Observers read it through a const reference; only the step
+// and the explicit updaters (add, remove) change it.
+
+#include <cstdint>
+#include <vector>
+
+#include "talus/core/archive.hpp"
+
+#include "talus/contact/force_loops.hpp"
+#include "talus/contact/history.hpp"
+#include "talus/contact/pair_table.hpp"
+#include "talus/engine/phase_timer.hpp"
+#include "talus/geometry/wall.hpp"
+#include "talus/integrate/velocity_verlet.hpp"
+#include "talus/neighbor/cell_grid.hpp"
+#include "talus/neighbor/periodic_box.hpp"
+#include "talus/neighbor/verlet_list.hpp"
+#include "talus/neighbor/wall_candidates.hpp"
+#include "talus/state/particle_store.hpp"
+
+namespace talus::engine {
+
+using core::Vec3;
+
+struct StepContext {
+  std::uint64_t step = 0;
+  double time = 0.0;  // s
+  double dt = 0.0;    // s
+};
+
+// How often a case run re-orders its particles (Settings::reorder_every), in neighbour
+// rebuilds: at every one, since a list built from particles in cell order visits only half
+// of the cells around each (bench/README.md).
+inline constexpr std::size_t kCaseReorderEvery = 1;
+
+// The pair loop's near skin (contact::PairBuffer), as a fraction of the neighbour skin: it
+// looks at the listed pairs closer than this, and at all of them again when some particle has
+// moved half of it relative to the flow (bench/README.md).
+inline constexpr double kNearSkinFraction = 0.2;
+
+struct Settings {
+  double time_step = 0.0;  // s
+  Vec3 gravity;            // m/s^2
+  double skin = 0.0;       // neighbour skin, m
+  // The run stops when an overlap exceeds this fraction of the smaller diameter: the contact
+  // law no longer describes such a state (a time step too large, contacts too fast).
+  double max_overlap = 0.2;
+  neighbor::PeriodicBox box;  // periodic axes (none by default)
+  // A particle whose centre leaves this box (along the axes that are not periodic) stops the
+  // run: it has tunnelled through a wall or been flung off. Off when domain_lo == domain_hi.
+  Vec3 domain_lo;
+  Vec3 domain_hi;
+  // Every this many neighbour rebuilds the particles are re-ordered in cell order, so that
+  // particles close in space are close in memory (0: never, slots stay as added).
+  std::size_t reorder_every = 0;
+};
+
+class Simulation {
+ public:
+  Simulation(contact::PairTable table, std::vector<geometry::Wall> walls, Settings settings);
+
+  std::uint32_t add_particle(const state::ParticleInit& p);
+  // Removes the particles whose flag is set; their contact history goes with them. Returns
+  // each slot's slot after (state::ParticleStore::slots_after_removal), for whoever keeps
+  // particles by slot.
+  const std::vector<std::uint32_t>& remove_particles(const std::vector<char>& flag);
+
+  // Removes a wall from the next step on (a gate opening).
+  void deactivate_wall(std::size_t w);
+
+  // Advances one time step.
+  void step();
+
+  StepContext context() const { return {step_, time_, settings_.time_step}; }
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return step_; }
+  const Settings& settings() const { return settings_; }
+  // The particles. Their velocities v and angular velocities w are stored half a kick behind
+  // between steps (integrate/velocity_verlet.hpp): read them at the step through velocity and
+  // angular_velocity.
+  const state::ParticleStore& particles() const { return particles_; }
+  core::Vec3 velocity(std::size_t i) const {
+    return kicks_behind_ ? integrate::velocity_at_step(particles_, settings_.time_step, i)
+                         : particles_.v[i];
+  }
+  core::Vec3 angular_velocity(std::size_t i) const {
+    return kicks_behind_ ? integrate::spin_at_step(particles_, settings_.time_step, i)
+                         : particles_.w[i];
+  }
+  const contact::PairTable& pair_table() const { return table_; }
+  const std::vector<geometry::Wall>& walls() const { return walls_; }
+  bool wall_active(std::size_t w) const { return wall_active_[w]; }
+  const neighbor::VerletList& neighbor_list() const { return list_; }
+  const std::vector<Vec3>& pair_history() const { return pair_xi_; }
+  const neighbor::WallCandidates& wall_candidates() const { return wall_cand_; }
+  const std::vector<Vec3>& wall_history() const { return wall_xi_; }
+  const PhaseTimes& phase_times() const { return times_; }
+  PhaseTimes& phase_times() { return times_; }
+  std::size_t contact_count() const { return contacts_; }
+  std::size_t listed_pair_count() const { return list_.pair_count(); }
+  double max_overlap_ratio() const { return max_overlap_ratio_; }
+  std::size_t neighbor_builds() const { return list_.builds(); }
+
+  // Builds the lists and computes the forces of the current state, so that the first half
+  // kick uses them; step() calls it when needed. Springs are not advanced by it.
+  void prepare();
+  // Rebuilds the neighbour lists now, carrying the contact history over.
+  void rebuild_neighbors();
+  // Finds the wall candidates again (the pair list holding), carrying their springs over.
+  void rebuild_wall_candidates();
+
+  // The whole dynamic state (particles, springs, lists' reference positions, gates, step and
+  // time) for a checkpoint. A simulation built from the same case and restored continues bit
+  // for bit as the saved one would have: the lists are rebuilt from the positions they were
+  // built from, so they come out exactly as they were. restore throws ArchiveError when the
+  // archive does not fit this simulation.
+  void save(core::ArchiveWriter& out) const;
+  void restore(core::ArchiveReader& in);
+
+ private:
+  void build_pair_list();
+  void find_wall_candidates();
+  void reorder_particles();
+  // Saves the list's springs by key for the next rebuild, unless they already are.
+  void save_pair_springs();
+  // The forces of the step; returns its largest overlap ratio. `spread`: how far any particle
+  // may have moved since the last call from `common`, the flow's displacement (infinity:
+  // unknown).
+  double compute_forces(double spring_dt, double spread, Vec3 common);
+  // Where the state check wants the particles (Settings::domain_lo, domain_hi).
+  integrate::Bounds domain_bounds() const;
+  // Throws SimulationError, naming the particle(s), position and time, on a non-finite
+  // position, velocity or force or one outside the domain (as integrate::count_bad_state
+  // counted them), or on an overlap beyond settings_.max_overlap.
+  void check_state(const integrate::BadState& counts, double step_overlap) const;
+
+  std::vector<std::uint32_t> slot_after_;  // of the last removal
+  std::vector<std::uint32_t> kept_;        // scratch: the pairs or candidates a removal keeps
+  contact::PairTable table_;
+  std::vector<geometry::Wall> walls_;
+  std::vector<char> wall_active_;
+  Settings settings_;
+  state::ParticleStore particles_;
+
+  neighbor::VerletList list_;
+  neighbor::CellGrid order_grid_;  // for reorder_particles
+  std::array<Vec3, 27> shifts_{};
+  std::vector<Vec3> pair_xi_;
+  contact::PairBuffer pair_buffer_;
+  contact::WallBuffer wall_buffer_;
+  neighbor::WallCandidates wall_cand_;
+  std::vector<Vec3> wall_xi_;
+  contact::SavedPairs saved_pairs_;
+  // Whether the pair springs are in saved_pairs_ for the next rebuild (saved before a removal
+  // that left the list's slots naming other particles), not in pair_xi_.
+  bool pair_springs_saved_ = false;
+  contact::SavedWalls saved_walls_;
+
+  // The centre of the last drift's velocities: the next drift's spread is measured about it.
+  Vec3 drift_centre_;
+  std::uint64_t step_ = 0;
+  double time_ = 0.0;
+  bool prepared_ = false;
+  bool topology_changed_ = true;
+  // Whether the second half kicks of the velocities and angular velocities are still to come
+  // (after every step).
+  bool kicks_behind_ = false;
+  std::size_t contacts_ = 0;
+  double max_overlap_ratio_ = 0.0;
+  PhaseTimes times_;
+};
+
+}  // namespace talus::engine

@@ -1,0 +1,45 @@
+#include "talus/output/trajectory_writer.hpp"
+
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include "talus/engine/simulation.hpp"
+
+namespace talus::output {
+
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& file,
+                                   std::vector<std::uint32_t> ids, std::int64_t every,
+                                   bool resuming)
+    : file_(file, !resuming), ids_(std::move(ids)), every_(static_cast<std::uint64_t>(every)) {
+  if (!resuming) file_.stream() << "time,id,x,y,z,vx,vy,vz,wx,wy,wz\n";
+}
+
+void TrajectoryWriter::save(core::ArchiveWriter& out) const {
+  out.section("trajectory");
+  out.put(file_.flush_position());
+}
+
+void TrajectoryWriter::restore(core::ArchiveReader& in) {
+  in.expect_section("trajectory");
+  file_.resume_at(in.get<std::uint64_t>());
+}
+
+void TrajectoryWriter::observe(const engine::Simulation& sim) {
+  if (sim.step_count() % every_ != 0) return;
+  const auto& p = sim.particles();
+  // Slots change when particles are removed or re-ordered: find each id's slot.
+  slots_.build(p);
+  for (std::uint32_t id : ids_) {
+    std::uint32_t i;
+    if (!slots_.find(id, i)) continue;  // it has left
+    const core::Vec3 v = sim.velocity(i), w = sim.angular_velocity(i);
+    file_.stream() << fmt::format(
+        "{:.9g},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},"
+        "{:.12g},{:.12g},{:.12g}\n",
+        sim.time(), id, p.x[i].x, p.x[i].y, p.x[i].z, v.x, v.y, v.z, w.x, w.y, w.z);
+  }
+}
+
+void TrajectoryWriter::finish(const engine::Simulation&) { file_.commit(); }
+
+}  // namespace talus::output

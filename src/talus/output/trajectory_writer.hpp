@@ -1,0 +1,31 @@
+#pragma once
+// trajectory.csv: the history of chosen particles, for verification and plotting.
+// Header: time,id,x,y,z,vx,vy,vz,wx,wy,wz (SI units).
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "talus/engine/observer.hpp"
+#include "talus/io/atomic_file.hpp"
+#include "talus/state/particle_store.hpp"
+
+namespace talus::output {
+
+class TrajectoryWriter : public engine::Observer {
+ public:
+  TrajectoryWriter(const std::filesystem::path& file, std::vector<std::uint32_t> ids,
+                   std::int64_t every, bool resuming = false);
+  void observe(const engine::Simulation& sim) override;
+  void finish(const engine::Simulation& sim) override;
+  void save(core::ArchiveWriter& out) const override;
+  void restore(core::ArchiveReader& in) override;
+
+ private:
+  mutable io::AtomicFile file_;  // save() flushes it
+  std::vector<std::uint32_t> ids_;
+  state::SlotIndex slots_;  // scratch, per frame
+  std::uint64_t every_;
+};
+
+}  // namespace talus::output

@@ -1,0 +1,36 @@
+#pragma once
+// VTK snapshots for ParaView: one PolyData file (.vtp) per snapshot, with radius, velocity,
+// angular velocity, species and id as point data, and a .pvd index that lists them with their
+// times (open particles.pvd in ParaView; a Glyph filter scaled by radius draws the spheres).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "talus/engine/observer.hpp"
+#include "talus/state/particle_store.hpp"
+
+namespace talus::output {
+
+// The .vtp text of one snapshot of the simulation's particles.
+std::string particles_vtp(const engine::Simulation& sim);
+
+class VtkWriter : public engine::Observer {
+ public:
+  VtkWriter(std::filesystem::path dir, std::int64_t every);
+  void observe(const engine::Simulation& sim) override;
+  void finish(const engine::Simulation& sim) override;
+  void save(core::ArchiveWriter& out) const override;
+  void restore(core::ArchiveReader& in) override;
+
+ private:
+  void write_snapshot(const engine::Simulation& sim);
+  void write_index() const;
+  std::filesystem::path dir_;
+  std::uint64_t every_;
+  std::vector<std::pair<double, std::string>> snapshots_;
+};
+
+}  // namespace talus::output

@@ -1,0 +1,224 @@
+#include "talus/run/run_case.hpp"
+
+#include <omp.h>
+
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "talus/chute/chute_output.hpp"
+#include "talus/chute/chute_run.hpp"
+#include "talus/core/error.hpp"
+#include "talus/io/atomic_file.hpp"
+#include "talus/io/checkpoint_file.hpp"
+#include "talus/output/progress.hpp"
+#include "talus/output/trajectory_writer.hpp"
+#include "talus/output/vtk_writer.hpp"
+#include "talus/run/checkpointer.hpp"
+#include "talus/run/figures.hpp"
+#include "talus/run/summary.hpp"
+
+namespace talus::run {
+
+engine::Simulation build_simulation(const config::Case& c) {
+  engine::Simulation sim(c.table, c.walls, c.settings);
+  for (const auto& p : c.particles) sim.add_particle(p);
+  return sim;
+}
+
+namespace {
+
+// The writers a case asks for; resuming, they leave their files alone until restored.
+std::vector<std::unique_ptr<engine::Observer>> writers(const config::Case& c,
+                                                       const RunOptions& options, bool resuming) {
+  std::vector<std::unique_ptr<engine::Observer>> w;
+  if (c.trajectory.enabled)
+    w.push_back(std::make_unique<output::TrajectoryWriter>(
+        options.out_dir / "trajectory.csv", c.trajectory.ids, c.trajectory.every, resuming));
+  if (c.vtk.enabled) w.push_back(std::make_unique<output::VtkWriter>(options.out_dir, c.vtk.every));
+  return w;
+}
+
+// summary.json for people and tools, summary.toml for Talus to read back (sweeps); the JSON
+// is written last, so its presence means the run's files are complete.
+void write_summaries(const std::filesystem::path& dir, const toml::table& summary) {
+  std::ostringstream t;
+  t << summary << "\n";
+  io::write_file_atomically(dir / "summary.toml", t.str());
+  io::write_file_atomically(dir / "summary.json", run::to_json(summary));
+}
+
+// The newest checkpoint that reads and fits the case, with `start` given each one's state in
+// turn (newest first) until one restores without an ArchiveError; a rejected one is named on
+// stderr and the one before it tried.
+template <class Start>
+auto resume_newest(const std::filesystem::path& dir, const std::string& fingerprint,
+                   Start&& start) {
+  std::vector<std::string> rejected;
+  for (const auto& file : io::list_checkpoints(dir)) {
+    try {
+      const io::Checkpoint ck = io::read_checkpoint(file, fingerprint);
+      auto r = start(ck);
+      return r;
+    } catch (const io::CheckpointError& e) {
+      rejected.push_back(fmt::format("{}: {}", file.filename().string(), e.what()));
+    } catch (const core::ArchiveError& e) {
+      rejected.push_back(fmt::format("{}: {}", file.filename().string(), e.what()));
+    }
+    fmt::print(stderr, "warning: checkpoint rejected, {}; trying the one before\n",
+               rejected.back());
+  }
+  std::string why = rejected.empty() ? "there is none" : "none is usable:";
+  for (const auto& r : rejected) why += "\n  " + r;
+  throw core::InputError("resume", 0, fmt::format("cannot resume from {}: {}", dir.string(), why));
+}
+
+CaseResult chute_case_result(const config::Case& c, int threads, const chute::ChuteResult& r) {
+  run::RunFacts f;
+  f.run = r.settle;
+  f.run += r.flow;
+  f.simulated_time = r.release_time + r.flow_time;
+  f.threads = threads;
+  f.final_particles = r.particles.in_chute;
+  f.max_overlap_ratio = r.max_overlap_ratio;
+  f.neighbor_builds = r.neighbor_builds;
+  f.phase_times = r.phase_times;
+  CaseResult out;
+  out.run = f.run;
+  out.summary = run::make_summary(c, f);
+  for (auto&& [k, v] : chute::chute_summary(c.chute_input(), r)) out.summary.insert_or_assign(k, v);
+  out.interrupted = r.interrupted;
+  out.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
+  out.summary.insert(
+      "settle", toml::table{{"steps", static_cast<std::int64_t>(r.settle.steps)},
+                            {"wall_time", r.settle.wall_time},
+                            {"particle_steps_per_second", r.settle.particle_steps_per_second()}});
+  out.summary.insert(
+      "flow", toml::table{{"steps", static_cast<std::int64_t>(r.flow.steps)},
+                          {"wall_time", r.flow.wall_time},
+                          {"particle_steps_per_second", r.flow.particle_steps_per_second()}});
+  return out;
+}
+
+CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int threads,
+                          Checkpointer& checkpoint) {
+  auto start = [&](const std::string* state) {
+    auto owned = writers(c, options, state != nullptr);
+    std::vector<engine::Observer*> view;
+    for (auto& o : owned) view.push_back(o.get());
+    return chute::run_chute(c.chute_input(), {view, options.progress, &checkpoint, state});
+  };
+  std::string resumed_from;
+  const chute::ChuteResult r = options.resume
+                                   ? resume_newest(checkpoint.dir(), checkpoint.fingerprint(),
+                                                   [&](const io::Checkpoint& ck) {
+                                                     auto res = start(&ck.state);
+                                                     resumed_from = ck.file.string();
+                                                     return res;
+                                                   })
+                                   : start(nullptr);
+  CaseResult out = chute_case_result(c, threads, r);
+  out.resumed_from = resumed_from;
+  if (!resumed_from.empty()) out.summary.insert_or_assign("resumed_from", resumed_from);
+  chute::write_chute_files(options.out_dir, c.chute_input(), r);
+  write_summaries(options.out_dir, out.summary);
+  if (options.figures) out.figures = run::draw_chute_figures(options.out_dir);
+  return out;
+}
+
+// The state of a plain run for a checkpoint: the simulation, the writers and the run so far.
+void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim,
+                std::span<engine::Observer* const> view, const engine::RunResult& so_far) {
+  a.section("plain-run");
+  a.put(so_far);
+  sim.save(a);
+  a.put<std::uint64_t>(view.size());
+  for (const engine::Observer* o : view) o->save(a);
+}
+
+engine::RunResult restore_plain(std::string_view state, engine::Simulation& sim,
+                                std::span<engine::Observer* const> view) {
+  core::ArchiveReader a(state);
+  a.expect_section("plain-run");
+  const auto before = a.get<engine::RunResult>();
+  sim.restore(a);
+  if (a.get<std::uint64_t>() != view.size())
+    throw core::ArchiveError("saved with different output writers");
+  for (engine::Observer* o : view) o->restore(a);
+  if (!a.at_end()) throw core::ArchiveError("trailing data after the run's state");
+  return before;
+}
+
+std::string case_fingerprint(const config::Case& c) {
+  // What may change on resuming: the end time (to run on) and the checkpoint settings.
+  toml::table t = c.resolved;
+  t.erase("checkpoint");
+  if (auto* s = t["simulation"].as_table()) s->erase("end_time");
+  std::ostringstream o;
+  o << t;
+  return io::fingerprint_of(o.str());
+}
+
+}  // namespace
+
+CaseResult run_case(const config::Case& c, const RunOptions& options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  const int threads = omp_get_max_threads();
+  std::filesystem::create_directories(options.out_dir);
+  Checkpointer checkpoint(options.out_dir / "checkpoint", c.checkpoint, case_fingerprint(c));
+  if (c.chute) return run_chute_case(c, options, threads, checkpoint);
+
+  struct Plain {
+    engine::Simulation sim;
+    std::vector<std::unique_ptr<engine::Observer>> owned;
+    std::vector<engine::Observer*> view;
+    engine::RunResult before;
+    std::string from;
+  };
+  auto start = [&](const io::Checkpoint* ck) {
+    auto p =
+        std::make_unique<Plain>(Plain{build_simulation(c), writers(c, options, ck), {}, {}, {}});
+    if (options.progress)
+      p->owned.push_back(std::make_unique<output::ProgressLine>("run", 0.0, c.end_time, stderr));
+    for (auto& o : p->owned) p->view.push_back(o.get());
+    if (ck) {
+      p->before = restore_plain(ck->state, p->sim, p->view);
+      p->from = ck->file.string();
+    }
+    return p;
+  };
+  auto p = options.resume ? resume_newest(checkpoint.dir(), checkpoint.fingerprint(),
+                                          [&](const io::Checkpoint& ck) { return start(&ck); })
+                          : start(nullptr);
+  engine::Simulation& sim = p->sim;
+  checkpoint.set_save([&](core::ArchiveWriter& a, const engine::RunResult& so_far) {
+    engine::RunResult all = p->before;
+    all += so_far;
+    save_plain(a, sim, p->view, all);
+    return sim.step_count();
+  });
+  CaseResult r;
+  r.run = engine::run_until(sim, c.end_time, engine::Loop{{}, p->view, {}, true, &checkpoint});
+  r.run += p->before;
+  r.resumed_from = p->from;
+  run::RunFacts f;
+  f.run = r.run;
+  f.simulated_time = sim.time();
+  f.threads = threads;
+  f.final_particles = sim.particles().size();
+  f.contacts_at_end = sim.contact_count();
+  f.listed_pairs_at_end = sim.listed_pair_count();
+  f.max_overlap_ratio = sim.max_overlap_ratio();
+  f.neighbor_builds = sim.neighbor_builds();
+  f.phase_times = sim.phase_times();
+  r.summary = run::make_summary(c, f);
+  r.interrupted = r.run.interrupted;
+  if (!r.resumed_from.empty()) r.summary.insert_or_assign("resumed_from", r.resumed_from);
+  r.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
+  write_summaries(options.out_dir, r.summary);
+  return r;
+}
+
+}  // namespace talus::run

@@ -1,0 +1,62 @@
+#include "talus/run/summary.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "talus/core/version.hpp"
+
+namespace talus::run {
+
+namespace {
+std::int64_t peak_memory_kb() {
+  rusage use{};
+  getrusage(RUSAGE_SELF, &use);
+  return use.ru_maxrss;  // kilobytes on Linux
+}
+}  // namespace
+
+toml::table make_summary(const config::Case& c, const RunFacts& f) {
+  toml::table phases;
+  for (std::size_t k = 0; k < engine::kPhaseNames.size(); ++k)
+    phases.insert(engine::kPhaseNames[k], f.phase_times.seconds(static_cast<engine::Phase>(k)));
+
+  const config::TimingReport timing = config::analyse_timing(c);
+  double dt_over_rayleigh = 0.0;
+  for (const auto& s : timing.species)
+    dt_over_rayleigh = std::max(dt_over_rayleigh, c.settings.time_step / s.rayleigh_time);
+
+  toml::array warnings;
+  for (const auto& w : c.warnings) warnings.push_back(w);
+
+  return toml::table{
+      {"talus_version", std::string(core::kVersion)},
+      {"case_file", c.file},
+      {"case", c.resolved},
+      {"steps", static_cast<std::int64_t>(f.run.steps)},
+      {"simulated_time", f.simulated_time},
+      {"wall_time", f.run.wall_time},
+      {"threads", f.threads},
+      {"particle_steps", f.run.particle_steps},
+      {"particle_steps_per_second", f.run.particle_steps_per_second()},
+      {"particle_count", toml::table{{"initial", static_cast<std::int64_t>(c.particles.size())},
+                                     {"final", static_cast<std::int64_t>(f.final_particles)}}},
+      {"contacts_at_end", static_cast<std::int64_t>(f.contacts_at_end)},
+      {"listed_pairs_at_end", static_cast<std::int64_t>(f.listed_pairs_at_end)},
+      {"max_overlap_ratio", f.max_overlap_ratio},
+      {"dt_over_rayleigh_time", dt_over_rayleigh},
+      {"neighbor_builds", static_cast<std::int64_t>(f.neighbor_builds)},
+      {"peak_memory_kb", peak_memory_kb()},
+      {"phase_seconds", phases},
+      {"warnings", warnings},
+  };
+}
+
+std::string to_json(const toml::table& t) {
+  std::ostringstream s;
+  s << toml::json_formatter{t} << "\n";
+  return s.str();
+}
+
+}  // namespace talus::run

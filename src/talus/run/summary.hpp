@@ -1,0 +1,29 @@
+#pragma once
+// summary.json: the resolved case and what the run measured about itself.
+
+#include <string>
+
+#include <toml++/toml.h>
+
+#include "talus/config/case_file.hpp"
+#include "talus/engine/phase_timer.hpp"
+#include "talus/engine/runner.hpp"
+
+namespace talus::run {
+
+struct RunFacts {
+  engine::RunResult run;
+  double simulated_time = 0.0;  // s
+  int threads = 1;
+  std::size_t final_particles = 0;
+  std::size_t contacts_at_end = 0;
+  std::size_t listed_pairs_at_end = 0;  // neighbour-list pairs: contacts plus the skin's
+  double max_overlap_ratio = 0.0;
+  std::size_t neighbor_builds = 0;
+  engine::PhaseTimes phase_times;
+};
+
+toml::table make_summary(const config::Case& c, const RunFacts& facts);
+std::string to_json(const toml::table& t);
+
+}  // namespace talus::run

@@ -13,7 +13,8 @@ namespace talus::bench {
 inline engine::Simulation dense_bed(int per_side = 16, int layers = 40, int settle_steps = 20000) {
   const double spacing = 0.00305, side = per_side * spacing;
   contact::PairTable table({state::Material{"glass", 2500.0, 5e6, 0.45}});
-  table.set(0, 0, {0.9, 0.3, 0.0});
+  table.set(0, 0,
+            contact::HertzMindlin::mix(table.materials()[0], table.materials()[0], 0.9, 0.3, 0.0));
   std::vector<geometry::Wall> walls;
   auto add_plane = [&](core::Vec3 p, core::Vec3 n) {
     geometry::Wall w;

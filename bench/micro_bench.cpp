@@ -14,7 +14,8 @@ using namespace talus;
 
 static void BM_HertzMindlinContact(benchmark::State& state) {
   contact::PairTable table({state::Material{"glass", 2500.0, 5e6, 0.45}});
-  table.set(0, 0, {0.9, 0.3, 0.0});
+  table.set(0, 0,
+            contact::HertzMindlin::mix(table.materials()[0], table.materials()[0], 0.9, 0.3, 0.0));
   contact::Kinematics k;
   k.overlap = 1e-5;
   k.normal = {0.0, 0.0, 1.0};
@@ -25,7 +26,8 @@ static void BM_HertzMindlinContact(benchmark::State& state) {
   core::Vec3 xi{1e-7, 0.0, 0.0};
   for (auto _ : state) {
     benchmark::DoNotOptimize(k);
-    const auto c = contact::hertz_mindlin(table(0, 0), k, 1e-5, xi);
+    const auto c =
+        contact::HertzMindlin::force(table.params<contact::HertzMindlin>(0, 0), k, 1e-5, xi);
     benchmark::DoNotOptimize(c);
     xi *= 0.5;  // keep the spring bounded and the branch realistic
   }

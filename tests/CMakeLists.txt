@@ -30,6 +30,7 @@ talus_test(unit_tests
 talus_test(physics_tests
   physics/test_normal_impact.cpp
   physics/test_oblique_impact.cpp
+  physics/test_hooke.cpp
   physics/test_energy.cpp
   physics/test_rolling.cpp
   physics/test_determinism.cpp

@@ -10,11 +10,37 @@ namespace talus::test {
 
 inline state::Material glass() { return {"glass", 2500.0, 5e6, 0.45}; }
 
-// A table with one material (glass) and the given pair properties.
+// Materials a and b meet by Hertz-Mindlin with these properties.
+inline void set_hertz(contact::PairTable& t, std::size_t a, std::size_t b, double restitution,
+                      double friction, double rolling_friction = 0.0) {
+  t.set(a, b,
+        contact::HertzMindlin::mix(t.materials()[a], t.materials()[b], restitution, friction,
+                                   rolling_friction));
+}
+
+// Materials a and b meet by the linear spring-dashpot, k_t = 2/7 k_n unless given.
+inline void set_hooke(contact::PairTable& t, std::size_t a, std::size_t b, double stiffness,
+                      double restitution, double friction, double rolling_friction = 0.0,
+                      double tangential_stiffness = 0.0) {
+  t.set(a, b,
+        contact::Hooke::make(
+            stiffness, tangential_stiffness > 0.0 ? tangential_stiffness : 2.0 / 7.0 * stiffness,
+            restitution, friction, rolling_friction));
+}
+
+// A table with one material (glass) and the given Hertz-Mindlin pair properties.
 inline contact::PairTable glass_table(double restitution, double friction,
                                       double rolling_friction = 0.0) {
   contact::PairTable t({glass()});
-  t.set(0, 0, {restitution, friction, rolling_friction});
+  set_hertz(t, 0, 0, restitution, friction, rolling_friction);
+  return t;
+}
+
+// The same glass meeting by the linear spring-dashpot of stiffness k_n.
+inline contact::PairTable hooke_glass_table(double stiffness, double restitution, double friction,
+                                            double rolling_friction = 0.0) {
+  contact::PairTable t({glass()});
+  set_hooke(t, 0, 0, stiffness, restitution, friction, rolling_friction);
   return t;
 }
 

@@ -16,9 +16,10 @@ struct ImpactResult {
   std::vector<double> spin_history;  // w_y of sphere 0 during the contact
 };
 
-// Head-on impact of two equal spheres of radius r closing at speed v0 along x.
-inline ImpactResult sphere_sphere(double e, double v0, double r, double dt) {
-  auto s = make_sim(glass_table(e, 0.3), {}, dt);
+// Head-on impact of two equal spheres of radius r closing at speed v0 along x, meeting by
+// the table's pair 0-0.
+inline ImpactResult sphere_sphere(const contact::PairTable& table, double v0, double r, double dt) {
+  auto s = make_sim(table, {}, dt);
   const double gap = 1e-7;
   s.add_particle({0, 0, r, {-(r + gap), 0, 0}, {0.5 * v0, 0, 0}, {}});
   s.add_particle({0, 0, r, {r + gap, 0, 0}, {-0.5 * v0, 0, 0}, {}});
@@ -42,11 +43,11 @@ inline ImpactResult sphere_sphere(double e, double v0, double r, double dt) {
 }
 
 // A sphere of radius r hitting a plane z = 0 with normal speed vn, tangential speed vt along x
-// and spin w0 about y; no gravity.
-inline ImpactResult sphere_wall(double e, double mu, double vn, double vt, double r, double dt,
-                                double w0 = 0.0) {
+// and spin w0 about y, meeting it by the table's pair 0-0; no gravity.
+inline ImpactResult sphere_wall(const contact::PairTable& table, double vn, double vt, double r,
+                                double dt, double w0 = 0.0) {
   std::vector<geometry::Wall> walls{floor_wall()};
-  auto s = make_sim(glass_table(e, mu), walls, dt);
+  auto s = make_sim(table, walls, dt);
   s.add_particle({0, 0, r, {0, 0, r + 1e-7}, {vt, 0, -vn}, {0, w0, 0}});
   ImpactResult out;
   out.v_before = {vt, 0, -vn};
@@ -68,6 +69,15 @@ inline ImpactResult sphere_wall(double e, double mu, double vn, double vt, doubl
     }
   }
   return out;
+}
+
+// The same with glass meeting glass by Hertz-Mindlin with restitution e (and friction mu).
+inline ImpactResult sphere_sphere(double e, double v0, double r, double dt) {
+  return sphere_sphere(glass_table(e, 0.3), v0, r, dt);
+}
+inline ImpactResult sphere_wall(double e, double mu, double vn, double vt, double r, double dt,
+                                double w0 = 0.0) {
+  return sphere_wall(glass_table(e, mu), vn, vt, r, dt, w0);
 }
 
 }  // namespace talus::test

@@ -30,7 +30,7 @@ double kinetic(const engine::Simulation& s) {
 
 double elastic(const engine::Simulation& s) {
   const auto& p = s.particles();
-  const double y = s.pair_table()(0, 0).youngs_eff;
+  const double y = s.pair_table().params<contact::HertzMindlin>(0, 0).youngs_eff;
   double u = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::size_t j = i + 1; j < p.size(); ++j) {

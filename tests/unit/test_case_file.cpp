@@ -88,7 +88,7 @@ TEST(CaseFile, TheIssueExampleIsValid) {
   EXPECT_EQ(c.species.size(), 2u);
   EXPECT_EQ(c.particles[1].species, 1);
   EXPECT_TRUE(c.trajectory.enabled);
-  EXPECT_NEAR(c.table(0, 0).youngs_eff, 3134796.2382445, 1e-6);
+  EXPECT_NEAR(c.table.params<contact::HertzMindlin>(0, 0).youngs_eff, 3134796.2382445, 1e-6);
   // Defaults are written into the resolved case.
   EXPECT_TRUE(c.resolved["simulation"]["neighbor_skin"].is_number());
   EXPECT_TRUE(c.resolved["particles"][1]["velocity"].is_array());
@@ -250,4 +250,57 @@ TEST(CaseFile, DomainAndCheckpointKeys) {
   expect_error(kValid + "\n[checkpoint]\nkeep = 1\n", {"checkpoint.keep", "2 to 100"}, 41);
   expect_error(kValid + "\n[checkpoint]\nevery = -1\n", {"checkpoint.every", ">= 0"});
   expect_error(kValid + "\n[checkpoint]\nevry = 1\n", {"unknown key", "every"});
+}
+
+TEST(CaseFile, HookeContactsReadTheirOwnKeys) {
+  const std::string hooke = replace(kValid, "restitution = 0.9\n",
+                                    "model = \"hooke\"\nstiffness = 1000.0\nrestitution = 0.9\n");
+  const config::Case c = config::parse_case(hooke, "case.toml");
+  ASSERT_EQ(c.table.model(), 1u);
+  const auto& h = c.table.params<contact::Hooke>(0, 0);
+  EXPECT_EQ(h.stiffness, 1000.0);
+  EXPECT_NEAR(h.tangential_stiffness, 2.0 / 7.0 * 1000.0, 1e-12);  // the default
+  EXPECT_NEAR(h.damping_ratio, contact::linear_damping_ratio(0.9), 1e-15);
+  EXPECT_EQ(h.friction, 0.3);
+  // talus check's contact time is the oscillator's, whatever the speed.
+  const config::TimingReport t = config::analyse_timing(c);
+  const double m = core::sphere_mass(0.001, 2500.0);
+  EXPECT_NEAR(t.species[0].contact_time, contact::Hooke::contact_time(h, 0.5 * m, 0.0, 0.0), 1e-15);
+  EXPECT_NE(run::check_report(c).find("hooke contact time, the same at any impact speed"),
+            std::string::npos)
+      << run::check_report(c);
+  // The default model is written into the resolved case.
+  EXPECT_EQ(config::parse_case(kValid, "case.toml")
+                .resolved["contacts"][0]["model"]
+                .value_or(std::string()),
+            "hertz-mindlin");
+}
+
+TEST(CaseFile, ContactModelErrorsNameTheKey) {
+  expect_error(replace(kValid, "restitution = 0.9\n", "model = \"hook\"\nrestitution = 0.9\n"),
+               {"contacts[0].model", "unknown contact model 'hook'", "'hertz-mindlin', 'hooke'"});
+  expect_error(replace(kValid, "restitution = 0.9\n", "model = \"hooke\"\nrestitution = 0.9\n"),
+               {"contacts[0].stiffness"});
+  expect_error(replace(kValid, "restitution = 0.9\n",
+                       "model = \"hooke\"\nstiffness = -5.0\nrestitution = 0.9\n"),
+               {"contacts[0].stiffness", "k_n > 0"});
+  // Hertz-Mindlin takes its stiffness from the materials: a stiffness key is unknown there.
+  expect_error(replace(kValid, "restitution = 0.9\n", "stiffness = 1000.0\nrestitution = 0.9\n"),
+               {"unknown key 'contacts[0].stiffness'"});
+  // One model for every pair of a case.
+  const std::string two = replace(kValid, "[[particles]]", R"([[materials]]
+name = "steel"
+density = 7800.0
+youngs_modulus = 2e11
+poisson_ratio = 0.3
+
+[[contacts]]
+between = ["glass", "steel"]
+model = "hooke"
+stiffness = 1000.0
+restitution = 0.9
+friction = 0.3
+
+[[particles]])");
+  expect_error(two, {"contacts[1].model", "one model"});
 }

@@ -44,11 +44,12 @@ TEST(Mixing, EffectiveRadiusAndMassOfSmallAndLargeBead) {
 
 TEST(Mixing, PairTableHoldsMixedCoefficients) {
   const contact::PairTable t = test::glass_table(0.9, 0.3, 0.01);
-  EXPECT_NEAR(t(0, 0).youngs_eff, 3134796.2382445, 1e-6);
-  EXPECT_NEAR(t(0, 0).shear_eff, 556173.52614016, 1e-6);
-  EXPECT_NEAR(t(0, 0).beta, -0.033518449105676, 1e-14);
-  EXPECT_EQ(t(0, 0).friction, 0.3);
-  EXPECT_EQ(t(0, 0).rolling_friction, 0.01);
+  const auto& c = t.params<contact::HertzMindlin>(0, 0);
+  EXPECT_NEAR(c.youngs_eff, 3134796.2382445, 1e-6);
+  EXPECT_NEAR(c.shear_eff, 556173.52614016, 1e-6);
+  EXPECT_NEAR(c.beta, -0.033518449105676, 1e-14);
+  EXPECT_EQ(c.friction, 0.3);
+  EXPECT_EQ(c.rolling_friction, 0.01);
 }
 
 TEST(Mixing, TimeScalesOfTheSmallBead) {

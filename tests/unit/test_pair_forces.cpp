@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "support.hpp"
 #include "talus/contact/force_loops.hpp"
 #include "talus/contact/hertz_mindlin.hpp"
 #include "talus/contact/history.hpp"
@@ -28,8 +29,9 @@ struct Expected {
   int sliding = 0, sticking = 0, rolling = 0;
 };
 
-// Forces, torques and springs as one contact at a time through hertz_mindlin(), added in the
-// list's order (the order the pair loop promises).
+// Forces, torques and springs as one contact at a time through model M's force(), added in
+// the list's order (the order the pair loop promises).
+template <class M>
 Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList& list,
                        const contact::PairTable& table, std::vector<Vec3> xi, double dt,
                        Vec3 gravity) {
@@ -52,9 +54,9 @@ Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList
     kin.w_rel = p.w[i] - p.w[j];
     kin.r_eff = contact::harmonic(ri, rj);
     kin.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-    const contact::PairCoefficients& c = table(p.material[i], p.material[j]);
+    const typename M::Params& c = table.params<M>(p.material[i], p.material[j]);
     const Vec3 before = xi[k] + (kin.v_rel + core::cross(kin.w_lever, kin.normal)) * dt;
-    const contact::ContactForce f = contact::hertz_mindlin(c, kin, dt, xi[k]);
+    const contact::ContactForce f = M::force(c, kin, dt, xi[k]);
     // Sliding shortens the spring to the Coulomb limit; sticking keeps its projected length.
     const Vec3 kept = before - kin.normal * core::dot(before, kin.normal);
     (core::norm2(xi[k]) < 0.999 * core::norm2(kept) ? e.sliding : e.sticking) += 1;
@@ -72,6 +74,7 @@ Expected one_at_a_time(const state::ParticleStore& p, const neighbor::VerletList
 
 // A loose random heap of mixed sizes, some beads fixed, random springs (some beyond the
 // Coulomb limit): the pair loop on 1, 2 and 3 threads against the law one contact at a time.
+template <class M>
 static void expect_the_bits_of_the_law_alone(const contact::PairTable& table) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -93,7 +96,7 @@ static void expect_the_bits_of_the_law_alone(const contact::PairTable& table) {
   for (Vec3& s : xi) s = Vec3{u(rng), u(rng), u(rng)} * (u(rng) > 0.0 ? 1e-4 : 1e-7);
   const double dt = 1e-5;
   const Vec3 gravity{4.905, 0.0, -8.495709};
-  const Expected want = one_at_a_time(p, list, table, xi, dt, gravity);
+  const Expected want = one_at_a_time<M>(p, list, table, xi, dt, gravity);
 
   EXPECT_GT(want.sliding, 100);
   EXPECT_GT(want.sticking, 100);
@@ -133,14 +136,33 @@ static void expect_the_bits_of_the_law_alone(const contact::PairTable& table) {
 TEST(PairForces, EveryContactGetsTheBitsOfTheLawAlone) {
   // Two materials with unlike coefficients, one pair with rolling friction.
   contact::PairTable two({{"glass", 2500.0, 5e6, 0.45}, {"steel", 7800.0, 2e7, 0.3}});
-  two.set(0, 0, {0.9, 0.3, 0.0});
-  two.set(0, 1, {0.6, 0.5, 0.02});
-  two.set(1, 1, {0.8, 0.2, 0.1});
-  expect_the_bits_of_the_law_alone(two);
+  test::set_hertz(two, 0, 0, 0.9, 0.3, 0.0);
+  test::set_hertz(two, 0, 1, 0.6, 0.5, 0.02);
+  test::set_hertz(two, 1, 1, 0.8, 0.2, 0.1);
+  expect_the_bits_of_the_law_alone<contact::HertzMindlin>(two);
   // One material: the loop takes its coefficients once, not per contact.
   contact::PairTable one({{"glass", 2500.0, 5e6, 0.45}});
-  one.set(0, 0, {0.7, 0.4, 0.05});
-  expect_the_bits_of_the_law_alone(one);
+  test::set_hertz(one, 0, 0, 0.7, 0.4, 0.05);
+  expect_the_bits_of_the_law_alone<contact::HertzMindlin>(one);
+}
+
+TEST(PairForces, HookeContactsGetTheBitsOfTheLawAlone) {
+  // The same for the linear spring-dashpot: the loops compiled for another model.
+  contact::PairTable two({{"glass", 2500.0, 5e6, 0.45}, {"steel", 7800.0, 2e7, 0.3}});
+  test::set_hooke(two, 0, 0, 800.0, 0.9, 0.3, 0.0);
+  test::set_hooke(two, 0, 1, 1500.0, 0.6, 0.5, 0.02, 300.0);
+  test::set_hooke(two, 1, 1, 2500.0, 0.8, 0.2, 0.1);
+  expect_the_bits_of_the_law_alone<contact::Hooke>(two);
+  contact::PairTable one({{"glass", 2500.0, 5e6, 0.45}});
+  test::set_hooke(one, 0, 0, 1000.0, 0.7, 0.4, 0.05);
+  expect_the_bits_of_the_law_alone<contact::Hooke>(one);
+}
+
+TEST(PairTable, RefusesASecondModel) {
+  contact::PairTable two({{"glass", 2500.0, 5e6, 0.45}, {"steel", 7800.0, 2e7, 0.3}});
+  test::set_hertz(two, 0, 0, 0.9, 0.3);
+  EXPECT_THROW(test::set_hooke(two, 0, 1, 1000.0, 0.9, 0.3), std::invalid_argument);
+  EXPECT_EQ(two.model(), 0u);
 }
 
 TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {
@@ -148,7 +170,7 @@ TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {
   // the loop that skips a sphere while it has moved less than its clearance must give the
   // same forces and springs, step by step, as one that looks at every candidate every time.
   contact::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
-  table.set(0, 0, {0.9, 0.3, 0.05});
+  test::set_hertz(table, 0, 0, 0.9, 0.3, 0.05);
   std::vector<geometry::Wall> walls(2);
   walls[0].shape = geometry::Plane{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
   walls[1].shape =
@@ -203,7 +225,7 @@ TEST(PairForces, LookingOnlyAtTheNearPairsChangesNothing) {
   // step's drift instead (then it measures only once the bounds add up to the limit), a bound
   // on the whole drift or one about the heap's common flow.
   contact::PairTable table({{"glass", 2500.0, 5e6, 0.45}});
-  table.set(0, 0, {0.9, 0.3, 0.05});
+  test::set_hertz(table, 0, 0, 0.9, 0.3, 0.05);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   state::ParticleStore p;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "talus/config/case_readers.hpp"
 #include "talus/config/chute_case.hpp"
@@ -19,6 +20,13 @@
 namespace talus::config {
 
 using core::Vec3;
+
+// A case run re-orders its particles in cell order at every neighbour rebuild
+// (engine::Settings::reorder_every): a list built from particles in cell order visits only
+// half of the cells around each, and neighbours in space sit near each other in memory. The
+// engine's own default is never, so that code building a simulation keeps its particles in
+// the slots it added them to.
+constexpr std::size_t kReorderEvery = 1;
 
 std::uint16_t material_index(io::TableReader& r, std::string_view key,
                              const std::vector<state::Material>& materials) {
@@ -43,6 +51,61 @@ std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t 
 }
 
 namespace {
+
+// One [[contacts]] entry's model (contact/models.hpp; hertz-mindlin by default) and its
+// parameters for materials a and b.
+contact::ModelParams read_contact(io::TableReader& e, const state::Material& a,
+                                  const state::Material& b) {
+  const std::string model = e.string_or("model", contact::HertzMindlin::kName);
+  const double restitution = e.number("restitution");
+  const double friction = e.number("friction");
+  const double rolling = e.number_or("rolling_friction", 0.0);
+  if (!(restitution > 0.0 && restitution <= 1.0))
+    e.fail("restitution", fmt::format("must be in (0, 1], got {}", restitution));
+  if (!(friction >= 0.0)) e.fail("friction", fmt::format("must be >= 0, got {}", friction));
+  if (!(rolling >= 0.0)) e.fail("rolling_friction", fmt::format("must be >= 0, got {}", rolling));
+  if (model == contact::HertzMindlin::kName)
+    return contact::HertzMindlin::mix(a, b, restitution, friction, rolling);
+  if (model == contact::Hooke::kName) {
+    const double k_n = e.number("stiffness");
+    if (!(k_n > 0.0 && std::isfinite(k_n)))
+      e.fail("stiffness", fmt::format("must be a finite k_n > 0 in N/m, got {}", k_n));
+    const double k_t = e.number_or("tangential_stiffness", 2.0 / 7.0 * k_n);
+    if (!(k_t > 0.0 && std::isfinite(k_t)))
+      e.fail("tangential_stiffness", fmt::format("must be a finite k_t > 0 in N/m, got {}", k_t));
+    return contact::Hooke::make(k_n, k_t, restitution, friction, rolling);
+  }
+  std::string names;
+  for (std::string_view n : contact::kModelNames)
+    names += (names.empty() ? "'" : ", '") + std::string(n) + "'";
+  e.fail("model", fmt::format("unknown contact model '{}' (the models: {})", model, names));
+}
+
+// The [[contacts]] entries into the pair table: one per material pair, all of one model.
+void read_contacts(io::TableReader& root, contact::PairTable& table) {
+  const std::vector<state::Material>& materials = table.materials();
+  for (io::TableReader& e : root.tables("contacts")) {
+    const std::vector<std::string> between = e.string_list("between");
+    if (between.size() != 2) e.fail("between", "must name exactly two materials");
+    std::size_t idx[2];
+    for (int s = 0; s < 2; ++s) {
+      const auto it = std::find_if(materials.begin(), materials.end(),
+                                   [&](const auto& m) { return m.name == between[s]; });
+      if (it == materials.end())
+        e.fail("between", fmt::format("no material named '{}'", between[s]));
+      idx[s] = static_cast<std::size_t>(it - materials.begin());
+    }
+    if (table.has(idx[0], idx[1]))
+      e.fail("between", fmt::format("the pair '{}'-'{}' is defined twice", between[0], between[1]));
+    const contact::ModelParams params = read_contact(e, materials[idx[0]], materials[idx[1]]);
+    e.finish();
+    try {
+      table.set(idx[0], idx[1], params);
+    } catch (const std::invalid_argument& err) {
+      e.fail("model", fmt::format("{} (one model for all [[contacts]] of a case)", err.what()));
+    }
+  }
+}
 
 void read_initial_state(io::TableReader& r, Case& c, const std::vector<state::Material>& materials,
                         double& d_max) {
@@ -293,31 +356,7 @@ Case parse_case(std::string_view text, const std::string& name,
   if (materials.empty()) root.fail("materials", "at least one [[materials]] entry is needed");
   c.table = contact::PairTable(materials);
 
-  for (io::TableReader& e : root.tables("contacts")) {
-    const std::vector<std::string> between = e.string_list("between");
-    if (between.size() != 2) e.fail("between", "must name exactly two materials");
-    std::size_t idx[2];
-    for (int s = 0; s < 2; ++s) {
-      const auto it = std::find_if(materials.begin(), materials.end(),
-                                   [&](const auto& m) { return m.name == between[s]; });
-      if (it == materials.end())
-        e.fail("between", fmt::format("no material named '{}'", between[s]));
-      idx[s] = static_cast<std::size_t>(it - materials.begin());
-    }
-    if (c.table.has(idx[0], idx[1]))
-      e.fail("between", fmt::format("the pair '{}'-'{}' is defined twice", between[0], between[1]));
-    state::PairProperties p;
-    p.restitution = e.number("restitution");
-    p.friction = e.number("friction");
-    p.rolling_friction = e.number_or("rolling_friction", 0.0);
-    if (!(p.restitution > 0.0 && p.restitution <= 1.0))
-      e.fail("restitution", fmt::format("must be in (0, 1], got {}", p.restitution));
-    if (!(p.friction >= 0.0)) e.fail("friction", fmt::format("must be >= 0, got {}", p.friction));
-    if (!(p.rolling_friction >= 0.0))
-      e.fail("rolling_friction", fmt::format("must be >= 0, got {}", p.rolling_friction));
-    e.finish();
-    c.table.set(idx[0], idx[1], p);
-  }
+  read_contacts(root, c.table);
 
   std::vector<io::TableReader> particle_entries = root.tables("particles");
   double d_max = 0.0;
@@ -377,7 +416,7 @@ Case parse_case(std::string_view text, const std::string& name,
   const double default_skin = d_max > 0.0 ? 0.2 * d_max : 0.0;
   c.settings.skin = sim->number_or("neighbor_skin", default_skin);
   // Output names particles by id, so a case run can let their slots follow space.
-  c.settings.reorder_every = engine::kCaseReorderEvery;
+  c.settings.reorder_every = kReorderEvery;
   c.settings.max_overlap = sim->number_or("max_overlap", c.settings.max_overlap);
   if (c.settings.box.any()) {
     for (int a = 0; a < 3; ++a) {
@@ -478,14 +517,13 @@ TimingReport analyse_timing(const Case& c) {
     // The shortest of its contacts with an equal sphere and with each wall material.
     s.contact_time = std::numeric_limits<double>::infinity();
     if (c.table.has(sp.material, sp.material)) {
-      s.contact_time = contact::hertz_contact_time(
-          0.5 * mass, 0.5 * radius, c.table(sp.material, sp.material).youngs_eff, r.typical_speed);
+      s.contact_time = contact::contact_time(c.table, sp.material, sp.material, 0.5 * mass,
+                                             0.5 * radius, r.typical_speed);
     }
     for (const auto& w : c.walls) {
-      s.contact_time =
-          std::min(s.contact_time,
-                   contact::hertz_contact_time(
-                       mass, radius, c.table(sp.material, w.material).youngs_eff, r.typical_speed));
+      s.contact_time = std::min(
+          s.contact_time,
+          contact::contact_time(c.table, sp.material, w.material, mass, radius, r.typical_speed));
     }
     r.species.push_back(s);
   }

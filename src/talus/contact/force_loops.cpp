@@ -1,18 +1,23 @@
 #include "talus/contact/force_loops.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <omp.h>
 
-#include "talus/contact/hertz_mindlin.hpp"
 #include "talus/contact/mixing.hpp"
+#include "talus/contact/models.hpp"
 #include "talus/core/parallel.hpp"
 #include "talus/core/vector_clones.hpp"
 
 namespace talus::contact {
 
 namespace {
+
+// How many doubles a model's Params hold (they hold nothing else).
+template <class M>
+inline constexpr std::size_t kParamCount = sizeof(typename M::Params) / sizeof(double);
 
 // The pair loop, compiled once with and once without periodic image shifts, chosen once per
 // call (never per contact).
@@ -32,7 +37,8 @@ bool near_pairs_stale(const state::ParticleStore& p, PairBuffer& buf, double lim
 }
 
 // A thread's work in the pair loop, in units of a near pair scanned in pass 1: a contact in
-// passes 2 and 3 costs about three (5 ns against 17 ns, measured on the dense periodic case).
+// passes 2 and 3 costs about three of them (the planning of the blocks only needs the ratio
+// roughly; bench/README.md has the measurement).
 constexpr std::size_t kContactWeight = 3;
 
 // Pass 1, over the pairs owned by particles [lo, hi): the touching ones, in list order, into
@@ -50,8 +56,8 @@ constexpr std::size_t kContactWeight = 3;
 // pass over every pair.
 //
 // kLast: the block is the last (or only) one, whose contacts reach no later block: no
-// `cross` list to keep (on one thread it cost the pair phase some 5 % for nothing).
-template <bool kPeriodic, bool kAll, bool kLast>
+// `cross` list to keep (on one thread, the only block, it would be work for nothing).
+template <class M, bool kPeriodic, bool kAll, bool kLast>
 void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& list,
                    std::span<Vec3> xi, PairBuffer& buf, const std::array<Vec3, 27>* shifts,
                    std::size_t lo, std::size_t hi, ContactShare& share) {
@@ -90,7 +96,7 @@ void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& li
     const std::uint32_t i = owner[k], j = second[k];
     Vec3 d = x[j] - x[i];
     if constexpr (kPeriodic) d += (*shifts)[image[k]];
-    const double cut = radius[i] + radius[j];
+    const double cut = M::touch_distance(radius[i] + radius[j]);
     const double d2 = core::norm2(d);
     const std::uint8_t touch = d2 < cut * cut;
     if constexpr (!kLast) {
@@ -115,6 +121,7 @@ void find_contacts(const state::ParticleStore& p, const neighbor::VerletList& li
 // Up to kSize contacts' inputs to the law, gathered from the particles by slot, one array
 // per quantity, so that the law runs over them as one loop in vector registers: the compiler
 // will not vectorise a loop that fetches each partner's state through the list.
+template <class M>
 struct Lanes {
   static constexpr std::size_t kSize = 32;
   double dx[kSize], dy[kSize], dz[kSize];  // x_j - x_i, with the image shift
@@ -122,8 +129,8 @@ struct Lanes {
   double wix[kSize], wiy[kSize], wiz[kSize];
   double wjx[kSize], wjy[kSize], wjz[kSize];
   double ri[kSize], rj[kSize];
-  double inv_mass[kSize];  // 1/m_i + 1/m_j
-  double youngs[kSize], shear[kSize], beta[kSize], friction[kSize], rolling[kSize];
+  double inv_mass[kSize];                  // 1/m_i + 1/m_j
+  double params[kParamCount<M>][kSize];    // the model's parameters, one column each
   double sx[kSize], sy[kSize], sz[kSize];  // the spring, updated in place
   double ratio[kSize];                     // out: overlap / smaller diameter
 };
@@ -141,20 +148,27 @@ struct LawOut {
   double* __restrict tjz;
 };
 
-// A lane's coefficients, filled in by the gather when they are not all the same.
-template <class L>
-void set_lane_coefficients(L& b, std::size_t l, const contact::PairCoefficients& c) {
-  b.youngs[l] = c.youngs_eff;
-  b.shear[l] = c.shear_eff;
-  b.beta[l] = c.beta;
-  b.friction[l] = c.friction;
-  b.rolling[l] = c.rolling_friction;
+// A lane's parameters, put in by the gather when they are not all the same, and taken out by
+// the law. A model's Params are doubles only (contact/models.hpp), so they go as an array.
+
+template <class L, class P>
+void set_lane_params(L& b, std::size_t l, const P& c) {
+  const auto a = std::bit_cast<std::array<double, sizeof(P) / sizeof(double)>>(c);
+  for (std::size_t q = 0; q < a.size(); ++q) b.params[q][l] = a[q];
 }
 
-// The coefficients every contact has when the table holds one material (the usual case, in
-// which the gathers need not copy coefficients into each lane); else null.
-const contact::PairCoefficients* only_coefficients(const contact::PairTable& table) {
-  return table.materials().size() == 1 ? &table(0, 0) : nullptr;
+template <class P, class L>
+[[gnu::always_inline]] inline P lane_params(const L& b, std::size_t l) {
+  std::array<double, sizeof(P) / sizeof(double)> a;
+  for (std::size_t q = 0; q < a.size(); ++q) a[q] = b.params[q][l];
+  return std::bit_cast<P>(a);
+}
+
+// The parameters every contact has when the table holds one material (the usual case, in
+// which the gathers need not copy them into each lane); else null.
+template <class M>
+const typename M::Params* only_params(const contact::PairTable& table) {
+  return table.materials().size() == 1 ? &table.params<M>(0, 0) : nullptr;
 }
 
 // Lane l of three component arrays, from a vector.
@@ -164,35 +178,32 @@ void put(double* x, double* y, double* z, std::size_t l, const Vec3& a) {
   z[l] = a.z;
 }
 
-// The law on lanes [0, m) of a run of pair or wall contacts: kinematics(l) gives a lane's
-// contact, emit(l, kin, force) takes its result, and its spring is updated in place. kSame:
-// every lane has the coefficients `same` (one material pair in the whole table, the usual
-// case), which the gather then need not copy into each lane. kRolling false: no lane has
-// rolling friction (the default), and no lane works out its zero rolling torque.
-template <bool kSame, bool kRolling, class L, class Kin, class Emit>
+// The law of model M on lanes [0, m) of a run of pair or wall contacts: kinematics(l) gives a
+// lane's contact, emit(l, kin, force) takes its result, and its spring is updated in place.
+// kSame: every lane has the parameters `same` (one material pair in the whole table, the
+// usual case), which the gather then need not copy into each lane. kRolling false: no lane
+// has rolling friction (the default), and no lane works out its zero rolling torque.
+template <class M, bool kSame, bool kRolling, class L, class Kin, class Emit>
 [[gnu::always_inline]] inline void law_over_lanes(L& b, std::size_t m, double dt,
-                                                  const contact::PairCoefficients& same,
-                                                  Kin&& kinematics, Emit&& emit) {
+                                                  const typename M::Params& same, Kin&& kinematics,
+                                                  Emit&& emit) {
+  // A copy outside the loop: an aggregate copied inside it keeps the loop from vectorising.
+  const typename M::Params shared = same;
   TALUS_IVDEP
   for (std::size_t l = 0; l < m; ++l) {
     const Kinematics kin = kinematics(l);
-    contact::PairCoefficients c = same;
-    if constexpr (!kSame) {
-      c.youngs_eff = b.youngs[l];
-      c.shear_eff = b.shear[l];
-      c.beta = b.beta[l];
-      c.friction = b.friction[l];
-      c.rolling_friction = b.rolling[l];
-    }
     Vec3 xi{b.sx[l], b.sy[l], b.sz[l]};
-    emit(l, kin, hertz_mindlin<kRolling>(c, kin, dt, xi));
+    if constexpr (kSame)
+      emit(l, kin, M::template force<kRolling>(shared, kin, dt, xi));
+    else
+      emit(l, kin, M::template force<kRolling>(lane_params<typename M::Params>(b, l), kin, dt, xi));
     put(b.sx, b.sy, b.sz, l, xi);
   }
 }
 
-template <bool kSame, bool kRolling>
-[[gnu::always_inline]] inline void law_loop(Lanes& b, std::size_t m, double dt, const LawOut& out,
-                                            const contact::PairCoefficients& same) {
+template <class M, bool kSame, bool kRolling>
+[[gnu::always_inline]] inline void law_loop(Lanes<M>& b, std::size_t m, double dt,
+                                            const LawOut& out, const typename M::Params& same) {
   const auto kinematics = [&b](std::size_t l) {
     const Vec3 d{b.dx[l], b.dy[l], b.dz[l]};
     const Vec3 wi{b.wix[l], b.wiy[l], b.wiz[l]};
@@ -218,24 +229,25 @@ template <bool kSame, bool kRolling>
     put(out.tjx, out.tjy, out.tjz, l, tj);
     b.ratio[l] = kin.overlap / (2.0 * std::min(ri, rj));
   };
-  law_over_lanes<kSame, kRolling>(b, m, dt, same, kinematics, emit);
+  law_over_lanes<M, kSame, kRolling>(b, m, dt, same, kinematics, emit);
 }
 
 // The law on lanes [0, m), compiled for each vector width (core/vector_clones.hpp). Each
-// lane computes exactly what hertz_mindlin() computes for that contact on its own.
-TALUS_VECTOR_CLONES
-void law_on_lanes(Lanes& b, std::size_t m, double dt, const LawOut& out,
-                  const contact::PairCoefficients* same) {
-  if (same && same->rolling_friction == 0.0)
-    law_loop<true, false>(b, m, dt, out, *same);
+// lane computes exactly what M::force() computes for that contact on its own.
+template <class M>
+TALUS_VECTOR_CLONES void law_on_lanes(Lanes<M>& b, std::size_t m, double dt, const LawOut& out,
+                                      const typename M::Params* same) {
+  if (same && !M::rolls(*same))
+    law_loop<M, true, false>(b, m, dt, out, *same);
   else if (same)
-    law_loop<true, true>(b, m, dt, out, *same);
+    law_loop<M, true, true>(b, m, dt, out, *same);
   else
-    law_loop<false, true>(b, m, dt, out, {});
+    law_loop<M, false, true>(b, m, dt, out, {});
 }
 
 // The same for wall contacts: a wall is a partner of infinite radius and mass, at rest
 // (PHYSICS.md section 1), so the kinematics are the sphere's own.
+template <class M>
 struct WallLanes {
   static constexpr std::size_t kSize = 32;
   double nx[kSize], ny[kSize], nz[kSize];  // unit normal from the sphere towards the wall
@@ -243,15 +255,15 @@ struct WallLanes {
   double vx[kSize], vy[kSize], vz[kSize];
   double wx[kSize], wy[kSize], wz[kSize];
   double r[kSize], m[kSize];
-  double youngs[kSize], shear[kSize], beta[kSize], friction[kSize], rolling[kSize];
+  double params[kParamCount<M>][kSize];
   double sx[kSize], sy[kSize], sz[kSize];  // the spring, updated in place
   double fx[kSize], fy[kSize], fz[kSize];  // out: force on the sphere
   double tx[kSize], ty[kSize], tz[kSize];  // out: torque on the sphere
 };
 
-template <bool kSame, bool kRolling>
-[[gnu::always_inline]] inline void wall_law_loop(WallLanes& b, std::size_t m, double dt,
-                                                 const contact::PairCoefficients& same) {
+template <class M, bool kSame, bool kRolling>
+[[gnu::always_inline]] inline void wall_law_loop(WallLanes<M>& b, std::size_t m, double dt,
+                                                 const typename M::Params& same) {
   const auto kinematics = [&b](std::size_t l) {
     const Vec3 w{b.wx[l], b.wy[l], b.wz[l]};
     Kinematics kin;
@@ -269,25 +281,25 @@ template <bool kSame, bool kRolling>
     put(b.fx, b.fy, b.fz, l, f.force);
     put(b.tx, b.ty, b.tz, l, t);
   };
-  law_over_lanes<kSame, kRolling>(b, m, dt, same, kinematics, emit);
+  law_over_lanes<M, kSame, kRolling>(b, m, dt, same, kinematics, emit);
 }
 
-TALUS_VECTOR_CLONES
-void wall_law_on_lanes(WallLanes& b, std::size_t m, double dt,
-                       const contact::PairCoefficients* same) {
-  if (same && same->rolling_friction == 0.0)
-    wall_law_loop<true, false>(b, m, dt, *same);
+template <class M>
+TALUS_VECTOR_CLONES void wall_law_on_lanes(WallLanes<M>& b, std::size_t m, double dt,
+                                           const typename M::Params* same) {
+  if (same && !M::rolls(*same))
+    wall_law_loop<M, true, false>(b, m, dt, *same);
   else if (same)
-    wall_law_loop<true, true>(b, m, dt, *same);
+    wall_law_loop<M, true, true>(b, m, dt, *same);
   else
-    wall_law_loop<false, true>(b, m, dt, {});
+    wall_law_loop<M, false, true>(b, m, dt, {});
 }
 
 // Pass 2, over a share's contacts: the contact law, a run of Lanes::kSize contacts at a
 // time: gather their inputs, apply the law to all of them at once, put the springs back.
 // Each contact's result is the same whichever run and thread it falls in. Returns the deepest
 // overlap ratio.
-template <bool kPeriodic>
+template <class M, bool kPeriodic>
 double apply_law(const state::ParticleStore& p, const neighbor::VerletList& list,
                  const contact::PairTable& table, std::span<Vec3> xi, double dt,
                  const std::array<Vec3, 27>* shifts, ContactShare& share) {
@@ -295,11 +307,11 @@ double apply_law(const state::ParticleStore& p, const neighbor::VerletList& list
   for (std::vector<double>& column : share.law)
     if (column.size() < nc) column.resize(nc);
   const std::uint32_t* const pair = share.pair.data.data();
-  const contact::PairCoefficients* const same = only_coefficients(table);
+  const typename M::Params* const same = only_params<M>(table);
   double most = 0.0;
-  for (std::size_t c0 = 0; c0 < nc; c0 += Lanes::kSize) {
-    const std::size_t m = std::min(Lanes::kSize, nc - c0);
-    Lanes b;
+  for (std::size_t c0 = 0; c0 < nc; c0 += Lanes<M>::kSize) {
+    const std::size_t m = std::min(Lanes<M>::kSize, nc - c0);
+    Lanes<M> b;
     for (std::size_t l = 0; l < m; ++l) {
       const std::uint32_t k = pair[c0 + l];
       const std::uint32_t i = list.owner[k], j = list.second[k];
@@ -312,7 +324,7 @@ double apply_law(const state::ParticleStore& p, const neighbor::VerletList& list
       b.ri[l] = p.radius[i];
       b.rj[l] = p.radius[j];
       b.inv_mass[l] = p.inv_mass[i] + p.inv_mass[j];
-      if (!same) set_lane_coefficients(b, l, table(p.material[i], p.material[j]));
+      if (!same) set_lane_params(b, l, table.params<M>(p.material[i], p.material[j]));
       put(b.sx, b.sy, b.sz, l, xi[k]);
     }
     auto at = [&](std::size_t col) { return share.law[col].data() + c0; };
@@ -462,7 +474,7 @@ void plan_blocks(const neighbor::VerletList& list, PairBuffer& buf, std::size_t 
   }
 }
 
-template <bool kPeriodic>
+template <class M, bool kPeriodic>
 ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list,
                        const contact::PairTable& table, std::span<Vec3> xi, PairBuffer& buf,
                        double dt, const std::array<Vec3, 27>* shifts, Vec3 gravity) {
@@ -492,14 +504,14 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
         const double began = omp_get_wtime();
         const bool last_block = hi == n;
         if (all && last_block)
-          find_contacts<kPeriodic, true, true>(p, list, xi, buf, shifts, lo, hi, own);
+          find_contacts<M, kPeriodic, true, true>(p, list, xi, buf, shifts, lo, hi, own);
         else if (all)
-          find_contacts<kPeriodic, true, false>(p, list, xi, buf, shifts, lo, hi, own);
+          find_contacts<M, kPeriodic, true, false>(p, list, xi, buf, shifts, lo, hi, own);
         else if (last_block)
-          find_contacts<kPeriodic, false, true>(p, list, xi, buf, shifts, lo, hi, own);
+          find_contacts<M, kPeriodic, false, true>(p, list, xi, buf, shifts, lo, hi, own);
         else
-          find_contacts<kPeriodic, false, false>(p, list, xi, buf, shifts, lo, hi, own);
-        own.max_ratio = apply_law<kPeriodic>(p, list, table, xi, dt, shifts, own);
+          find_contacts<M, kPeriodic, false, false>(p, list, xi, buf, shifts, lo, hi, own);
+        own.max_ratio = apply_law<M, kPeriodic>(p, list, table, xi, dt, shifts, own);
         pack_cross(list, own);
         // Before the wait, not after it: the sums take the longer on the block with more
         // particles, and the blocks are planned on the work before the barrier.
@@ -507,8 +519,7 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
         // Timed up to the barrier, where the threads wait for each other: planned on the whole
         // work, the blocks would even out the threads' totals while the later block, whose
         // sums also take in the contacts of the blocks before it that reach into it, came to
-        // the barrier early and waited, and the other waited as long at the end (dense
-        // periodic case on 2 threads: the sums took 50 and 60 us a step).
+        // the barrier early and waited, and the other waited as long at the end.
         own.busy = omp_get_wtime() - began;
 #pragma omp barrier
         sum_forces(p, list, shares.first(t), own, lo, hi);
@@ -530,6 +541,217 @@ ContactStats pair_loop(state::ParticleStore& p, const neighbor::VerletList& list
     buf.contacts.emplace_back(shares[t].pair.data.data(), shares[t].pair.size);
   plan_blocks(list, buf, blocks, n);
   return stats;
+}
+
+// Wall pass 1a, over candidates [lo, hi): those not known to be still clear of their wall (the
+// others get no force, and their springs were zeroed when they were found clear), into the
+// share's `looked`, with no branch on the outcome, which is as good as random: each is written
+// at the end of the list, which advances only if it is to be looked at. One loop for each run
+// of candidates of one wall (they are in wall order), with its wall's bound. Returns how many.
+std::size_t candidates_to_look_at(const state::ParticleStore& p,
+                                  const neighbor::WallCandidates& cand, const WallBuffer& buf,
+                                  std::size_t lo, std::size_t hi, WallShare& share) {
+  share.looked.room(hi - lo + 1);
+  std::uint32_t* const list = share.looked.data.data();
+  std::size_t looks = 0;
+  auto look_at = [&](std::size_t a, std::size_t b, auto moved2) {
+    for (std::size_t e = a; e < b; ++e) {
+      const std::uint32_t i = cand.particle[e];
+      list[looks] = static_cast<std::uint32_t>(e);
+      looks += !(moved2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]);
+    }
+  };
+  using Bound = geometry::DistanceBound;
+  for (std::size_t e0 = lo, e1 = lo; e0 < hi; e0 = e1) {
+    const std::uint16_t w = cand.wall[e0];
+    // The run's end by bisection, not by a scan of the walls.
+    e1 = static_cast<std::size_t>(
+        std::upper_bound(cand.wall.begin() + static_cast<std::ptrdiff_t>(e0),
+                         cand.wall.begin() + static_cast<std::ptrdiff_t>(hi), w) -
+        cand.wall.begin());
+    const Vec3 n = buf.bound[w].normal;
+    switch (buf.bound[w].kind) {
+      case Bound::Kind::kNormal:
+        look_at(e0, e1, [n](const Vec3& d) { return Bound::squared<Bound::Kind::kNormal>(d, n); });
+        break;
+      case Bound::Kind::kAcross:
+        look_at(e0, e1, [n](const Vec3& d) { return Bound::squared<Bound::Kind::kAcross>(d, n); });
+        break;
+      default:  // kNone has no clearance: every candidate is looked at
+        look_at(e0, e1, [n](const Vec3& d) { return Bound::squared<Bound::Kind::kAny>(d, n); });
+    }
+  }
+  return looks;
+}
+
+// Wall pass 1b: the nearest points of the `looks` candidates looked at, one dispatch on the
+// shape for each run of candidates of one wall (in wall order, found by bisection), the
+// chute's in a vector loop.
+void nearest_of_looked(const state::ParticleStore& p, const neighbor::WallCandidates& cand,
+                       const std::vector<geometry::Wall>& walls, std::size_t looks,
+                       WallShare& share) {
+  if (share.at.size() < looks) {
+    share.at.resize(looks);
+    share.nearest.resize(looks);
+  }
+  const std::uint32_t* const list = share.looked.data.data();
+  for (std::size_t q = 0; q < looks; ++q) share.at[q] = p.x[cand.particle[list[q]]];
+  for (std::size_t q0 = 0, q1 = 0; q0 < looks; q0 = q1) {
+    const std::uint16_t w = cand.wall[list[q0]];
+    q1 = static_cast<std::size_t>(
+        std::partition_point(list + q0, list + looks,
+                             [&](std::uint32_t e) { return cand.wall[e] == w; }) -
+        list);
+    geometry::nearest_points(walls[w].shape, {share.at.data() + q0, q1 - q0},
+                             share.nearest.data() + q0);
+  }
+}
+
+// Wall pass 1c: of the candidates looked at, the touching ones (closer than model M's touch
+// distance), with their particle, overlap and normal, into the share's `touching`, and the
+// clear ones with their gap, each into a list of its own, again with no branch on the
+// outcome. A NaN distance counts as touching, for the state check to catch.
+template <class M>
+void split_touching(const state::ParticleStore& p, const neighbor::WallCandidates& cand,
+                    std::size_t looks, WallBuffer& buf, WallShare& share) {
+  WallContacts& touching = share.touching;
+  touching.room(looks + 1);
+  share.clear.room(looks + 1);
+  if (share.gap.size() < looks + 1) share.gap.resize(looks + 1);
+  const std::uint32_t* const list = share.looked.data.data();
+  std::uint32_t* const clear = share.clear.data.data();
+  std::size_t found = 0, cleared = 0;
+  for (std::size_t q = 0; q < looks; ++q) {
+    const std::uint32_t e = list[q];
+    const std::uint32_t i = cand.particle[e];
+    const geometry::SurfacePoint& sp = share.nearest[q];
+    const double ri = p.radius[i];
+    const double overlap = ri - sp.distance;
+    const bool touch = !(sp.distance >= M::touch_distance(ri));
+    buf.clearance[e] = 0.0;
+    touching.candidate[found] = e;
+    touching.particle[found] = i;
+    touching.overlap[found] = overlap;
+    touching.normal[found] = -sp.normal;
+    found += touch;
+    clear[cleared] = e;
+    share.gap[cleared] = -overlap;
+    cleared += !touch;
+  }
+  touching.size = found;
+  share.clear.size = cleared;
+}
+
+// Wall pass 1d: a candidate found clear has its spring zeroed and, where its wall's bound
+// holds, where and by how much it was clear kept: a hair less than the gap, for the distance's
+// rounding.
+void keep_clearances(const state::ParticleStore& p, const neighbor::WallCandidates& cand,
+                     std::span<Vec3> xi, WallBuffer& buf, const WallShare& share) {
+  const std::uint32_t* const clear = share.clear.data.data();
+  for (std::size_t c = 0; c < share.clear.size; ++c) {
+    const std::uint32_t e = clear[c];
+    xi[e] = {};
+    const Vec3& x = p.x[cand.particle[e]];
+    if (buf.bound[cand.wall[e]].holds_from(x)) {
+      buf.clear_at[e] = x;
+      buf.clearance[e] = share.gap[c] * (1.0 - 1e-9);
+    }
+  }
+}
+
+// Wall pass 2 on run r of the touching contacts `all`: gather, the law on lanes, the springs
+// put back, and the results added to the particles (on one thread) or kept for the sums
+// (`on_team`). Returns the run's deepest overlap ratio.
+template <class M>
+double wall_law_run(state::ParticleStore& p, const neighbor::WallCandidates& cand,
+                    const std::vector<geometry::Wall>& walls, const contact::PairTable& table,
+                    std::span<Vec3> xi, WallBuffer& buf, double dt, const WallContacts& all,
+                    std::size_t r, bool on_team) {
+  const typename M::Params* const same = only_params<M>(table);
+  const std::size_t c0 = r * WallLanes<M>::kSize;
+  const std::size_t m = std::min(WallLanes<M>::kSize, all.size - c0);
+  const std::uint32_t* const e = all.candidate.data() + c0;
+  const std::uint32_t* const i = all.particle.data() + c0;
+  WallLanes<M> b;
+  for (std::size_t l = 0; l < m; ++l) {
+    put(b.nx, b.ny, b.nz, l, all.normal[c0 + l]);
+    b.overlap[l] = all.overlap[c0 + l];
+    put(b.vx, b.vy, b.vz, l, p.v[i[l]]);
+    put(b.wx, b.wy, b.wz, l, p.w[i[l]]);
+    b.r[l] = p.radius[i[l]];
+    b.m[l] = p.mass[i[l]];
+    if (!same)
+      set_lane_params(b, l, table.params<M>(p.material[i[l]], walls[cand.wall[e[l]]].material));
+    put(b.sx, b.sy, b.sz, l, xi[e[l]]);
+  }
+  wall_law_on_lanes<M>(b, m, dt, same);
+  double run_max = 0.0;
+  for (std::size_t l = 0; l < m; ++l) {
+    xi[e[l]] = {b.sx[l], b.sy[l], b.sz[l]};
+    const Vec3 force{b.fx[l], b.fy[l], b.fz[l]}, torque{b.tx[l], b.ty[l], b.tz[l]};
+    if (on_team) {
+      buf.force[c0 + l] = force;
+      buf.torque[c0 + l] = torque;
+    } else {
+      p.f[i[l]] += force;
+      p.t[i[l]] += torque;
+    }
+    run_max = std::max(run_max, b.overlap[l] / (2.0 * b.r[l]));
+  }
+  return run_max;
+}
+
+// The wall loop of model M: pass 1 (the touching candidates, in candidate order, with their
+// overlap and normal) on the threads' blocks of candidates; pass 2, the law, a run of lanes at
+// a time (as in pair_loop); pass 3, the sums, in candidate order, on one thread (a particle may
+// touch several walls): on a team after pass 2 from its results, else as each run's results
+// come, in the same order.
+template <class M>
+ContactStats wall_loop(state::ParticleStore& p, const neighbor::WallCandidates& cand,
+                       const std::vector<geometry::Wall>& walls, const contact::PairTable& table,
+                       std::span<Vec3> xi, WallBuffer& buf, double dt) {
+  const std::size_t nc = cand.size();
+  if (buf.clearance.size() != nc) buf.reset(nc);
+  buf.bound.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    buf.bound[w] = geometry::distance_bound(walls[w].shape);
+
+  const int teams = core::team_for(nc, kParallelMin);
+  if (buf.shares.size() < static_cast<std::size_t>(teams))
+    buf.shares.resize(static_cast<std::size_t>(teams));
+  const std::size_t blocks =
+      core::in_blocks(nc, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+        WallShare& share = buf.shares[t];
+        const std::size_t looks = candidates_to_look_at(p, cand, buf, lo, hi, share);
+        nearest_of_looked(p, cand, walls, looks, share);
+        split_touching<M>(p, cand, looks, buf, share);
+        keep_clearances(p, cand, xi, buf, share);
+      });
+  // The contacts in candidate order: one share's as they are, several joined.
+  const bool joined = blocks > 1;
+  if (joined) {
+    buf.contacts.size = 0;
+    for (std::size_t t = 0; t < blocks; ++t) buf.contacts.append(buf.shares[t].touching);
+  }
+  const WallContacts& all = joined ? buf.contacts : buf.shares[0].touching;
+  const std::size_t contacts = all.size;
+
+  const std::size_t runs = (contacts + WallLanes<M>::kSize - 1) / WallLanes<M>::kSize;
+  const bool on_team = core::worth_a_team(contacts, kParallelMin);
+  if (on_team) {
+    buf.force.resize(contacts);
+    buf.torque.resize(contacts);
+  }
+  const double max_ratio = core::max_over<double>(runs, on_team, [&](std::size_t r) {
+    return wall_law_run<M>(p, cand, walls, table, xi, buf, dt, all, r, on_team);
+  });
+  if (on_team) {
+    for (std::size_t c = 0; c < contacts; ++c) {
+      p.f[all.particle[c]] += buf.force[c];
+      p.t[all.particle[c]] += buf.torque[c];
+    }
+  }
+  return {contacts, max_ratio};
 }
 
 }  // namespace
@@ -560,179 +782,19 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
                          double dt, Vec3 gravity, const std::array<Vec3, 27>* shifts, double spread,
                          Vec3 common) {
   buf.near_drift.drifted(spread, common);
-  return shifts ? pair_loop<true>(p, list, table, xi, buf, dt, shifts, gravity)
-                : pair_loop<false>(p, list, table, xi, buf, dt, nullptr, gravity);
+  return with_model(table.model(), [&](auto model) {
+    using M = decltype(model);
+    return shifts ? pair_loop<M, true>(p, list, table, xi, buf, dt, shifts, gravity)
+                  : pair_loop<M, false>(p, list, table, xi, buf, dt, nullptr, gravity);
+  });
 }
 
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,
                          const std::vector<geometry::Wall>& walls, const contact::PairTable& table,
                          std::span<Vec3> xi, WallBuffer& buf, double dt) {
-  const std::size_t nc = cand.size();
-  if (buf.clearance.size() != nc) buf.reset(nc);
-  buf.bound.resize(walls.size());
-  for (std::size_t w = 0; w < walls.size(); ++w)
-    buf.bound[w] = geometry::distance_bound(walls[w].shape);
-
-  // Pass 1: the touching candidates, in candidate order, with their overlap and normal.
-  const int teams = core::team_for(nc, kParallelMin);
-  if (buf.shares.size() < static_cast<std::size_t>(teams))
-    buf.shares.resize(static_cast<std::size_t>(teams));
-  const std::size_t blocks =
-      core::in_blocks(nc, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
-        WallShare& share = buf.shares[t];
-        share.looked.room(hi - lo + 1);
-        std::uint32_t* const list = share.looked.data.data();
-        // First the candidates not known to be still clear of their wall (the others get no
-        // force, and their springs were zeroed when they were found clear), with no branch
-        // on the outcome, which is as good as random: each is written at the end of the list,
-        // which advances only if it is to be looked at. One loop for each run of candidates
-        // of one wall (they are in wall order), with its wall's bound.
-        std::size_t looks = 0;
-        auto look_at = [&](std::size_t a, std::size_t b, auto moved2) {
-          for (std::size_t e = a; e < b; ++e) {
-            const std::uint32_t i = cand.particle[e];
-            list[looks] = static_cast<std::uint32_t>(e);
-            looks += !(moved2(p.x[i] - buf.clear_at[e]) < buf.clearance[e] * buf.clearance[e]);
-          }
-        };
-        using Bound = geometry::DistanceBound;
-        for (std::size_t e0 = lo, e1 = lo; e0 < hi; e0 = e1) {
-          const std::uint16_t w = cand.wall[e0];
-          // The run's end by bisection: a scan of the walls read as much as the test itself.
-          e1 = static_cast<std::size_t>(
-              std::upper_bound(cand.wall.begin() + static_cast<std::ptrdiff_t>(e0),
-                               cand.wall.begin() + static_cast<std::ptrdiff_t>(hi), w) -
-              cand.wall.begin());
-          const Vec3 n = buf.bound[w].normal;
-          switch (buf.bound[w].kind) {
-            case Bound::Kind::kNormal:
-              look_at(e0, e1,
-                      [n](const Vec3& d) { return Bound::squared<Bound::Kind::kNormal>(d, n); });
-              break;
-            case Bound::Kind::kAcross:
-              look_at(e0, e1,
-                      [n](const Vec3& d) { return Bound::squared<Bound::Kind::kAcross>(d, n); });
-              break;
-            default:  // kNone has no clearance: every candidate is looked at
-              look_at(e0, e1,
-                      [n](const Vec3& d) { return Bound::squared<Bound::Kind::kAny>(d, n); });
-          }
-        }
-        // Then their nearest points, one dispatch on the shape for each run of candidates of
-        // one wall (in wall order, found by bisection), the chute's in a vector loop.
-        if (share.at.size() < looks) {
-          share.at.resize(looks);
-          share.nearest.resize(looks);
-        }
-        for (std::size_t q = 0; q < looks; ++q) share.at[q] = p.x[cand.particle[list[q]]];
-        for (std::size_t q0 = 0, q1 = 0; q0 < looks; q0 = q1) {
-          const std::uint16_t w = cand.wall[list[q0]];
-          q1 = static_cast<std::size_t>(
-              std::partition_point(list + q0, list + looks,
-                                   [&](std::uint32_t e) { return cand.wall[e] == w; }) -
-              list);
-          geometry::nearest_points(walls[w].shape, {share.at.data() + q0, q1 - q0},
-                                   share.nearest.data() + q0);
-        }
-        // Then the touching ones, with their particle, overlap and normal, and the clear ones
-        // with their gap, each into a list of its own, again with no branch on the outcome. A
-        // NaN distance counts as touching, for the state check to catch.
-        WallContacts& touching = share.touching;
-        touching.room(looks + 1);
-        share.clear.room(looks + 1);
-        if (share.gap.size() < looks + 1) share.gap.resize(looks + 1);
-        std::uint32_t* const clear = share.clear.data.data();
-        std::size_t found = 0, cleared = 0;
-        for (std::size_t q = 0; q < looks; ++q) {
-          const std::uint32_t e = list[q];
-          const std::uint32_t i = cand.particle[e];
-          const geometry::SurfacePoint& sp = share.nearest[q];
-          const double ri = p.radius[i];
-          const double overlap = ri - sp.distance;
-          const bool touch = !(sp.distance >= ri);
-          buf.clearance[e] = 0.0;
-          touching.candidate[found] = e;
-          touching.particle[found] = i;
-          touching.overlap[found] = overlap;
-          touching.normal[found] = -sp.normal;
-          found += touch;
-          clear[cleared] = e;
-          share.gap[cleared] = -overlap;
-          cleared += !touch;
-        }
-        touching.size = found;
-        // A candidate found clear has its spring zeroed and, where its wall's bound holds,
-        // where and by how much it was clear kept: a hair less than the gap, for the
-        // distance's rounding.
-        for (std::size_t c = 0; c < cleared; ++c) {
-          const std::uint32_t e = clear[c];
-          xi[e] = {};
-          const Vec3& x = p.x[cand.particle[e]];
-          if (buf.bound[cand.wall[e]].holds_from(x)) {
-            buf.clear_at[e] = x;
-            buf.clearance[e] = share.gap[c] * (1.0 - 1e-9);
-          }
-        }
-      });
-  // The contacts in candidate order: one share's as they are, several joined.
-  const bool joined = blocks > 1;
-  if (joined) {
-    buf.contacts.size = 0;
-    for (std::size_t t = 0; t < blocks; ++t) buf.contacts.append(buf.shares[t].touching);
-  }
-  const WallContacts& all = joined ? buf.contacts : buf.shares[0].touching;
-  const std::size_t contacts = all.size;
-
-  // Pass 2: the law, a run of lanes at a time (see pair_loop). Pass 3: the sums, in
-  // candidate order, on one thread (a particle may touch several walls): on a team, after
-  // pass 2 from its results; else as each run's results come, in the same order.
-  const contact::PairCoefficients* const same = only_coefficients(table);
-  const std::size_t runs = (contacts + WallLanes::kSize - 1) / WallLanes::kSize;
-  const bool on_team = core::worth_a_team(contacts, kParallelMin);
-  if (on_team) {
-    buf.force.resize(contacts);
-    buf.torque.resize(contacts);
-  }
-  const double max_ratio = core::max_over<double>(runs, on_team, [&](std::size_t r) {
-    const std::size_t c0 = r * WallLanes::kSize;
-    const std::size_t m = std::min(WallLanes::kSize, contacts - c0);
-    const std::uint32_t* const e = all.candidate.data() + c0;
-    const std::uint32_t* const i = all.particle.data() + c0;
-    WallLanes b;
-    for (std::size_t l = 0; l < m; ++l) {
-      put(b.nx, b.ny, b.nz, l, all.normal[c0 + l]);
-      b.overlap[l] = all.overlap[c0 + l];
-      put(b.vx, b.vy, b.vz, l, p.v[i[l]]);
-      put(b.wx, b.wy, b.wz, l, p.w[i[l]]);
-      b.r[l] = p.radius[i[l]];
-      b.m[l] = p.mass[i[l]];
-      if (!same)
-        set_lane_coefficients(b, l, table(p.material[i[l]], walls[cand.wall[e[l]]].material));
-      put(b.sx, b.sy, b.sz, l, xi[e[l]]);
-    }
-    wall_law_on_lanes(b, m, dt, same);
-    double run_max = 0.0;
-    for (std::size_t l = 0; l < m; ++l) {
-      xi[e[l]] = {b.sx[l], b.sy[l], b.sz[l]};
-      const Vec3 force{b.fx[l], b.fy[l], b.fz[l]}, torque{b.tx[l], b.ty[l], b.tz[l]};
-      if (on_team) {
-        buf.force[c0 + l] = force;
-        buf.torque[c0 + l] = torque;
-      } else {
-        p.f[i[l]] += force;
-        p.t[i[l]] += torque;
-      }
-      run_max = std::max(run_max, b.overlap[l] / (2.0 * b.r[l]));
-    }
-    return run_max;
+  return with_model(table.model(), [&](auto model) {
+    return wall_loop<decltype(model)>(p, cand, walls, table, xi, buf, dt);
   });
-  if (on_team) {
-    for (std::size_t c = 0; c < contacts; ++c) {
-      p.f[all.particle[c]] += buf.force[c];
-      p.t[all.particle[c]] += buf.torque[c];
-    }
-  }
-  return {contacts, max_ratio};
 }
 
 }  // namespace talus::contact

@@ -50,9 +50,7 @@ struct alignas(64) ContactShare {
   ScratchRow pair;   // per contact: the listed pair, in list order
   ScratchRow cross;  // the contacts (positions in `pair`) whose second particle is beyond the block
   // Their results, in the same order, one after the other: the thread that sums them reads
-  // them from the other core as one stream, not scattered over the law's arrays (dense
-  // periodic case on 2 threads: that thread's sums took 1.30-1.34 times the other's, packed
-  // 1.13-1.22 times).
+  // them from the other core as one stream, not scattered over the law's arrays.
   std::vector<CrossResult> cross_results;
   ScratchRow near;  // on a pass over every pair: the near pairs found
   // Per contact: the force on i, the torque on i, the torque on j, one array per component
@@ -76,9 +74,8 @@ struct alignas(64) ContactShare {
 //
 // The first pass looks only at the near pairs, those listed pairs less than `near_skin` apart,
 // found in a pass over all of them when some particle has moved half the near skin since,
-// relative to the flow (neighbor::FlowDrift; with the case runs' near skin, a fifth of the
-// neighbour skin; in the dense periodic case half of the listed pairs are near, in the
-// paper's chute two in five).
+// relative to the flow (neighbor::FlowDrift; the case runs' near skin is a fifth of the
+// neighbour skin, engine::kNearSkinFraction).
 // This gives exactly the contacts a pass over every pair would: see find_contacts.
 struct PairBuffer {
   double near_skin = 0.0;  // m; 0: every pair at every step
@@ -153,10 +150,9 @@ struct alignas(64) WallShare {
 };
 
 // The wall loop's working arrays. Per wall candidate: where the sphere was last found clear
-// of the wall, and by how much. Most candidates are within the skin but not touching (in the
-// paper's chute with Talus' stopping rules some 1750 a step, 510 touching), and a sphere that
-// has moved less than its clearance since cannot touch yet, nor one that has moved along a
-// plane or down a straight chute (geometry::DistanceBound): that costs one distance instead
+// of the wall, and by how much. Most candidates are within the skin but not touching, and a
+// sphere that has moved less than its clearance since cannot touch yet, nor one that has moved
+// along a plane or down a straight chute (geometry::DistanceBound): that costs one distance instead
 // of the wall's nearest point. Then, as for pairs, the touching candidates in candidate
 // order, the law applied to them in lanes, and the sums in candidate order.
 struct WallBuffer {

@@ -74,8 +74,8 @@ inline void collect_pair_springs(const neighbor::VerletList& list,
 
 // Wall springs across a search for wall candidates (and a re-order, removal or insertion of
 // particles with it). A saved spring is found again through its particle: the id in its key
-// gives the slot, and a particle has a saved spring for a few walls at most. (A search over
-// all saved keys cost more than finding the candidates.)
+// gives the slot, and a particle has a saved spring for a few walls at most, so the search is
+// a few entries long instead of one over all saved keys.
 class SavedWalls {
  public:
   // Saves the nonzero springs.

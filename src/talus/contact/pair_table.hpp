@@ -1,39 +1,49 @@
 #pragma once
-// Dense table of mixed contact coefficients, one entry per ordered material pair, computed
-// once from the materials and [[contacts]] entries (PHYSICS.md section 1).
+// Dense table of the contact model's mixed parameters, one entry per ordered material pair,
+// set once from the materials and [[contacts]] entries (PHYSICS.md section 1). Every pair of
+// one table uses the same model (contact/models.hpp), which the force loops choose once.
 
+#include <cstddef>
+#include <variant>
 #include <vector>
 
+#include "talus/contact/models.hpp"
 #include "talus/state/material.hpp"
 
 namespace talus::contact {
-
-struct PairCoefficients {
-  double youngs_eff = 0.0;  // Y*, Pa
-  double shear_eff = 0.0;   // G*, Pa
-  double beta = 0.0;        // from the restitution, <= 0
-  double friction = 0.0;
-  double rolling_friction = 0.0;
-  double restitution = 1.0;
-};
 
 class PairTable {
  public:
   PairTable() = default;
   explicit PairTable(std::vector<state::Material> materials);
 
-  void set(std::size_t a, std::size_t b, const state::PairProperties& p);
+  // Sets both orders of the pair. Throws std::invalid_argument when `params` is of another
+  // model than the pairs already set.
+  void set(std::size_t a, std::size_t b, const ModelParams& params);
   bool has(std::size_t a, std::size_t b) const { return defined_[index(a, b)]; }
-  const PairCoefficients& operator()(std::size_t a, std::size_t b) const {
-    return table_[index(a, b)];
+  const ModelParams& operator()(std::size_t a, std::size_t b) const { return table_[index(a, b)]; }
+  // The pair's parameters, which must be of model M.
+  template <class M>
+  const typename M::Params& params(std::size_t a, std::size_t b) const {
+    return std::get<typename M::Params>(table_[index(a, b)]);
   }
+  // The index in Models of the model every pair uses (the first, the default, when none is set).
+  std::size_t model() const { return model_; }
+
   const std::vector<state::Material>& materials() const { return materials_; }
 
  private:
   std::size_t index(std::size_t a, std::size_t b) const { return a * materials_.size() + b; }
   std::vector<state::Material> materials_;
-  std::vector<PairCoefficients> table_;
+  std::vector<ModelParams> table_;
   std::vector<char> defined_;
+  std::size_t model_ = 0;
+  bool any_set_ = false;
 };
+
+// The contact time of an elastic-or-damped impact at approach speed v0 between a pair of
+// this table, by its model (for `talus check` and the time-step test).
+double contact_time(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
+                    double r_eff, double v0);
 
 }  // namespace talus::contact

@@ -12,8 +12,8 @@ namespace talus::core {
 
 // Whether a loop over n items is worth a team of threads: not below `min` items, where
 // starting the team costs more than the loop, and not with one thread, since even a team of
-// one costs about a microsecond to start (measured on the 2-core development machine), and a
-// step of the paper's chute runs some ten loops of a few microseconds each.
+// one costs the start of a parallel region, which is not small beside the few microseconds a
+// loop of a step takes.
 inline bool worth_a_team(std::size_t n, std::size_t min) {
   return n >= min && omp_get_max_threads() > 1;
 }
@@ -26,8 +26,7 @@ inline int team_for(std::size_t n, std::size_t min) {
 
 // Runs body(i) for every i in [0, n): on a team of threads when `on_team`, else as a plain
 // loop on this thread. Not a `parallel for` with an `if` clause: that still calls into
-// libgomp, which takes a futex system call per region even with the clause false (1.16 us a
-// region here, measured; at some ten regions a chute step, 6 % of a one-thread run).
+// libgomp, which takes a futex system call per region even with the clause false.
 template <class Body>
 void for_each_index(std::size_t n, bool on_team, Body&& body) {
   if (!on_team) {

@@ -4,10 +4,9 @@
 // (the kicks, the drift, the state check) run on these as they lie in memory: a per-particle
 // scalar is spread over its three lanes, and nothing is taken apart by component. Left to
 // itself, the compiler takes each array apart into x, y and z vectors and puts it back
-// together, and those shuffles, not the arithmetic, bound the loop: a half kick took 1.5 ns a
-// particle that way and 0.85 ns as quads (standalone, 5000 particles, 2-core AMD EPYC;
-// AVX2 alone 2.0 ns and 0.83 ns). Four lanes, not eight: the wider shuffles cost more than
-// they save where the vectors are 256 bits wide (1.86 ns).
+// together, and those shuffles, not the arithmetic, bound the loop. Four lanes, not eight:
+// the wider shuffles cost more than they save where the vectors are 256 bits wide
+// (bench/README.md has the measurements).
 //
 // The arithmetic is lane by lane what the Vec3 operators do, in the same order, so a loop on
 // quads gives the same bits as the same loop on Vec3.
@@ -99,8 +98,8 @@ inline LaneBits min_bits(LaneBits a, LaneBits b) {
 
 // The figures of many vectors u: the largest |u - centre|^2 and the bounding box (lo = hi = 0
 // for none). A NaN component makes the largest square a NaN. (The largest |u| is at most
-// |centre| more: the figures keep no |u|^2 of their own, whose norm and maximum were a third of
-// the drift's pass, 2.6 to 1.75 ns a particle stand-alone.)
+// |centre| more: the figures keep no |u|^2 of their own, whose norm and maximum would add a
+// good part to the drift's pass.)
 struct Spread {
   double spread2 = 0.0;
   Vec3 lo, hi;

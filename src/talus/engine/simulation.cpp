@@ -46,12 +46,12 @@ const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector
     return slot_after_;
   }
   particles_.remove_flagged(flag);
-  // The lists, less the removed particles, are still good for the others: no rebuild (in the
-  // paper's chute, beads leave at the exit at some 5000 steps, and each removal would
-  // otherwise cost a rebuild of the lists). Springs follow their pairs; so do the near pairs
-  // and the wall candidates' clearances, which hold as they did, since nothing moved (in
-  // the Talus-rules chute a removal comes every 23 steps of the flow: finding the near pairs
-  // again and looking at every wall candidate each time would not follow the work).
+  // The lists, less the removed particles, are still good for the others: no rebuild (a
+  // chute's beads leave at the exit at thousands of steps, and each removal would otherwise
+  // cost a rebuild of the lists). Springs follow their pairs; so do the near pairs and the
+  // wall candidates' clearances, which hold as they did, since nothing moved: finding the
+  // near pairs again and looking at every wall candidate after each removal would be work for
+  // nothing.
   list_.remove_particles(slot_after_, kept_);
   neighbor::keep_entries(pair_xi_, kept_);
   pair_buffer_.remove(kept_, slot_after_);

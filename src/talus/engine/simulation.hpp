@@ -30,11 +30,6 @@ struct StepContext {
   double dt = 0.0;    // s
 };
 
-// How often a case run re-orders its particles (Settings::reorder_every), in neighbour
-// rebuilds: at every one, since a list built from particles in cell order visits only half
-// of the cells around each (bench/README.md).
-inline constexpr std::size_t kCaseReorderEvery = 1;
-
 // The pair loop's near skin (contact::PairBuffer), as a fraction of the neighbour skin: it
 // looks at the listed pairs closer than this, and at all of them again when some particle has
 // moved half of it relative to the flow (bench/README.md).

@@ -13,7 +13,7 @@ namespace {
 double deg(double a) { return a * core::kPi / 180.0; }
 
 // sqrt(a^2 + b^2) without std::hypot's guard against overflow, which lengths in metres never
-// need: hypot alone took 10 % of a chute run (perf, examples/paper-chute.toml).
+// need, and which makes hypot far slower than the square root it guards.
 double length(double a, double b) { return std::sqrt(a * a + b * b); }
 
 SectionPoint nearest_on_segment(const Point2& a, const Point2& b, double t, double n) {

@@ -26,10 +26,17 @@ std::string check_report(const config::Case& c) {
       out += fmt::format("{:<12} {:>10.4g} {:>8} {:>12.4g} {:>9.3f} {:>14.4g} {:>14.1f}\n",
                          s.material, s.diameter, s.count, s.rayleigh_time, dt / s.rayleigh_time,
                          s.contact_time, s.contact_time / dt);
-    out += fmt::format(
-        "(Hertz contact time at a typical impact speed of {:.3g} m/s, the shortest "
-        "of the sphere-sphere and sphere-wall contacts)\n",
-        t.typical_speed);
+    const std::string_view model = contact::kModelNames[c.table.model()];
+    if (model == contact::HertzMindlin::kName)
+      out += fmt::format(
+          "(Hertz contact time at a typical impact speed of {:.3g} m/s, the shortest "
+          "of the sphere-sphere and sphere-wall contacts)\n",
+          t.typical_speed);
+    else
+      out += fmt::format(
+          "({} contact time, the same at any impact speed, the shortest of the sphere-sphere "
+          "and sphere-wall contacts)\n",
+          model);
   }
   double particles = static_cast<double>(c.particles.size());
   if (c.chute) {

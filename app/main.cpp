@@ -19,7 +19,8 @@
 namespace {
 
 constexpr const char* kDescription =
-    "Talus: discrete-element (DEM) simulation of granular flow with Hertz-Mindlin contacts.\n"
+    "Talus: discrete-element (DEM) simulation of granular flow with Hertz-Mindlin or linear\n"
+    "spring-dashpot (hooke) contacts.\n"
     "Case files are TOML in SI units; see README.md and examples/.";
 
 int run(const std::string& case_file, std::string out, const std::string& resume,
@@ -61,40 +62,36 @@ int run(const std::string& case_file, std::string out, const std::string& resume
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{kDescription, "talus"};
-  app.set_version_flag("--version", std::string(talus::core::kVersion));
-  app.require_subcommand(1);
-
+// Every option of every subcommand.
+struct Options {
   std::string case_file, out, resume;
   std::vector<std::string> sets;
   int threads = 1;
   bool quiet = false;
   bool no_figures = false;
   int jobs = 0;
+  bool dry = false;
+};
 
-  CLI::App* run_cmd = app.add_subcommand("run", "Run a case file and write its results");
-  run_cmd->add_option("case", case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--out,-o", out, "Output folder (default: out/<case name>)");
-  run_cmd->add_option("--set", sets,
-                      "Override a case value, e.g. --set simulation.end_time=0.01 or "
-                      "--set materials.0.density=2600 (repeatable)");
-  run_cmd
-      ->add_option("--threads,-j", threads,
-                   "OpenMP threads (default 1; results are the same for any count; on this\n"
-                   "project's 2-core machines a second thread pays off only for large dense beds,\n"
-                   "see bench/README.md)")
+CLI::App* add_run(CLI::App& app, Options& o) {
+  CLI::App* cmd = app.add_subcommand("run", "Run a case file and write its results");
+  cmd->add_option("case", o.case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out,-o", o.out, "Output folder (default: out/<case name>)");
+  cmd->add_option("--set", o.sets,
+                  "Override a case value, e.g. --set simulation.end_time=0.01 or "
+                  "--set materials.0.density=2600 (repeatable)");
+  cmd->add_option("--threads,-j", o.threads,
+                  "OpenMP threads (default 1; results are the same for any count; on this\n"
+                  "project's 2-core machines a second thread pays off only for large dense beds,\n"
+                  "see bench/README.md)")
       ->check(CLI::PositiveNumber);
-  run_cmd
-      ->add_option("--resume", resume,
-                   "Go on from the newest usable checkpoint of an earlier run of this case\n"
-                   "into DIR (stopped by a signal, killed, or crashed); writes into DIR")
+  cmd->add_option("--resume", o.resume,
+                  "Go on from the newest usable checkpoint of an earlier run of this case\n"
+                  "into DIR (stopped by a signal, killed, or crashed); writes into DIR")
       ->check(CLI::ExistingDirectory);
-  run_cmd->add_flag("--quiet,-q", quiet, "No progress line and no closing message");
-  run_cmd->add_flag("--no-figures", no_figures, "Do not draw the chute figures (PNG)");
-  run_cmd->footer(
+  cmd->add_flag("--quiet,-q", o.quiet, "No progress line and no closing message");
+  cmd->add_flag("--no-figures", o.no_figures, "Do not draw the chute figures (PNG)");
+  cmd->footer(
       "Writes summary.json (the resolved case, steps, wall time, particle-steps per second),\n"
       "trajectory.csv when [output.trajectory] is set, and VTK files (particles.pvd, vtk/)\n"
       "when [output.vtk] is set. A chute case ([chute]) also writes bins.csv, exit.csv,\n"
@@ -109,29 +106,31 @@ int main(int argc, char** argv) {
       "A step that fails (non-finite values, an overlap beyond simulation.max_overlap) writes\n"
       "its state to OUT/checkpoint/failed.tck and failed.vtp (for ParaView).\n"
       "Exit status: 0 success, 2 invalid input, 3 run failed, 4 stopped by a signal.");
+  return cmd;
+}
 
-  CLI::App* check_cmd =
+CLI::App* add_check(CLI::App& app, Options& o) {
+  CLI::App* cmd =
       app.add_subcommand("check", "Validate a case file and print its derived quantities");
-  check_cmd->add_option("case", case_file, "Case file (TOML)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  check_cmd->add_option("--set", sets, "Override a case value (as for run)");
-  check_cmd->footer(
-      "Prints the Rayleigh time per species, dt / T_R, the Hertz contact time at a typical\n"
-      "speed and the steps per contact, the particle count and the estimated cost.");
+  cmd->add_option("case", o.case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--set", o.sets, "Override a case value (as for run)");
+  cmd->footer(
+      "Prints the Rayleigh time per species, dt / T_R, the contact time (Hertz's at a typical\n"
+      "speed, or the linear spring's, the same at any speed) and the steps per contact, the\n"
+      "particle count and the estimated cost.");
+  return cmd;
+}
 
-  CLI::App* sweep_cmd =
+CLI::App* add_sweep(CLI::App& app, Options& o) {
+  CLI::App* cmd =
       app.add_subcommand("sweep", "Run a parameter study: a base case over axes of values");
-  sweep_cmd->add_option("sweep", case_file, "Sweep file (TOML)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sweep_cmd->add_option("--out,-o", out, "Output folder (default: out/<sweep name>)");
-  sweep_cmd->add_option("--jobs,-j", jobs, "Runs at a time (default: one per core)")
+  cmd->add_option("sweep", o.case_file, "Sweep file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out,-o", o.out, "Output folder (default: out/<sweep name>)");
+  cmd->add_option("--jobs,-j", o.jobs, "Runs at a time (default: one per core)")
       ->check(CLI::PositiveNumber);
-  sweep_cmd->add_flag("--quiet,-q", quiet, "No progress line");
-  bool dry = false;
-  sweep_cmd->add_flag("--dry-run", dry, "Check every run's case and list the runs; run none");
-  sweep_cmd->footer(
+  cmd->add_flag("--quiet,-q", o.quiet, "No progress line");
+  cmd->add_flag("--dry-run", o.dry, "Check every run's case and list the runs; run none");
+  cmd->footer(
       "A sweep file names a base case and axes:\n"
       "  base = \"../paper-chute.toml\"   mode = \"grid\" | \"zip\"   replicates = 3   seed = 1\n"
       "  [[axes]]  key = \"fill.fraction\"  values = [0.2, 0.4]  (or from, to, step; labels = "
@@ -141,34 +140,55 @@ int main(int argc, char** argv) {
       "and standard error per point), report.md and the figures (PNG and SVG).\n"
       "SIGINT or SIGTERM stops it cleanly (running runs stop too and are redone on resume).\n"
       "Exit status: 0 all runs finished, 1 some failed, 2 invalid input, 4 stopped by a signal.");
+  return cmd;
+}
 
-  CLI::App* plot_cmd =
-      app.add_subcommand("plot", "Draw the figures of a sweep or chute run folder");
-  plot_cmd->add_option("dir", out, "A sweep's or a chute run's output folder")
+CLI::App* add_plot(CLI::App& app, Options& o) {
+  CLI::App* cmd = app.add_subcommand("plot", "Draw the figures of a sweep or chute run folder");
+  cmd->add_option("dir", o.out, "A sweep's or a chute run's output folder")
       ->required()
       ->check(CLI::ExistingDirectory);
+  return cmd;
+}
+
+int sweep(const Options& o) {
+  if (o.dry) return talus::sweep::dry_run(o.case_file);
+  talus::sweep::SweepOptions s;
+  s.out_dir = o.out;
+  s.jobs = o.jobs;
+  s.progress = !o.quiet && isatty(fileno(stderr));
+  s.talus = std::filesystem::read_symlink("/proc/self/exe");
+  return talus::sweep::sweep_command(o.case_file, s);
+}
+
+int plot(const Options& o) {
+  const std::string what = talus::sweep::plot_command(o.out);
+  fmt::print("{}\n", what);
+  return what.rfind("figures in", 0) == 0 ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{kDescription, "talus"};
+  app.set_version_flag("--version", std::string(talus::core::kVersion));
+  app.require_subcommand(1);
+  Options o;
+  CLI::App* run_cmd = add_run(app, o);
+  CLI::App* check_cmd = add_check(app, o);
+  CLI::App* sweep_cmd = add_sweep(app, o);
+  CLI::App* plot_cmd = add_plot(app, o);
 
   CLI11_PARSE(app, argc, argv);
   talus::core::install_stop_handlers();
 
   try {
-    if (run_cmd->parsed()) return run(case_file, out, resume, sets, threads, quiet, !no_figures);
-    if (sweep_cmd->parsed()) {
-      if (dry) return talus::sweep::dry_run(case_file);
-      talus::sweep::SweepOptions o;
-      o.out_dir = out;
-      o.jobs = jobs;
-      o.progress = !quiet && isatty(fileno(stderr));
-      o.talus = std::filesystem::read_symlink("/proc/self/exe");
-      return talus::sweep::sweep_command(case_file, o);
-    }
-    if (plot_cmd->parsed()) {
-      const std::string what = talus::sweep::plot_command(out);
-      fmt::print("{}\n", what);
-      return what.rfind("figures in", 0) == 0 ? 0 : 3;
-    }
+    if (run_cmd->parsed())
+      return run(o.case_file, o.out, o.resume, o.sets, o.threads, o.quiet, !o.no_figures);
+    if (sweep_cmd->parsed()) return sweep(o);
+    if (plot_cmd->parsed()) return plot(o);
     if (check_cmd->parsed()) {
-      fmt::print("{}", talus::run::check_report(talus::config::load_case(case_file, sets)));
+      fmt::print("{}", talus::run::check_report(talus::config::load_case(o.case_file, o.sets)));
       return 0;
     }
   } catch (const talus::core::InputError& e) {

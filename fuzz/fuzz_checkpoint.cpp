@@ -2,7 +2,7 @@
 //   even: the file container (header, version, checksum, framing): decode_checkpoint;
 //   odd:  the state inside it, past the checksum a mutated file would rarely get through:
 //         restored into a simulation of a small case, its exit records, a section monitor and
-//         the VTK writer, then stepped once.
+//         the VTK writer (by name), then stepped once.
 // Every input must restore or be refused with CheckpointError / ArchiveError; a restored one
 // may fail its step only with a SimulationError naming the bad state.
 
@@ -44,8 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     talus::core::ArchiveReader in(bytes);
     sim.restore(in);
     exit.restore(in);
-    monitor.restore(in);
-    vtk.restore(in);
+    talus::engine::Observer* const observers[] = {&monitor, &vtk};
+    talus::engine::restore_observers(in, observers);
   } catch (const talus::core::ArchiveError&) {
     return 0;
   }

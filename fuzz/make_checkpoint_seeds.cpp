@@ -42,13 +42,14 @@ int main(int argc, char** argv) {
   for (int stage = 0; stage < 3; ++stage) {
     for (int k = 0; k < 1500; ++k) {
       sim.step();
-      monitor.observe(sim);
+      if (monitor.trigger().fire(sim.step_count(), sim.time(), sim.settings().time_step))
+        monitor.observe(sim);
     }
     talus::core::ArchiveWriter a;
     sim.save(a);
     exit.save(a);
-    monitor.save(a);
-    vtk.save(a);
+    const talus::engine::Observer* const observers[] = {&monitor, &vtk};
+    talus::engine::save_observers(a, observers);
     write(dir / fmt::format("state-{}", stage), 1, a.data());
     write(dir / fmt::format("file-{}", stage), 0,
           talus::io::encode_checkpoint(sim.step_count(), "0123456789abcdef", a.data()));

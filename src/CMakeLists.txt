@@ -21,6 +21,7 @@ add_library(talus_lib STATIC
   # integrate
   talus/integrate/velocity_verlet.cpp
   # engine
+  talus/engine/observer.cpp
   talus/engine/runner.cpp
   talus/engine/simulation.cpp
   # insert
@@ -42,6 +43,7 @@ add_library(talus_lib STATIC
   # config
   talus/config/case_file.cpp
   talus/config/chute_case.cpp
+  talus/config/outputs.cpp
   # run
   talus/run/check_report.cpp
   talus/run/checkpointer.cpp

@@ -26,6 +26,7 @@ talus_test(unit_tests
   unit/test_sweep.cpp
   unit/test_lammps_dump.cpp
   unit/test_checkpoint.cpp
+  unit/test_observers.cpp
 )
 talus_test(physics_tests
   physics/test_normal_impact.cpp

@@ -87,7 +87,8 @@ TEST(CaseFile, TheIssueExampleIsValid) {
   EXPECT_EQ(c.particles[0].velocity.x, 0.5);
   EXPECT_EQ(c.species.size(), 2u);
   EXPECT_EQ(c.particles[1].species, 1);
-  EXPECT_TRUE(c.trajectory.enabled);
+  ASSERT_EQ(c.outputs.size(), 1u);
+  EXPECT_EQ(c.outputs[0].name, "trajectory");
   EXPECT_NEAR(c.table.params<contact::HertzMindlin>(0, 0).youngs_eff, 3134796.2382445, 1e-6);
   // Defaults are written into the resolved case.
   EXPECT_TRUE(c.resolved["simulation"]["neighbor_skin"].is_number());

@@ -130,6 +130,13 @@ class ChuteRun {
   std::uint64_t save(core::ArchiveWriter& out, const engine::RunResult& so_far) const;
   void restore(std::string_view state);
   bool empty(const engine::Simulation& s) const;
+  // The observers a checkpoint keeps, by name: the writers and, once the flow has started,
+  // the section monitors (the progress line keeps nothing).
+  std::vector<engine::Observer*> checkpointed_observers() {
+    std::vector<engine::Observer*> v(opt_.observers.begin(), opt_.observers.end());
+    for (auto& m : out_.monitors) v.push_back(&m);
+    return v;
+  }
   engine::Loop loop(std::span<engine::Updater* const> updaters,
                     std::span<engine::Observer* const> observers, bool finish) {
     engine::Loop l{updaters, observers, {}, finish, opt_.checkpoint};
@@ -240,8 +247,8 @@ void ChuteRun::start_flow(double release_time) {
   out_.release_time = release_time;
   exit_->set_release_time(release_time);
   out_.monitors.clear();
-  for (const MonitorSpec& m : cc_.monitors)
-    out_.monitors.emplace_back(m, c_.species.size(), cc_.small_species);
+  for (std::size_t k = 0; k < cc_.monitors.size(); ++k)
+    out_.monitors.emplace_back(cc_.monitors[k], c_.species.size(), cc_.small_species, k);
   for (auto& m : out_.monitors) m.set_release_time(release_time);
   if (cc_.inflow) inflow_ = std::make_unique<Inflow>(chute_, *cc_.inflow);
 }
@@ -370,10 +377,9 @@ std::uint64_t ChuteRun::save(core::ArchiveWriter& a, const engine::RunResult& so
   exit_->save(a);
   a.put<std::uint8_t>(inflow_ != nullptr);
   if (inflow_) inflow_->save(a);
-  a.put<std::uint64_t>(out_.monitors.size());
-  for (const auto& m : out_.monitors) m.save(a);
-  a.put<std::uint64_t>(opt_.observers.size());
-  for (const engine::Observer* o : opt_.observers) o->save(a);
+  std::vector<const engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
+  for (const auto& m : out_.monitors) observers.push_back(&m);
+  engine::save_observers(a, observers);
   return settle.steps + flow.steps;
 }
 
@@ -410,12 +416,7 @@ void ChuteRun::restore(std::string_view state) {
   const bool has_inflow = a.get<std::uint8_t>() != 0;
   if (has_inflow != (inflow_ != nullptr)) throw core::ArchiveError("saved with a different inflow");
   if (inflow_) inflow_->restore(a);
-  if (a.get<std::uint64_t>() != out_.monitors.size())
-    throw core::ArchiveError("saved with a different number of monitors");
-  for (auto& m : out_.monitors) m.restore(a);
-  if (a.get<std::uint64_t>() != opt_.observers.size())
-    throw core::ArchiveError("saved with different output writers");
-  for (engine::Observer* o : opt_.observers) o->restore(a);
+  engine::restore_observers(a, checkpointed_observers());
   if (!a.at_end()) throw core::ArchiveError("trailing data after the chute run's state");
 }
 

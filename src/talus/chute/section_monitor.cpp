@@ -7,9 +7,6 @@
 namespace talus::chute {
 
 void SectionMonitor::observe(const engine::Simulation& sim) {
-  // Sample at the first step at or after each multiple of the interval.
-  if (!active_ || sim.time() < next_ - 0.5 * sim.settings().time_step) return;
-  next_ += spec_.interval;
   const auto& p = sim.particles();
   MonitorSample m;
   m.time = sim.time() - release_;
@@ -36,8 +33,6 @@ void SectionMonitor::observe(const engine::Simulation& sim) {
 void SectionMonitor::save(core::ArchiveWriter& out) const {
   out.section("monitor");
   out.put(release_);
-  out.put(next_);
-  out.put(static_cast<std::uint8_t>(active_));
   out.put<std::uint64_t>(samples_.size());
   for (const MonitorSample& m : samples_) {
     out.put(m.time);
@@ -50,8 +45,6 @@ void SectionMonitor::save(core::ArchiveWriter& out) const {
 void SectionMonitor::restore(core::ArchiveReader& in) {
   in.expect_section("monitor");
   in.get(release_);
-  in.get(next_);
-  active_ = in.get<std::uint8_t>() != 0;
   const auto n = in.get<std::uint64_t>();
   samples_.clear();
   for (std::uint64_t k = 0; k < n; ++k) {

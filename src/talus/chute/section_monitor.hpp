@@ -21,12 +21,19 @@ struct MonitorSample {
 
 class SectionMonitor : public engine::Observer {
  public:
-  SectionMonitor(chute::MonitorSpec spec, std::size_t species_count, std::size_t small_species)
-      : spec_(spec), species_(species_count), small_(small_species) {}
+  // Monitor `index` of the case (its name is monitor-<index>).
+  SectionMonitor(chute::MonitorSpec spec, std::size_t species_count, std::size_t small_species,
+                 std::size_t index = 0)
+      : Observer(engine::Trigger::interval(spec.interval)),
+        spec_(spec),
+        species_(species_count),
+        small_(small_species),
+        index_(index) {}
+  std::string name() const override { return "monitor-" + std::to_string(index_); }
+  // Samples from the release on, at the first step at or after each multiple of the interval.
   void set_release_time(double t) {
     release_ = t;
-    next_ = t;
-    active_ = true;
+    trigger().start(t);
   }
   void observe(const engine::Simulation& sim) override;
   void save(core::ArchiveWriter& out) const override;
@@ -39,9 +46,8 @@ class SectionMonitor : public engine::Observer {
   chute::MonitorSpec spec_;
   std::size_t species_;
   std::size_t small_;
+  std::size_t index_;
   double release_ = 0.0;
-  double next_ = 0.0;
-  bool active_ = false;
   std::vector<MonitorSample> samples_;
 };
 

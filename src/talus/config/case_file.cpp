@@ -283,6 +283,142 @@ void add_warnings(Case& c) {
   }
 }
 
+// [simulation]'s time step, end time and gravity (a chute case's gravity comes from [chute]).
+void read_times_and_gravity(io::TableReader& sim, bool chute, Case& c) {
+  c.settings.time_step = sim.number("time_step");
+  if (!(c.settings.time_step > 0.0))
+    sim.fail("time_step", fmt::format("must be > 0 s, got {}", c.settings.time_step));
+  c.end_time = sim.number("end_time");
+  if (!(c.end_time > 0.0)) sim.fail("end_time", fmt::format("must be > 0 s, got {}", c.end_time));
+  if (chute && sim.has("gravity"))
+    sim.fail(
+        "gravity",
+        "a chute case tilts gravity by chute.inclination_deg; set its size with chute.gravity");
+  c.settings.gravity = chute ? Vec3{} : sim.vec3_or("gravity", {0.0, 0.0, -9.81});
+}
+
+std::vector<state::Material> read_materials(io::TableReader& root) {
+  std::vector<state::Material> materials;
+  for (io::TableReader& m : root.tables("materials")) {
+    materials.push_back(read_material(m));
+    for (std::size_t i = 0; i + 1 < materials.size(); ++i) {
+      if (materials[i].name == materials.back().name)
+        m.fail("name", fmt::format("material '{}' is defined twice", materials.back().name));
+    }
+  }
+  if (materials.empty()) root.fail("materials", "at least one [[materials]] entry is needed");
+  return materials;
+}
+
+// The [[particles]] entries into c.particles (and their species); d_max becomes the largest
+// diameter. Returns the entries, for the checks that name them.
+std::vector<io::TableReader> read_particles(io::TableReader& root,
+                                            const std::vector<state::Material>& materials, Case& c,
+                                            double& d_max) {
+  std::vector<io::TableReader> entries = root.tables("particles");
+  for (io::TableReader& e : entries) {
+    state::ParticleInit p;
+    p.material = material_index(e, "material", materials);
+    const double d = e.number("diameter");
+    if (!(d > 0.0)) e.fail("diameter", fmt::format("must be > 0 m, got {}", d));
+    p.radius = 0.5 * d;
+    d_max = std::max(d_max, d);
+    p.species = species_index(c.species, p.material, d);
+    p.position = e.vec3("position");
+    p.velocity = e.vec3_or("velocity", {});
+    p.angular_velocity = e.vec3_or("angular_velocity", {});
+    e.finish();
+    c.particles.push_back(p);
+  }
+  return entries;
+}
+
+void read_periodic(io::TableReader& per, neighbor::PeriodicBox& box) {
+  const std::vector<std::string> axes = per.string_list("axes");
+  for (const std::string& a : axes) {
+    if (a != "x" && a != "y" && a != "z")
+      per.fail("axes", fmt::format("'{}' is not an axis: x, y or z", a));
+    box.periodic[a[0] - 'x'] = true;
+  }
+  box.lo = per.vec3("lo");
+  box.hi = per.vec3("hi");
+  for (int a = 0; a < 3; ++a) {
+    if (box.periodic[a] && !(box.hi[a] > box.lo[a]))
+      per.fail("hi", "must exceed lo along every periodic axis");
+  }
+  per.finish();
+}
+
+// Every material pair that can meet (particles with particles, particles with walls) needs its
+// [[contacts]] entry.
+void check_pairs_defined(io::TableReader& root, const Case& c) {
+  const std::vector<state::Material>& materials = c.table.materials();
+  std::vector<char> used(materials.size(), 0);
+  for (const auto& p : c.particles) used[p.material] = 1;
+  for (std::size_t a = 0; a < materials.size(); ++a) {
+    if (!used[a]) continue;
+    for (std::size_t b = 0; b < materials.size(); ++b) {
+      const bool wall_material = std::any_of(c.walls.begin(), c.walls.end(),
+                                             [&](const auto& w) { return w.material == b; });
+      if ((used[b] || wall_material) && !c.table.has(a, b))
+        root.fail("contacts", fmt::format("no [[contacts]] entry between '{}' and '{}'",
+                                          materials[a].name, materials[b].name));
+    }
+  }
+}
+
+// The neighbour skin (default a fifth of the largest diameter d_max), the overlap limit, the
+// re-ordering, and the periodic box's size against the cut-off.
+void read_neighbor_settings(io::TableReader& sim, double d_max, Case& c) {
+  const double default_skin = d_max > 0.0 ? 0.2 * d_max : 0.0;
+  c.settings.skin = sim.number_or("neighbor_skin", default_skin);
+  // Output names particles by id, so a case run can let their slots follow space.
+  c.settings.reorder_every = kReorderEvery;
+  c.settings.max_overlap = sim.number_or("max_overlap", c.settings.max_overlap);
+  if (c.settings.box.any()) {
+    for (int a = 0; a < 3; ++a) {
+      if (c.settings.box.periodic[a] && c.settings.box.length(a) < 3.0 * (d_max + c.settings.skin))
+        sim.fail("periodic",
+                 fmt::format("the periodic box is {:.4g} m along {}, less than 3 cut-offs of "
+                             "{:.4g} m (largest diameter plus skin)",
+                             c.settings.box.length(a), "xyz"[a], d_max + c.settings.skin));
+    }
+  }
+  if (!(c.settings.max_overlap > 0.0 && c.settings.max_overlap < 1.0))
+    sim.fail("max_overlap", fmt::format("must be in (0, 1) (of the smaller diameter), got {}",
+                                        c.settings.max_overlap));
+  if (!(c.settings.skin >= 0.0))
+    sim.fail("neighbor_skin", fmt::format("must be >= 0 m, got {}", c.settings.skin));
+}
+
+void read_domain(io::TableReader& domain, bool chute, engine::Settings& s) {
+  if (chute) domain.fail("lo", "a chute case's domain is the chute: leave simulation.domain out");
+  s.domain_lo = domain.vec3("lo");
+  s.domain_hi = domain.vec3("hi");
+  for (int a = 0; a < 3; ++a) {
+    if (!(s.domain_lo[a] < s.domain_hi[a]))
+      domain.fail("hi", fmt::format("must exceed lo along {} ({} >= {})", "xyz"[a], s.domain_lo[a],
+                                    s.domain_hi[a]));
+  }
+  domain.finish();
+}
+
+void read_checkpoint(io::TableReader& ck, engine::CheckpointSpec& spec) {
+  spec.every = ck.number_or("every", spec.every);
+  spec.every_wall = ck.number_or("every_wall", spec.every_wall);
+  spec.keep = static_cast<int>(ck.integer_or("keep", spec.keep));
+  if (!(spec.every >= 0.0))
+    ck.fail("every", fmt::format("must be >= 0 s of simulated time (0: none), got {}", spec.every));
+  if (!(spec.every_wall >= 0.0))
+    ck.fail("every_wall",
+            fmt::format("must be >= 0 s of wall time (0: none), got {}", spec.every_wall));
+  if (spec.keep < 2 || spec.keep > 100)
+    ck.fail("keep", fmt::format("must be 2 to 100 (the newest are kept; a damaged newest "
+                                "one falls back to the one before), got {}",
+                                spec.keep));
+  ck.finish();
+}
+
 }  // namespace
 
 // Without simulation.domain, a box around the initial particles with a margin of 1 m or twice
@@ -333,63 +469,14 @@ Case parse_case(std::string_view text, const std::string& name,
   auto sim = root.table("simulation");
   if (!sim)
     root.fail("simulation", "the case needs a [simulation] table with time_step and end_time");
-  c.settings.time_step = sim->number("time_step");
-  if (!(c.settings.time_step > 0.0))
-    sim->fail("time_step", fmt::format("must be > 0 s, got {}", c.settings.time_step));
-  c.end_time = sim->number("end_time");
-  if (!(c.end_time > 0.0)) sim->fail("end_time", fmt::format("must be > 0 s, got {}", c.end_time));
   const bool chute = root.has("chute");
-  if (chute && sim->has("gravity"))
-    sim->fail(
-        "gravity",
-        "a chute case tilts gravity by chute.inclination_deg; set its size with chute.gravity");
-  c.settings.gravity = chute ? Vec3{} : sim->vec3_or("gravity", {0.0, 0.0, -9.81});
-
-  std::vector<state::Material> materials;
-  for (io::TableReader& m : root.tables("materials")) {
-    materials.push_back(read_material(m));
-    for (std::size_t i = 0; i + 1 < materials.size(); ++i) {
-      if (materials[i].name == materials.back().name)
-        m.fail("name", fmt::format("material '{}' is defined twice", materials.back().name));
-    }
-  }
-  if (materials.empty()) root.fail("materials", "at least one [[materials]] entry is needed");
+  read_times_and_gravity(*sim, chute, c);
+  const std::vector<state::Material> materials = read_materials(root);
   c.table = contact::PairTable(materials);
-
   read_contacts(root, c.table);
-
-  std::vector<io::TableReader> particle_entries = root.tables("particles");
   double d_max = 0.0;
-  for (io::TableReader& e : particle_entries) {
-    state::ParticleInit p;
-    p.material = material_index(e, "material", materials);
-    const double d = e.number("diameter");
-    if (!(d > 0.0)) e.fail("diameter", fmt::format("must be > 0 m, got {}", d));
-    p.radius = 0.5 * d;
-    d_max = std::max(d_max, d);
-    p.species = species_index(c.species, p.material, d);
-    p.position = e.vec3("position");
-    p.velocity = e.vec3_or("velocity", {});
-    p.angular_velocity = e.vec3_or("angular_velocity", {});
-    e.finish();
-    c.particles.push_back(p);
-  }
-
-  if (auto per = sim->table("periodic")) {
-    const std::vector<std::string> axes = per->string_list("axes");
-    for (const std::string& a : axes) {
-      if (a != "x" && a != "y" && a != "z")
-        per->fail("axes", fmt::format("'{}' is not an axis: x, y or z", a));
-      c.settings.box.periodic[a[0] - 'x'] = true;
-    }
-    c.settings.box.lo = per->vec3("lo");
-    c.settings.box.hi = per->vec3("hi");
-    for (int a = 0; a < 3; ++a) {
-      if (c.settings.box.periodic[a] && !(c.settings.box.hi[a] > c.settings.box.lo[a]))
-        per->fail("hi", "must exceed lo along every periodic axis");
-    }
-    per->finish();
-  }
+  std::vector<io::TableReader> particle_entries = read_particles(root, materials, c, d_max);
+  if (auto per = sim->table("periodic")) read_periodic(*per, c.settings.box);
   if (auto init = root.table("initial_state")) read_initial_state(*init, c, materials, d_max);
   for (io::TableReader& e : root.tables("walls")) c.walls.push_back(read_wall(e, materials));
   if (chute) {
@@ -399,91 +486,14 @@ Case parse_case(std::string_view text, const std::string& name,
   }
   if (c.walls.size() > 0xffff) root.fail("walls", "at most 65535 walls");
 
-  // Every material pair that can meet needs its contact properties.
-  std::vector<char> used(materials.size(), 0);
-  for (const auto& p : c.particles) used[p.material] = 1;
-  for (std::size_t a = 0; a < materials.size(); ++a) {
-    if (!used[a]) continue;
-    for (std::size_t b = 0; b < materials.size(); ++b) {
-      const bool wall_material = std::any_of(c.walls.begin(), c.walls.end(),
-                                             [&](const auto& w) { return w.material == b; });
-      if ((used[b] || wall_material) && !c.table.has(a, b))
-        root.fail("contacts", fmt::format("no [[contacts]] entry between '{}' and '{}'",
-                                          materials[a].name, materials[b].name));
-    }
-  }
-
-  const double default_skin = d_max > 0.0 ? 0.2 * d_max : 0.0;
-  c.settings.skin = sim->number_or("neighbor_skin", default_skin);
-  // Output names particles by id, so a case run can let their slots follow space.
-  c.settings.reorder_every = kReorderEvery;
-  c.settings.max_overlap = sim->number_or("max_overlap", c.settings.max_overlap);
-  if (c.settings.box.any()) {
-    for (int a = 0; a < 3; ++a) {
-      if (c.settings.box.periodic[a] && c.settings.box.length(a) < 3.0 * (d_max + c.settings.skin))
-        sim->fail("periodic",
-                  fmt::format("the periodic box is {:.4g} m along {}, less than 3 cut-offs of "
-                              "{:.4g} m (largest diameter plus skin)",
-                              c.settings.box.length(a), "xyz"[a], d_max + c.settings.skin));
-    }
-  }
-  if (!(c.settings.max_overlap > 0.0 && c.settings.max_overlap < 1.0))
-    sim->fail("max_overlap", fmt::format("must be in (0, 1) (of the smaller diameter), got {}",
-                                         c.settings.max_overlap));
-  if (!(c.settings.skin >= 0.0))
-    sim->fail("neighbor_skin", fmt::format("must be >= 0 m, got {}", c.settings.skin));
+  check_pairs_defined(root, c);
+  read_neighbor_settings(*sim, d_max, c);
   std::optional<io::TableReader> domain = sim->table("domain");
-  if (domain) {
-    if (chute)
-      domain->fail("lo", "a chute case's domain is the chute: leave simulation.domain out");
-    c.settings.domain_lo = domain->vec3("lo");
-    c.settings.domain_hi = domain->vec3("hi");
-    for (int a = 0; a < 3; ++a) {
-      if (!(c.settings.domain_lo[a] < c.settings.domain_hi[a]))
-        domain->fail("hi", fmt::format("must exceed lo along {} ({} >= {})", "xyz"[a],
-                                       c.settings.domain_lo[a], c.settings.domain_hi[a]));
-    }
-    domain->finish();
-  }
+  if (domain) read_domain(*domain, chute, c.settings);
   sim->finish();
 
-  if (auto out = root.table("output")) {
-    if (auto traj = out->table("trajectory")) {
-      c.trajectory.enabled = true;
-      for (std::int64_t id : traj->integer_list("particles")) {
-        if (id < 0 || static_cast<std::size_t>(id) >= c.particles.size())
-          traj->fail("particles", fmt::format("no particle with id {} (the case defines {})", id,
-                                              c.particles.size()));
-        c.trajectory.ids.push_back(static_cast<std::uint32_t>(id));
-      }
-      c.trajectory.every = traj->integer_or("every", 1);
-      if (c.trajectory.every < 1) traj->fail("every", "must be >= 1 step");
-      traj->finish();
-    }
-    if (auto vtk = out->table("vtk")) {
-      c.vtk.enabled = true;
-      c.vtk.every = vtk->integer_or("every", 1000);
-      if (c.vtk.every < 1) vtk->fail("every", "must be >= 1 step");
-      vtk->finish();
-    }
-    out->finish();
-  }
-  if (auto ck = root.table("checkpoint")) {
-    c.checkpoint.every = ck->number_or("every", c.checkpoint.every);
-    c.checkpoint.every_wall = ck->number_or("every_wall", c.checkpoint.every_wall);
-    c.checkpoint.keep = static_cast<int>(ck->integer_or("keep", c.checkpoint.keep));
-    if (!(c.checkpoint.every >= 0.0))
-      ck->fail("every", fmt::format("must be >= 0 s of simulated time (0: none), got {}",
-                                    c.checkpoint.every));
-    if (!(c.checkpoint.every_wall >= 0.0))
-      ck->fail("every_wall", fmt::format("must be >= 0 s of wall time (0: none), got {}",
-                                         c.checkpoint.every_wall));
-    if (c.checkpoint.keep < 2 || c.checkpoint.keep > 100)
-      ck->fail("keep", fmt::format("must be 2 to 100 (the newest are kept; a damaged newest "
-                                   "one falls back to the one before), got {}",
-                                   c.checkpoint.keep));
-    ck->finish();
-  }
+  if (auto out = root.table("output")) read_outputs(*out, c);
+  if (auto ck = root.table("checkpoint")) read_checkpoint(*ck, c.checkpoint);
   root.finish();
 
   check_particles(c, particle_entries);

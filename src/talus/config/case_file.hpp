@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "talus/chute/chute_case.hpp"
+#include "talus/config/outputs.hpp"
 #include "talus/contact/pair_table.hpp"
 #include "talus/engine/checkpoints.hpp"
 #include "talus/engine/simulation.hpp"
@@ -18,17 +19,6 @@
 #include "talus/state/species.hpp"
 
 namespace talus::config {
-
-struct TrajectoryOutput {
-  bool enabled = false;
-  std::vector<std::uint32_t> ids;
-  std::int64_t every = 1;  // steps
-};
-
-struct VtkOutput {
-  bool enabled = false;
-  std::int64_t every = 0;  // steps
-};
 
 struct Case {
   std::string file;
@@ -39,8 +29,7 @@ struct Case {
   std::vector<state::ParticleInit> particles;
   std::vector<geometry::Wall> walls;
   std::optional<chute::ChuteCase> chute;  // a chute case: [chute] and the tables around it
-  TrajectoryOutput trajectory;
-  VtkOutput vtk;
+  std::vector<Output> outputs;  // [output.NAME] tables, in the order of config/outputs.cpp
   engine::CheckpointSpec checkpoint;
   toml::table resolved;  // the case as run: overrides applied, defaults filled in
   std::vector<std::string> warnings;

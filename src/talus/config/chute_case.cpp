@@ -118,13 +118,10 @@ std::vector<insert::MixSpecies> read_mix(io::TableReader& parent, std::string_vi
   return mix;
 }
 
-}  // namespace
-
-void read_chute_case(io::TableReader& root, Case& c,
-                     const std::vector<state::Material>& materials) {
-  chute::ChuteCase cc;
-  io::TableReader ch = *root.table("chute");
-  geometry::ChuteSpec& spec = cc.chute;
+// [chute]'s own keys: length, inclination, cross-section, base, material, gate, gravity.
+geometry::ChuteSpec read_chute_spec(io::TableReader& ch,
+                                    const std::vector<state::Material>& materials) {
+  geometry::ChuteSpec spec;
   spec.length = positive(ch, "length");
   spec.inclination_deg = ch.number("inclination_deg");
   if (!(spec.inclination_deg > -90.0 && spec.inclination_deg < 90.0))
@@ -147,30 +144,137 @@ void read_chute_case(io::TableReader& root, Case& c,
             fmt::format("must lie inside the chute, in (0, {}) m, got {}", spec.length, spec.gate));
   spec.gravity = ch.number_or("gravity", 9.81);
   if (!(spec.gravity >= 0.0)) ch.fail("gravity", "must be >= 0 m/s^2");
+  return spec;
+}
 
-  if (auto rough = ch.table("roughness")) {
-    chute::RoughnessSpec r;
-    r.diameter = positive(*rough, "diameter");
-    r.coverage = rough->number("coverage");
-    if (!(r.coverage > 0.0 && r.coverage < 1.0))
-      rough->fail("coverage", fmt::format("must be in (0, 1), got {}", r.coverage));
-    const std::string pattern = rough->string_or("pattern", "random");
-    if (pattern != "random" && pattern != "regular")
-      rough->fail("pattern", fmt::format("must be \"random\" or \"regular\", got \"{}\"", pattern));
-    r.regular = pattern == "regular";
-    r.material =
-        rough->has("material") ? material_index(*rough, "material", materials) : spec.material;
-    r.seed = static_cast<std::uint64_t>(rough->integer_or("seed", 1));
-    if (r.regular && std::sqrt(core::kPi / (4.0 * r.coverage)) < 1.0)
-      rough->fail("coverage",
-                  fmt::format("a regular grid reaches at most {:.3f}", core::kPi / 4.0));
-    if (!r.regular && r.coverage > 0.5)
-      rough->fail("coverage",
-                  "random placement jams near 0.547: at most 0.5 (or pattern = \"regular\")");
-    r.species = species_index(c.species, r.material, r.diameter);
-    rough->finish();
-    cc.roughness = r;
+chute::RoughnessSpec read_roughness(io::TableReader& rough, const geometry::ChuteSpec& spec,
+                                    Case& c, const std::vector<state::Material>& materials) {
+  chute::RoughnessSpec r;
+  r.diameter = positive(rough, "diameter");
+  r.coverage = rough.number("coverage");
+  if (!(r.coverage > 0.0 && r.coverage < 1.0))
+    rough.fail("coverage", fmt::format("must be in (0, 1), got {}", r.coverage));
+  const std::string pattern = rough.string_or("pattern", "random");
+  if (pattern != "random" && pattern != "regular")
+    rough.fail("pattern", fmt::format("must be \"random\" or \"regular\", got \"{}\"", pattern));
+  r.regular = pattern == "regular";
+  r.material = rough.has("material") ? material_index(rough, "material", materials) : spec.material;
+  r.seed = static_cast<std::uint64_t>(rough.integer_or("seed", 1));
+  if (r.regular && std::sqrt(core::kPi / (4.0 * r.coverage)) < 1.0)
+    rough.fail("coverage", fmt::format("a regular grid reaches at most {:.3f}", core::kPi / 4.0));
+  if (!r.regular && r.coverage > 0.5)
+    rough.fail("coverage",
+               "random placement jams near 0.547: at most 0.5 (or pattern = \"regular\")");
+  r.species = species_index(c.species, r.material, r.diameter);
+  rough.finish();
+  return r;
+}
+
+chute::FillSpec read_fill(io::TableReader& fill, Case& c,
+                          const std::vector<state::Material>& materials) {
+  chute::FillSpec f;
+  const int given = fill.has("fraction") + fill.has("mass") + fill.has("count");
+  if (given != 1) fill.fail("fraction", "give exactly one of fraction, mass (kg) or count");
+  if (fill.has("fraction")) {
+    f.mode = chute::FillSpec::Mode::kFraction;
+    f.target = fill.number("fraction");
+    if (!(f.target > 0.0 && f.target <= 1.0))
+      fill.fail("fraction", fmt::format("must be in (0, 1], got {}", f.target));
+  } else if (fill.has("mass")) {
+    f.mode = chute::FillSpec::Mode::kMass;
+    f.target = positive(fill, "mass");
+  } else {
+    f.mode = chute::FillSpec::Mode::kCount;
+    const std::int64_t n = fill.integer_or("count", 0);
+    if (n < 1) fill.fail("count", "must be >= 1");
+    f.target = static_cast<double>(n);
   }
+  f.mix = read_mix(fill, "volume_fraction", c, materials);
+  f.seed = static_cast<std::uint64_t>(fill.integer_or("seed", 1));
+  f.tolerance = fill.number_or("tolerance", f.tolerance);
+  if (!(f.tolerance > 0.0)) fill.fail("tolerance", "must be > 0");
+  if (auto settle = fill.table("settle")) {
+    // A fixed settling time, when given, replaces the rest criterion.
+    if (settle->has("time")) f.settle_time = positive(*settle, "time");
+    f.rest_speed = settle->number_or("rest_speed", f.rest_speed);
+    f.max_settle_time = settle->number_or("max_time", f.max_settle_time);
+    if (!(f.rest_speed > 0.0)) settle->fail("rest_speed", "must be > 0 m/s");
+    if (!(f.max_settle_time > 0.0)) settle->fail("max_time", "must be > 0 s");
+    settle->finish();
+  }
+  fill.finish();
+  return f;
+}
+
+chute::InflowSpec read_inflow(io::TableReader& inflow, const geometry::ChuteSpec& spec, Case& c,
+                              const std::vector<state::Material>& materials) {
+  chute::InflowSpec in;
+  in.position = inflow.number("position");
+  if (!(in.position >= 0.0 && in.position < spec.length))
+    inflow.fail("position", fmt::format("must lie in the chute, in [0, {}) m", spec.length));
+  in.rate = positive(inflow, "rate");
+  const bool by_mass = inflow.has("mass"), by_time = inflow.has("duration");
+  if (by_mass == by_time) inflow.fail("duration", "give exactly one of duration (s) or mass (kg)");
+  in.duration = by_time ? positive(inflow, "duration") : positive(inflow, "mass") / in.rate;
+  in.mix = read_mix(inflow, "mass_fraction", c, materials);
+  in.seed = static_cast<std::uint64_t>(inflow.integer_or("seed", 1));
+  inflow.finish();
+  return in;
+}
+
+chute::CollectionSpec read_collection(io::TableReader& col) {
+  chute::CollectionSpec s;
+  const std::string method = col.string_or("method", "ballistic");
+  if (method != "ballistic" && method != "layers")
+    col.fail("method", fmt::format("must be \"ballistic\" or \"layers\", got \"{}\"", method));
+  s.method = method == "layers" ? chute::CollectionSpec::Method::kLayers
+                                : chute::CollectionSpec::Method::kBallistic;
+  const std::int64_t n = col.integer_or("partitions", 3);
+  if (n < 1 || n > 100) col.fail("partitions", "must be in [1, 100]");
+  s.partitions = static_cast<int>(n);
+  s.drop = col.number_or("drop", s.drop);
+  if (!(s.drop >= 0.0)) col.fail("drop", "must be >= 0 m");
+  if (col.has("walls")) {
+    s.walls = col.number_list("walls");
+    if (static_cast<int>(s.walls.size()) != s.partitions - 1)
+      col.fail("walls",
+               fmt::format("{} partitions need {} walls between them (m from the exit lip)",
+                           s.partitions, s.partitions - 1));
+    for (std::size_t k = 0; k < s.walls.size(); ++k) {
+      if (!(s.walls[k] > (k ? s.walls[k - 1] : 0.0)))
+        col.fail("walls", "must be positive and increasing: the bins may not overlap");
+    }
+  }
+  s.empty_fraction = col.number_or("empty_fraction", s.empty_fraction);
+  if (!(s.empty_fraction >= 0.0 && s.empty_fraction < 1.0))
+    col.fail("empty_fraction", "must be in [0, 1)");
+  s.stop_when_empty = col.boolean_or("stop_when_empty", true);
+  col.finish();
+  return s;
+}
+
+chute::MonitorSpec read_monitor(io::TableReader& m, const geometry::ChuteSpec& spec, double dt) {
+  chute::MonitorSpec ms;
+  ms.position = m.number("position");
+  if (!(ms.position > 0.0 && ms.position < spec.length))
+    m.fail("position", fmt::format("must lie inside the chute, in (0, {}) m", spec.length));
+  ms.thickness = m.number_or("thickness", 0.02);
+  ms.interval = m.number_or("interval", 0.01);
+  if (!(ms.thickness > 0.0)) m.fail("thickness", "must be > 0 m");
+  if (!(ms.interval >= dt)) m.fail("interval", "must be at least one time step");
+  m.finish();
+  return ms;
+}
+
+}  // namespace
+
+void read_chute_case(io::TableReader& root, Case& c,
+                     const std::vector<state::Material>& materials) {
+  chute::ChuteCase cc;
+  io::TableReader ch = *root.table("chute");
+  cc.chute = read_chute_spec(ch, materials);
+  const geometry::ChuteSpec& spec = cc.chute;
+  if (auto rough = ch.table("roughness")) cc.roughness = read_roughness(*rough, spec, c, materials);
   ch.finish();
 
   auto fill = root.table("fill");
@@ -183,53 +287,10 @@ void read_chute_case(io::TableReader& root, Case& c,
   if (fill) {
     if (spec.gate == 0.0)
       ch.fail("gate", "[fill] fills the reservoir behind the gate: set chute.gate");
-    chute::FillSpec f;
-    const int given = fill->has("fraction") + fill->has("mass") + fill->has("count");
-    if (given != 1) fill->fail("fraction", "give exactly one of fraction, mass (kg) or count");
-    if (fill->has("fraction")) {
-      f.mode = chute::FillSpec::Mode::kFraction;
-      f.target = fill->number("fraction");
-      if (!(f.target > 0.0 && f.target <= 1.0))
-        fill->fail("fraction", fmt::format("must be in (0, 1], got {}", f.target));
-    } else if (fill->has("mass")) {
-      f.mode = chute::FillSpec::Mode::kMass;
-      f.target = positive(*fill, "mass");
-    } else {
-      f.mode = chute::FillSpec::Mode::kCount;
-      const std::int64_t n = fill->integer_or("count", 0);
-      if (n < 1) fill->fail("count", "must be >= 1");
-      f.target = static_cast<double>(n);
-    }
-    f.mix = read_mix(*fill, "volume_fraction", c, materials);
-    f.seed = static_cast<std::uint64_t>(fill->integer_or("seed", 1));
-    f.tolerance = fill->number_or("tolerance", f.tolerance);
-    if (!(f.tolerance > 0.0)) fill->fail("tolerance", "must be > 0");
-    if (auto settle = fill->table("settle")) {
-      // A fixed settling time, when given, replaces the rest criterion.
-      if (settle->has("time")) f.settle_time = positive(*settle, "time");
-      f.rest_speed = settle->number_or("rest_speed", f.rest_speed);
-      f.max_settle_time = settle->number_or("max_time", f.max_settle_time);
-      if (!(f.rest_speed > 0.0)) settle->fail("rest_speed", "must be > 0 m/s");
-      if (!(f.max_settle_time > 0.0)) settle->fail("max_time", "must be > 0 s");
-      settle->finish();
-    }
-    fill->finish();
-    cc.fill = f;
+    cc.fill = read_fill(*fill, c, materials);
     mix = &cc.fill->mix;
   } else {
-    chute::InflowSpec in;
-    in.position = inflow->number("position");
-    if (!(in.position >= 0.0 && in.position < spec.length))
-      inflow->fail("position", fmt::format("must lie in the chute, in [0, {}) m", spec.length));
-    in.rate = positive(*inflow, "rate");
-    const bool by_mass = inflow->has("mass"), by_time = inflow->has("duration");
-    if (by_mass == by_time)
-      inflow->fail("duration", "give exactly one of duration (s) or mass (kg)");
-    in.duration = by_time ? positive(*inflow, "duration") : positive(*inflow, "mass") / in.rate;
-    in.mix = read_mix(*inflow, "mass_fraction", c, materials);
-    in.seed = static_cast<std::uint64_t>(inflow->integer_or("seed", 1));
-    inflow->finish();
-    cc.inflow = in;
+    cc.inflow = read_inflow(*inflow, spec, c, materials);
     mix = &cc.inflow->mix;
   }
   // phi counts the smallest species by particle volume.
@@ -239,47 +300,9 @@ void read_chute_case(io::TableReader& root, Case& c,
       mix->begin());
   cc.small_species = (*mix)[cc.small_mix].species;
 
-  if (auto col = root.table("collection")) {
-    const std::string method = col->string_or("method", "ballistic");
-    if (method != "ballistic" && method != "layers")
-      col->fail("method", fmt::format("must be \"ballistic\" or \"layers\", got \"{}\"", method));
-    cc.collection.method = method == "layers" ? chute::CollectionSpec::Method::kLayers
-                                              : chute::CollectionSpec::Method::kBallistic;
-    const std::int64_t n = col->integer_or("partitions", 3);
-    if (n < 1 || n > 100) col->fail("partitions", "must be in [1, 100]");
-    cc.collection.partitions = static_cast<int>(n);
-    cc.collection.drop = col->number_or("drop", cc.collection.drop);
-    if (!(cc.collection.drop >= 0.0)) col->fail("drop", "must be >= 0 m");
-    if (col->has("walls")) {
-      cc.collection.walls = col->number_list("walls");
-      if (static_cast<int>(cc.collection.walls.size()) != cc.collection.partitions - 1)
-        col->fail("walls",
-                  fmt::format("{} partitions need {} walls between them (m from the exit lip)",
-                              cc.collection.partitions, cc.collection.partitions - 1));
-      for (std::size_t k = 0; k < cc.collection.walls.size(); ++k) {
-        if (!(cc.collection.walls[k] > (k ? cc.collection.walls[k - 1] : 0.0)))
-          col->fail("walls", "must be positive and increasing: the bins may not overlap");
-      }
-    }
-    cc.collection.empty_fraction = col->number_or("empty_fraction", cc.collection.empty_fraction);
-    if (!(cc.collection.empty_fraction >= 0.0 && cc.collection.empty_fraction < 1.0))
-      col->fail("empty_fraction", "must be in [0, 1)");
-    cc.collection.stop_when_empty = col->boolean_or("stop_when_empty", true);
-    col->finish();
-  }
-  for (io::TableReader& m : root.tables("monitors")) {
-    chute::MonitorSpec ms;
-    ms.position = m.number("position");
-    if (!(ms.position > 0.0 && ms.position < spec.length))
-      m.fail("position", fmt::format("must lie inside the chute, in (0, {}) m", spec.length));
-    ms.thickness = m.number_or("thickness", 0.02);
-    ms.interval = m.number_or("interval", 0.01);
-    if (!(ms.thickness > 0.0)) m.fail("thickness", "must be > 0 m");
-    if (!(ms.interval >= c.settings.time_step))
-      m.fail("interval", "must be at least one time step");
-    m.finish();
-    cc.monitors.push_back(ms);
-  }
+  if (auto col = root.table("collection")) cc.collection = read_collection(*col);
+  for (io::TableReader& m : root.tables("monitors"))
+    cc.monitors.push_back(read_monitor(m, spec, c.settings.time_step));
 
   const geometry::Chute chute(spec);
   c.settings.gravity = chute.gravity();

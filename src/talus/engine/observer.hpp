@@ -1,8 +1,13 @@
 #pragma once
-// Observers read the simulation after each step and keep their own tallies and files; they
-// never change it (they get a const reference). Writers are observers too.
+// Observers read the simulation when their trigger fires and keep their own tallies and
+// files; they never change it (they get a const reference). Writers are observers too. Each
+// has a name, unique in its run, under which a checkpoint keeps its state.
+
+#include <span>
+#include <string>
 
 #include "talus/core/archive.hpp"
+#include "talus/engine/trigger.hpp"
 
 namespace talus::engine {
 
@@ -10,16 +15,33 @@ class Simulation;
 
 class Observer {
  public:
+  explicit Observer(Trigger trigger = Trigger::every_step()) : trigger_(trigger) {}
   virtual ~Observer() = default;
-  // Called once before the first step and after every step.
+
+  // The name its state is checkpointed under: the case file's [output.NAME], "monitor-K".
+  virtual std::string name() const = 0;
+  // Called before the first step and after every step at which its trigger fires.
   virtual void observe(const Simulation& sim) = 0;
   // Called once when the run ends, to complete files.
   virtual void finish(const Simulation& sim) { (void)sim; }
 
   // Checkpoints: what the observer keeps between steps (tallies, file positions, random state),
-  // so that a restored run goes on exactly as the saved one would have.
+  // so that a restored run goes on exactly as the saved one would have. Its trigger's state
+  // is saved beside it (save_observers).
   virtual void save(core::ArchiveWriter& out) const { (void)out; }
   virtual void restore(core::ArchiveReader& in) { (void)in; }
+
+  Trigger& trigger() { return trigger_; }
+  const Trigger& trigger() const { return trigger_; }
+
+ private:
+  Trigger trigger_;
 };
+
+// The observers' states for a checkpoint, each under its name with its trigger's.
+void save_observers(core::ArchiveWriter& out, std::span<const Observer* const> observers);
+// Restores each observer from the state saved under its name, whatever the order; throws
+// core::ArchiveError when a saved name is not among them, or one of them has no saved state.
+void restore_observers(core::ArchiveReader& in, std::span<Observer* const> observers);
 
 }  // namespace talus::engine

@@ -18,7 +18,10 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
   };
   auto notify = [&] {
     ScopedPhase timer(sim.phase_times(), Phase::kObservers);
-    for (Observer* o : loop.observers) o->observe(sim);
+    for (Observer* o : loop.observers) {
+      if (o->trigger().fire(sim.step_count(), sim.time(), sim.settings().time_step))
+        o->observe(sim);
+    }
   };
   if (sim.step_count() == 0) notify();
   // Stop at the step nearest end_time (half a step of tolerance against rounding).

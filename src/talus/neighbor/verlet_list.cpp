@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <limits>
@@ -13,6 +14,134 @@
 namespace talus::neighbor {
 
 using core::Vec3;
+
+namespace {
+
+// A run of candidate cells [ca, cb] of the grid, all at one image shift.
+struct CellRun {
+  std::size_t ca, cb;
+  std::uint8_t code;
+};
+
+// The runs of candidate cells around the cell at grid coordinates c (index `own`): the 27
+// cells around as 9 rows along grid axis 0, wrapped through the period where an axis is
+// periodic. Cells next to each other along axis 0 are next to each other in the grid, so a
+// row's cells hold one contiguous run of candidates (split where the row wraps). In cell order
+// the cells before `own` hold no partner. Returns how many runs.
+std::size_t stencil_runs(const CellGrid& grid, const int (&c)[3], std::size_t own, bool cell_order,
+                         const bool (&periodic)[3], CellRun (&runs_out)[27]) {
+  const int n0 = grid.dim(0);
+  std::size_t n_runs = 0;
+  for (int d2 = -1; d2 <= 1; ++d2) {
+    for (int d1 = -1; d1 <= 1; ++d1) {
+      int cell[3] = {0, c[1] + d1, c[2] + d2}, shift[3] = {0, 0, 0};
+      bool inside = true;
+      for (int g = 1; g < 3; ++g) {
+        if (cell[g] < 0 || cell[g] >= grid.dim(g)) {
+          if (!periodic[g]) inside = false;
+          shift[g] = cell[g] < 0 ? -1 : 1;
+          cell[g] -= shift[g] * grid.dim(g);
+        }
+      }
+      if (!inside) continue;
+      const std::size_t row = grid.index(0, cell[1], cell[2]);
+      // Cells [c_lo, c_hi] of the row without a shift along it, and the wrapped ones.
+      const int c_lo = std::max(c[0] - 1, 0), c_hi = std::min(c[0] + 1, n0 - 1);
+      struct Run {
+        int a, b, shift;
+      } runs[3] = {{c_lo, c_hi, 0}, {n0 - 1, n0 - 1, -1}, {0, 0, 1}};
+      const bool wrap_lo = c[0] == 0 && periodic[0];
+      const bool wrap_hi = c[0] == n0 - 1 && periodic[0];
+      for (int r = 0; r < 3; ++r) {
+        if ((r == 1 && !wrap_lo) || (r == 2 && !wrap_hi)) continue;
+        std::size_t ca = row + runs[r].a;
+        const std::size_t cb = row + runs[r].b;
+        if (cell_order) {
+          if (cb < own) continue;
+          ca = std::max(ca, own);
+        }
+        // The image shift by world axis.
+        int by_axis[3];
+        by_axis[grid.axis(0)] = runs[r].shift;
+        by_axis[grid.axis(1)] = shift[1];
+        by_axis[grid.axis(2)] = shift[2];
+        runs_out[n_runs++] = {ca, cb, PeriodicBox::image_code(by_axis[0], by_axis[1], by_axis[2])};
+      }
+    }
+  }
+  return n_runs;
+}
+
+// What the rows of a block of particles are found from.
+struct RowSearch {
+  const state::ParticleStore& p;
+  const CellGrid& grid;
+  const std::array<Vec3, 27>& shifts;
+  double skin;
+  bool cell_order;   // particles stored in cell order (see VerletList::build)
+  bool periodic[3];  // along the grid's axes
+};
+
+// The rows of particles [lo, hi): each row's partners, sorted, appended to `out` as
+// (partner << 8 | image code), and each row's length in first[i + 1]; `found` is scratch.
+void find_rows(const RowSearch& s, std::size_t lo, std::size_t hi,
+               std::vector<std::uint64_t>& found, std::vector<std::uint64_t>& out,
+               std::vector<std::uint32_t>& first) {
+  const auto& start = s.grid.start();
+  const auto& items = s.grid.items();
+  const Vec3* const x = s.p.x.data();
+  const double* const radius = s.p.radius.data();
+  const double* const inv_mass = s.p.inv_mass.data();
+  const bool cell_order = s.cell_order;
+  std::size_t nf = 0;  // partners found for the row so far, in found[0 .. nf)
+  // Candidates j in items[ka .. kb), all at the same image shift. Each is written at the end of
+  // the found ones, which advances only if it is a partner: no branch on the outcome, which is
+  // as good as random.
+  auto scan = [&](std::size_t i, std::uint32_t ka, std::uint32_t kb, std::uint8_t code) {
+    if (found.size() < nf + (kb - ka) + 1) found.resize(2 * (nf + (kb - ka) + 1));
+    std::uint64_t* const row = found.data();
+    const Vec3 xi = x[i] - s.shifts[code];
+    const double ri = radius[i] + s.skin;
+    const bool i_fixed = inv_mass[i] == 0.0;
+    for (std::uint32_t k = ka; k < kb; ++k) {
+      const std::uint32_t j = cell_order ? k : items[k];
+      const double cut = ri + radius[j];
+      const bool partner = core::norm2(x[j] - xi) < cut * cut && (cell_order || j > i) &&
+                           !(i_fixed && inv_mass[j] == 0.0);  // two fixed spheres
+      row[nf] = (static_cast<std::uint64_t>(j) << 8) | code;
+      nf += partner;
+    }
+  };
+  // The runs of candidate cells are the same for every particle of one cell (in cell order,
+  // all but the start of the own cell's run, which is the particle after it): found once per
+  // cell.
+  CellRun cell_runs[27];
+  std::size_t n_runs = 0;
+  std::size_t runs_of = ~std::size_t{0};  // the cell they are for
+  for (std::size_t i = lo; i < hi; ++i) {
+    const int c[3] = {s.grid.coord(x[i], 0), s.grid.coord(x[i], 1), s.grid.coord(x[i], 2)};
+    const std::size_t own = s.grid.index(c[0], c[1], c[2]);
+    nf = 0;
+    if (own != runs_of) {
+      runs_of = own;
+      n_runs = stencil_runs(s.grid, c, own, cell_order, s.periodic, cell_runs);
+    }
+    for (std::size_t r = 0; r < n_runs; ++r) {
+      const CellRun& run = cell_runs[r];
+      const std::uint32_t ka =
+          cell_order && run.ca == own ? static_cast<std::uint32_t>(i + 1) : start[run.ca];
+      scan(i, ka, start[run.cb + 1], run.code);
+    }
+    // Partners in ascending order: the list, and so the force sums, do not depend on the
+    // grid's layout. (In cell order they mostly come out sorted already.)
+    const auto row_end = found.begin() + static_cast<std::ptrdiff_t>(nf);
+    if (!std::is_sorted(found.begin(), row_end)) std::sort(found.begin(), row_end);
+    out.insert(out.end(), found.begin(), row_end);
+    first[i + 1] = static_cast<std::uint32_t>(nf);  // the row's length, for now
+  }
+}
+
+}  // namespace
 
 void VerletList::build(const state::ParticleStore& p, double skin, const PeriodicBox& box) {
   const std::size_t n = p.size();
@@ -45,18 +174,19 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
                       box.length(a), "xyz"[a], reach));
   }
   const auto shifts = box.shifts();
-  const auto& start = grid_.start();
-  const auto& items = grid_.items();
   // Particles stored in cell order (Simulation re-orders them so before a build): then every
   // partner j > i lies in i's own cell or in a cell of higher index, and the cells of lower
   // index, half the stencil, need not be visited at all; and a cell's particles are the
   // slots start[c] .. start[c + 1] themselves.
   bool cell_order = true;
-  for (std::size_t k = 0; k < n && cell_order; ++k) cell_order = items[k] == k;
-  // Along the grid's axes (CellGrid: 0 the fastest), with their periods.
-  const int n0 = grid_.dim(0);
-  const bool periodic[3] = {box.periodic[grid_.axis(0)], box.periodic[grid_.axis(1)],
-                            box.periodic[grid_.axis(2)]};
+  for (std::size_t k = 0; k < n && cell_order; ++k) cell_order = grid_.items()[k] == k;
+  const RowSearch search{
+      p,
+      grid_,
+      shifts,
+      skin,
+      cell_order,
+      {box.periodic[grid_.axis(0)], box.periodic[grid_.axis(1)], box.periodic[grid_.axis(2)]}};
   // Rows are independent: each thread finds those of a contiguous block of particles into
   // its own buffer, and once all are found puts its block in place after the blocks before
   // it, so the list is the same for any thread count. Each thread writes only its own block's
@@ -65,105 +195,10 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   rows_.resize(static_cast<std::size_t>(teams));
   for (Rows& r : rows_) r.out.clear();  // a block OpenMP does not start adds no rows
   core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
-    std::vector<std::uint64_t>& found = rows_[t].found;
     std::vector<std::uint64_t>& out = rows_[t].out;
-    const Vec3* const x = p.x.data();
-    const double* const radius = p.radius.data();
-    const double* const inv_mass = p.inv_mass.data();
-    std::size_t nf = 0;  // partners found for the row so far, in found[0 .. nf)
-    // Candidates j in items[ka .. kb), all at the same image shift. Each is written at
-    // the end of the found ones, which advances only if it is a partner: no branch on
-    // the outcome, which is as good as random.
-    auto scan = [&](std::size_t i, std::uint32_t ka, std::uint32_t kb, std::uint8_t code) {
-      if (found.size() < nf + (kb - ka) + 1) found.resize(2 * (nf + (kb - ka) + 1));
-      std::uint64_t* const row = found.data();
-      const Vec3 xi = x[i] - shifts[code];
-      const double ri = radius[i] + skin;
-      const bool i_fixed = inv_mass[i] == 0.0;
-      for (std::uint32_t k = ka; k < kb; ++k) {
-        const std::uint32_t j = cell_order ? k : items[k];
-        const double cut = ri + radius[j];
-        const bool partner = core::norm2(x[j] - xi) < cut * cut && (cell_order || j > i) &&
-                             !(i_fixed && inv_mass[j] == 0.0);  // two fixed spheres
-        row[nf] = (static_cast<std::uint64_t>(j) << 8) | code;
-        nf += partner;
-      }
-    };
-    // The runs of candidate cells of the particle's cell: the same for every particle of
-    // one cell (in cell order, all but the start of the own cell's run, which is the
-    // particle after it), so found once per cell.
-    struct CellRun {
-      std::size_t ca, cb;
-      std::uint8_t code;
-    };
-    CellRun cell_runs[27];
-    std::size_t n_runs = 0;
-    std::size_t runs_of = ~std::size_t{0};  // the cell they are for
-    for (std::size_t i = lo; i < hi; ++i) {
-      const Vec3 xi = x[i];
-      const int c[3] = {grid_.coord(xi, 0), grid_.coord(xi, 1), grid_.coord(xi, 2)};
-      const std::size_t own = grid_.index(c[0], c[1], c[2]);
-      nf = 0;
-      if (own != runs_of) {
-        runs_of = own;
-        n_runs = 0;
-        // The 27 cells around as 9 rows along grid axis 0, wrapped through the period
-        // where an axis is periodic. Cells next to each other along axis 0 are next to each
-        // other in the grid, so a row's cells hold one contiguous run of candidates (split
-        // where the row wraps).
-        for (int d2 = -1; d2 <= 1; ++d2) {
-          for (int d1 = -1; d1 <= 1; ++d1) {
-            int cell[3] = {0, c[1] + d1, c[2] + d2}, shift[3] = {0, 0, 0};
-            bool inside = true;
-            for (int g = 1; g < 3; ++g) {
-              if (cell[g] < 0 || cell[g] >= grid_.dim(g)) {
-                if (!periodic[g]) inside = false;
-                shift[g] = cell[g] < 0 ? -1 : 1;
-                cell[g] -= shift[g] * grid_.dim(g);
-              }
-            }
-            if (!inside) continue;
-            const std::size_t row = grid_.index(0, cell[1], cell[2]);
-            // Cells [c_lo, c_hi] of the row without a shift along it, and the wrapped ones.
-            const int c_lo = std::max(c[0] - 1, 0), c_hi = std::min(c[0] + 1, n0 - 1);
-            struct Run {
-              int a, b, shift;
-            } runs[3] = {{c_lo, c_hi, 0}, {n0 - 1, n0 - 1, -1}, {0, 0, 1}};
-            const bool wrap_lo = c[0] == 0 && periodic[0];
-            const bool wrap_hi = c[0] == n0 - 1 && periodic[0];
-            for (int r = 0; r < 3; ++r) {
-              if ((r == 1 && !wrap_lo) || (r == 2 && !wrap_hi)) continue;
-              std::size_t ca = row + runs[r].a;
-              const std::size_t cb = row + runs[r].b;
-              if (cell_order) {
-                if (cb < own) continue;
-                ca = std::max(ca, own);
-              }
-              // The image shift by world axis.
-              int by_axis[3];
-              by_axis[grid_.axis(0)] = runs[r].shift;
-              by_axis[grid_.axis(1)] = shift[1];
-              by_axis[grid_.axis(2)] = shift[2];
-              cell_runs[n_runs++] = {ca, cb,
-                                     PeriodicBox::image_code(by_axis[0], by_axis[1], by_axis[2])};
-            }
-          }
-        }
-      }
-      for (std::size_t r = 0; r < n_runs; ++r) {
-        const CellRun& run = cell_runs[r];
-        const std::uint32_t ka =
-            cell_order && run.ca == own ? static_cast<std::uint32_t>(i + 1) : start[run.ca];
-        scan(i, ka, start[run.cb + 1], run.code);
-      }
-      // Partners in ascending order: the list, and so the force sums, do not depend on the
-      // grid's layout. (In cell order they mostly come out sorted already.)
-      const auto row_end = found.begin() + static_cast<std::ptrdiff_t>(nf);
-      if (!std::is_sorted(found.begin(), row_end)) std::sort(found.begin(), row_end);
-      out.insert(out.end(), found.begin(), row_end);
-      first[i + 1] = static_cast<std::uint32_t>(nf);  // the row's length, for now
-    }
-    std::copy(x + lo, x + hi, x_at_build_.begin() + static_cast<std::ptrdiff_t>(lo));
+    find_rows(search, lo, hi, rows_[t].found, out, first);
+    std::copy(p.x.data() + lo, p.x.data() + hi,
+              x_at_build_.begin() + static_cast<std::ptrdiff_t>(lo));
 #pragma omp barrier
     if (t == 0) {
       std::size_t pairs = 0;

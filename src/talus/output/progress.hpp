@@ -15,6 +15,7 @@ class ProgressLine : public engine::Observer {
   // Shows progress from start_time to end_time (simulation time), under a label.
   ProgressLine(std::string label, double start_time, double end_time, std::FILE* out)
       : label_(std::move(label)), start_time_(start_time), end_time_(end_time), out_(out) {}
+  std::string name() const override { return "progress"; }
   void observe(const engine::Simulation& sim) override;
   void finish(const engine::Simulation& sim) override;
 

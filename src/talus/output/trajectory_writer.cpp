@@ -10,7 +10,9 @@ namespace talus::output {
 TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& file,
                                    std::vector<std::uint32_t> ids, std::int64_t every,
                                    bool resuming)
-    : file_(file, !resuming), ids_(std::move(ids)), every_(static_cast<std::uint64_t>(every)) {
+    : Observer(engine::Trigger::every_steps(static_cast<std::uint64_t>(every))),
+      file_(file, !resuming),
+      ids_(std::move(ids)) {
   if (!resuming) file_.stream() << "time,id,x,y,z,vx,vy,vz,wx,wy,wz\n";
 }
 
@@ -25,7 +27,6 @@ void TrajectoryWriter::restore(core::ArchiveReader& in) {
 }
 
 void TrajectoryWriter::observe(const engine::Simulation& sim) {
-  if (sim.step_count() % every_ != 0) return;
   const auto& p = sim.particles();
   // Slots change when particles are removed or re-ordered: find each id's slot.
   slots_.build(p);

@@ -16,6 +16,7 @@ class TrajectoryWriter : public engine::Observer {
  public:
   TrajectoryWriter(const std::filesystem::path& file, std::vector<std::uint32_t> ids,
                    std::int64_t every, bool resuming = false);
+  std::string name() const override { return "trajectory"; }
   void observe(const engine::Simulation& sim) override;
   void finish(const engine::Simulation& sim) override;
   void save(core::ArchiveWriter& out) const override;
@@ -25,7 +26,6 @@ class TrajectoryWriter : public engine::Observer {
   mutable io::AtomicFile file_;  // save() flushes it
   std::vector<std::uint32_t> ids_;
   state::SlotIndex slots_;  // scratch, per frame
-  std::uint64_t every_;
 };
 
 }  // namespace talus::output

@@ -67,14 +67,15 @@ std::string particles_vtp(const engine::Simulation& sim) {
 }
 
 VtkWriter::VtkWriter(std::filesystem::path dir, std::int64_t every)
-    : dir_(std::move(dir)), every_(static_cast<std::uint64_t>(every)) {
+    : Observer(engine::Trigger::every_steps(static_cast<std::uint64_t>(every))),
+      dir_(std::move(dir)) {
   std::filesystem::create_directories(dir_ / "vtk");
 }
 
 void VtkWriter::observe(const engine::Simulation& sim) {
   // Step 0 again: a new simulation (a chute refilled) starts the series afresh.
   if (sim.step_count() == 0) snapshots_.clear();
-  if (sim.step_count() % every_ == 0) write_snapshot(sim);
+  write_snapshot(sim);
 }
 
 void VtkWriter::write_snapshot(const engine::Simulation& sim) {

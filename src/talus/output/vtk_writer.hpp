@@ -19,7 +19,9 @@ std::string particles_vtp(const engine::Simulation& sim);
 
 class VtkWriter : public engine::Observer {
  public:
+  // A snapshot every `every` steps (and of the final state), into dir/vtk/.
   VtkWriter(std::filesystem::path dir, std::int64_t every);
+  std::string name() const override { return "vtk"; }
   void observe(const engine::Simulation& sim) override;
   void finish(const engine::Simulation& sim) override;
   void save(core::ArchiveWriter& out) const override;
@@ -29,7 +31,6 @@ class VtkWriter : public engine::Observer {
   void write_snapshot(const engine::Simulation& sim);
   void write_index() const;
   std::filesystem::path dir_;
-  std::uint64_t every_;
   std::vector<std::pair<double, std::string>> snapshots_;
 };
 

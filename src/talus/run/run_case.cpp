@@ -34,10 +34,7 @@ namespace {
 std::vector<std::unique_ptr<engine::Observer>> writers(const config::Case& c,
                                                        const RunOptions& options, bool resuming) {
   std::vector<std::unique_ptr<engine::Observer>> w;
-  if (c.trajectory.enabled)
-    w.push_back(std::make_unique<output::TrajectoryWriter>(
-        options.out_dir / "trajectory.csv", c.trajectory.ids, c.trajectory.every, resuming));
-  if (c.vtk.enabled) w.push_back(std::make_unique<output::VtkWriter>(options.out_dir, c.vtk.every));
+  for (const config::Output& o : c.outputs) w.push_back(o.make({options.out_dir, resuming}));
   return w;
 }
 
@@ -134,8 +131,7 @@ void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim,
   a.section("plain-run");
   a.put(so_far);
   sim.save(a);
-  a.put<std::uint64_t>(view.size());
-  for (const engine::Observer* o : view) o->save(a);
+  engine::save_observers(a, {view.begin(), view.end()});
 }
 
 engine::RunResult restore_plain(std::string_view state, engine::Simulation& sim,
@@ -144,9 +140,7 @@ engine::RunResult restore_plain(std::string_view state, engine::Simulation& sim,
   a.expect_section("plain-run");
   const auto before = a.get<engine::RunResult>();
   sim.restore(a);
-  if (a.get<std::uint64_t>() != view.size())
-    throw core::ArchiveError("saved with different output writers");
-  for (engine::Observer* o : view) o->restore(a);
+  engine::restore_observers(a, view);
   if (!a.at_end()) throw core::ArchiveError("trailing data after the run's state");
   return before;
 }
@@ -173,16 +167,21 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
   struct Plain {
     engine::Simulation sim;
     std::vector<std::unique_ptr<engine::Observer>> owned;
-    std::vector<engine::Observer*> view;
+    std::vector<engine::Observer*> view;  // the writers, which checkpoints keep by name
     engine::RunResult before;
     std::string from;
+    std::unique_ptr<output::ProgressLine> progress;  // keeps nothing: not checkpointed
+    std::vector<engine::Observer*> observers;        // the writers and the progress line
   };
   auto start = [&](const io::Checkpoint* ck) {
-    auto p =
-        std::make_unique<Plain>(Plain{build_simulation(c), writers(c, options, ck), {}, {}, {}});
-    if (options.progress)
-      p->owned.push_back(std::make_unique<output::ProgressLine>("run", 0.0, c.end_time, stderr));
+    auto p = std::make_unique<Plain>(
+        Plain{build_simulation(c), writers(c, options, ck), {}, {}, {}, {}, {}});
     for (auto& o : p->owned) p->view.push_back(o.get());
+    p->observers = p->view;
+    if (options.progress) {
+      p->progress = std::make_unique<output::ProgressLine>("run", 0.0, c.end_time, stderr);
+      p->observers.push_back(p->progress.get());
+    }
     if (ck) {
       p->before = restore_plain(ck->state, p->sim, p->view);
       p->from = ck->file.string();
@@ -200,7 +199,7 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
     return sim.step_count();
   });
   CaseResult r;
-  r.run = engine::run_until(sim, c.end_time, engine::Loop{{}, p->view, {}, true, &checkpoint});
+  r.run = engine::run_until(sim, c.end_time, engine::Loop{{}, p->observers, {}, true, &checkpoint});
   r.run += p->before;
   r.resumed_from = p->from;
   run::RunFacts f;

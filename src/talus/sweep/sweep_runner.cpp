@@ -67,6 +67,78 @@ pid_t start(const SweepSpec& spec, const RunSpec& run, const SweepOptions& o, in
   return pid;
 }
 
+// The runs still to do: a run that finished (its .done mark) is skipped; one cut off earlier
+// goes on from its checkpoints, or else starts again from scratch.
+std::vector<std::size_t> runs_to_do(const std::vector<RunSpec>& runs, const SweepOptions& o,
+                                    SweepResult& res) {
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    res.outcomes[k].name = runs[k].name;
+    const auto dir = run_dir(o.out_dir, runs[k]);
+    if (std::filesystem::exists(dir / ".done")) {
+      res.outcomes[k].status = RunOutcome::Status::kSkipped;
+      ++res.skipped;
+    } else {
+      if (io::list_checkpoints(dir / "checkpoint").empty()) std::filesystem::remove_all(dir);
+      todo.push_back(k);
+    }
+  }
+  return todo;
+}
+
+// The sweep's progress line on stderr, at most twice a second.
+class ProgressLine {
+ public:
+  ProgressLine(bool on, Clock::time_point t0) : on_(on), t0_(t0) {}
+  void show(const SweepResult& res, std::size_t runs, std::size_t todo, std::size_t finished,
+            std::size_t running, bool force) {
+    if (!on_) return;
+    const auto now = Clock::now();
+    if (!force && now - last_ < std::chrono::milliseconds(500)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - t0_).count();
+    const std::size_t left = todo - finished;
+    const double eta =
+        finished ? elapsed / static_cast<double>(finished) * static_cast<double>(left) : 0.0;
+    const auto secs = static_cast<long>(eta);
+    fmt::print(stderr,
+               "\rsweep: {} of {} runs done ({} from before), {} running, {} failed, "
+               "{}{:02d}:{:02d}:{:02d} left ",
+               res.skipped + finished - res.failed, runs, res.skipped, running, res.failed,
+               finished ? "" : "~", secs / 3600, (secs / 60) % 60, secs % 60);
+    std::fflush(stderr);
+    printed_ = true;
+  }
+  void end() const {
+    if (printed_) fmt::print(stderr, "\n");
+  }
+
+ private:
+  bool on_;
+  Clock::time_point t0_;
+  Clock::time_point last_ = Clock::now() - std::chrono::seconds(10);
+  bool printed_ = false;
+};
+
+// A run's outcome from its exit status and files: done (exit 0 and both summaries; marked
+// .done so that a later sweep skips it) or failed, with the last line of its log.
+void record_outcome(int status, const std::filesystem::path& dir, RunOutcome& out,
+                    SweepResult& res) {
+  const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (clean && std::filesystem::exists(dir / "summary.toml") &&
+      std::filesystem::exists(dir / "summary.json")) {
+    out.status = RunOutcome::Status::kDone;
+    io::write_file_atomically(dir / ".done", fmt::format("{:.3f}\n", out.wall_time));
+    ++res.ran;
+  } else {
+    out.status = RunOutcome::Status::kFailed;
+    out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    out.error = last_line(dir / "log.txt");
+    if (out.error.empty()) out.error = fmt::format("exit status {}", out.exit_code);
+    ++res.failed;
+  }
+}
+
 }  // namespace
 
 SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
@@ -78,44 +150,11 @@ SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
   // Threads per run so that jobs x threads does not oversubscribe the cores.
   res.threads_per_run = std::max(1, cores / res.jobs);
   res.outcomes.resize(runs.size());
-
-  std::vector<std::size_t> todo;
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    res.outcomes[k].name = runs[k].name;
-    const auto dir = run_dir(o.out_dir, runs[k]);
-    if (std::filesystem::exists(dir / ".done")) {
-      res.outcomes[k].status = RunOutcome::Status::kSkipped;
-      ++res.skipped;
-    } else {
-      // A run cut off earlier goes on from its checkpoints, or else starts again from scratch.
-      if (io::list_checkpoints(dir / "checkpoint").empty()) std::filesystem::remove_all(dir);
-      todo.push_back(k);
-    }
-  }
+  const std::vector<std::size_t> todo = runs_to_do(runs, o, res);
 
   std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
   std::size_t next = 0, finished = 0;
-  auto last_print = Clock::now() - std::chrono::seconds(10);
-  bool printed = false;
-  auto show = [&](bool force) {
-    if (!o.progress) return;
-    const auto now = Clock::now();
-    if (!force && now - last_print < std::chrono::milliseconds(500)) return;
-    last_print = now;
-    const double elapsed = std::chrono::duration<double>(now - t0).count();
-    const std::size_t left = todo.size() - finished;
-    const double eta =
-        finished ? elapsed / static_cast<double>(finished) * static_cast<double>(left) : 0.0;
-    const auto secs = static_cast<long>(eta);
-    fmt::print(stderr,
-               "\rsweep: {} of {} runs done ({} from before), {} running, {} failed, "
-               "{}{:02d}:{:02d}:{:02d} left ",
-               res.skipped + finished - res.failed, runs.size(), res.skipped, running.size(),
-               res.failed, finished ? "" : "~", secs / 3600, (secs / 60) % 60, secs % 60);
-    std::fflush(stderr);
-    printed = true;
-  };
-
+  ProgressLine progress(o.progress, t0);
   bool stopping = false;
   while ((next < todo.size() && !stopping) || !running.empty()) {
     if (core::stop_requested() && !stopping) {
@@ -128,7 +167,7 @@ SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
       const std::size_t k = todo[next++];
       running[start(spec, runs[k], o, res.threads_per_run)] = {k, Clock::now()};
     }
-    show(false);
+    progress.show(res, runs.size(), todo.size(), finished, running.size(), false);
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid <= 0) {
@@ -142,23 +181,10 @@ SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
     ++finished;
     RunOutcome& out = res.outcomes[k];
     out.wall_time = std::chrono::duration<double>(Clock::now() - began).count();
-    const auto dir = run_dir(o.out_dir, runs[k]);
-    const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (clean && std::filesystem::exists(dir / "summary.toml") &&
-        std::filesystem::exists(dir / "summary.json")) {
-      out.status = RunOutcome::Status::kDone;
-      io::write_file_atomically(dir / ".done", fmt::format("{:.3f}\n", out.wall_time));
-      ++res.ran;
-    } else {
-      out.status = RunOutcome::Status::kFailed;
-      out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      out.error = last_line(dir / "log.txt");
-      if (out.error.empty()) out.error = fmt::format("exit status {}", out.exit_code);
-      ++res.failed;
-    }
+    record_outcome(status, run_dir(o.out_dir, runs[k]), out, res);
   }
-  show(true);
-  if (printed) fmt::print(stderr, "\n");
+  progress.show(res, runs.size(), todo.size(), finished, running.size(), true);
+  progress.end();
   res.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return res;
 }

@@ -75,16 +75,11 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
-void write_sweep_tables(const SweepSpec& spec, const std::vector<RunSpec>& runs,
-                        const SweepResult& result, const std::filesystem::path& out_dir) {
-  std::vector<RunRow> rows;
-  std::size_t bins = 0;
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const bool finished = result.outcomes[k].status != RunOutcome::Status::kFailed;
-    rows.push_back(finished ? read_row(run_dir(out_dir, runs[k])) : RunRow{});
-    bins = std::max(bins, rows.back().phi.size());
-  }
+namespace {
 
+// sweep.csv: one row per run, its axes' labels, status, S, and the bins' phi and mass.
+std::string runs_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
+                     const SweepResult& result, const std::vector<RunRow>& rows, std::size_t bins) {
   std::string head = "run,point,replicate,seed";
   for (const Axis& a : spec.axes) head += "," + csv_field(a.key);
   head += ",status,error,achieved_fill,S,S_ballistic,S_layers";
@@ -113,9 +108,43 @@ void write_sweep_tables(const SweepSpec& spec, const std::vector<RunSpec>& runs,
       csv += std::string(4 + 2 * bins + 5, ',') + "\n";
     }
   }
-  io::write_file_atomically(out_dir / "sweep.csv", csv);
+  return csv;
+}
 
-  // Per point: mean and standard error over the replicates that finished.
+// The finished replicates' results at one point.
+struct PointRuns {
+  std::vector<double> fill, s, sb, sl;
+  std::vector<std::vector<double>> phi, mass;  // per bin
+  const RunSpec* first = nullptr;              // the point's first run, for its axes' values
+};
+
+PointRuns point_runs(std::size_t p, const std::vector<RunSpec>& runs,
+                     const std::vector<RunRow>& rows, std::size_t bins) {
+  PointRuns r;
+  r.phi.resize(bins);
+  r.mass.resize(bins);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (runs[k].point != p) continue;
+    if (!r.first) r.first = &runs[k];
+    if (!rows[k].ok) continue;
+    r.fill.push_back(rows[k].fill);
+    r.s.push_back(rows[k].s);
+    r.sb.push_back(rows[k].s_ballistic);
+    r.sl.push_back(rows[k].s_layers);
+    for (std::size_t b = 0; b < rows[k].phi.size(); ++b) {
+      r.phi[b].push_back(rows[k].phi[b]);
+      r.mass[b].push_back(rows[k].mass[b]);
+    }
+  }
+  return r;
+}
+
+// sweep_points.csv (mean and standard error per point over the replicates that finished) and
+// the report's table of points.
+std::pair<std::string, std::string> point_tables(const SweepSpec& spec,
+                                                 const std::vector<RunSpec>& runs,
+                                                 const std::vector<RunRow>& rows,
+                                                 std::size_t bins) {
   std::string pts = "point";
   for (const Axis& a : spec.axes) pts += "," + csv_field(a.key);
   for (const Axis& a : spec.axes) pts += "," + csv_field(a.key + " (value)");
@@ -129,43 +158,32 @@ void write_sweep_tables(const SweepSpec& spec, const std::vector<RunSpec>& runs,
   for (std::size_t a = 0; a < spec.axes.size(); ++a) md_table += "---|";
   md_table += "---|---|---|\n";
   for (std::size_t p = 0; p < point_count(spec); ++p) {
-    std::vector<double> fill, s, sb, sl;
-    std::vector<std::vector<double>> phi(bins), mass(bins);
-    const RunSpec* first = nullptr;
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      if (runs[k].point != p) continue;
-      if (!first) first = &runs[k];
-      if (!rows[k].ok) continue;
-      fill.push_back(rows[k].fill);
-      s.push_back(rows[k].s);
-      sb.push_back(rows[k].s_ballistic);
-      sl.push_back(rows[k].s_layers);
-      for (std::size_t b = 0; b < rows[k].phi.size(); ++b) {
-        phi[b].push_back(rows[k].phi[b]);
-        mass[b].push_back(rows[k].mass[b]);
-      }
-    }
+    const PointRuns r = point_runs(p, runs, rows, bins);
     pts += fmt::format("{}", p);
     for (std::size_t a = 0; a < spec.axes.size(); ++a)
-      pts += "," + csv_field(spec.axes[a].labels[first->value_index[a]]);
+      pts += "," + csv_field(spec.axes[a].labels[r.first->value_index[a]]);
     for (std::size_t a = 0; a < spec.axes.size(); ++a)
-      pts += "," + csv_field(spec.axes[a].values[first->value_index[a]]);
-    const Stat S = stat(s), SB = stat(sb), SL = stat(sl);
-    pts += fmt::format(",{},{},{},{},{},{},{},{}", s.size(), num(stat(fill).mean), num(S.mean),
+      pts += "," + csv_field(spec.axes[a].values[r.first->value_index[a]]);
+    const Stat S = stat(r.s), SB = stat(r.sb), SL = stat(r.sl);
+    pts += fmt::format(",{},{},{},{},{},{},{},{}", r.s.size(), num(stat(r.fill).mean), num(S.mean),
                        num(S.sem), num(SB.mean), num(SB.sem), num(SL.mean), num(SL.sem));
     for (std::size_t b = 0; b < bins; ++b)
-      pts += "," + num(stat(phi[b]).mean) + "," + num(stat(phi[b]).sem);
+      pts += "," + num(stat(r.phi[b]).mean) + "," + num(stat(r.phi[b]).sem);
     for (std::size_t b = 0; b < bins; ++b)
-      pts += "," + num(stat(mass[b]).mean) + "," + num(stat(mass[b]).sem);
+      pts += "," + num(stat(r.mass[b]).mean) + "," + num(stat(r.mass[b]).sem);
     pts += "\n";
     md_table += fmt::format("| {} |", p);
     for (std::size_t a = 0; a < spec.axes.size(); ++a)
-      md_table += " " + spec.axes[a].labels[first->value_index[a]] + " |";
-    md_table += fmt::format(" {} | {:.3f} | {:.4f} +- {:.4f} |\n", s.size(), stat(fill).mean,
+      md_table += " " + spec.axes[a].labels[r.first->value_index[a]] + " |";
+    md_table += fmt::format(" {} | {:.3f} | {:.4f} +- {:.4f} |\n", r.s.size(), stat(r.fill).mean,
                             S.mean, S.sem);
   }
-  io::write_file_atomically(out_dir / "sweep_points.csv", pts);
+  return {pts, md_table};
+}
 
+// report.md: what was swept and how it went, the figures, the table of points, the failures.
+std::string report(const SweepSpec& spec, const std::vector<RunSpec>& runs,
+                   const SweepResult& result, const std::string& md_table) {
   std::string md = fmt::format(
       "# Sweep {}\n\nBase case `{}`, {} over {}, {} replicate(s) per point: {} runs "
       "({} run now, {} from before, {} failed) in {:.0f} s with {} at a time.\n\n",
@@ -190,7 +208,24 @@ void write_sweep_tables(const SweepSpec& spec, const std::vector<RunSpec>& runs,
       if (result.outcomes[k].status == RunOutcome::Status::kFailed)
         md += fmt::format("- `{}`: {}\n", runs[k].name, result.outcomes[k].error);
   }
-  io::write_file_atomically(out_dir / "report.md", md);
+  return md;
+}
+
+}  // namespace
+
+void write_sweep_tables(const SweepSpec& spec, const std::vector<RunSpec>& runs,
+                        const SweepResult& result, const std::filesystem::path& out_dir) {
+  std::vector<RunRow> rows;
+  std::size_t bins = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const bool finished = result.outcomes[k].status != RunOutcome::Status::kFailed;
+    rows.push_back(finished ? read_row(run_dir(out_dir, runs[k])) : RunRow{});
+    bins = std::max(bins, rows.back().phi.size());
+  }
+  io::write_file_atomically(out_dir / "sweep.csv", runs_csv(spec, runs, result, rows, bins));
+  const auto [pts, md_table] = point_tables(spec, runs, rows, bins);
+  io::write_file_atomically(out_dir / "sweep_points.csv", pts);
+  io::write_file_atomically(out_dir / "report.md", report(spec, runs, result, md_table));
 }
 
 }  // namespace talus::sweep

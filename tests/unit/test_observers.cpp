@@ -1,0 +1,109 @@
+// Observers: their triggers, the step loop calling them only when a trigger fires, and
+// checkpoints that keep their states by name.
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "support.hpp"
+#include "talus/engine/observer.hpp"
+#include "talus/engine/runner.hpp"
+#include "talus/engine/trigger.hpp"
+
+using namespace talus;
+
+namespace {
+
+// Counts its calls and the steps they came at; keeps a tally that a checkpoint must restore.
+class Counter : public engine::Observer {
+ public:
+  Counter(std::string name, engine::Trigger trigger) : Observer(trigger), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  void observe(const engine::Simulation& sim) override { steps.push_back(sim.step_count()); }
+  void save(core::ArchiveWriter& out) const override { out.put_vector(steps); }
+  void restore(core::ArchiveReader& in) override { in.get_vector(steps); }
+  std::vector<std::uint64_t> steps;
+
+ private:
+  std::string name_;
+};
+
+std::vector<std::uint64_t> fired(engine::Trigger t, double dt, int steps) {
+  std::vector<std::uint64_t> at;
+  for (int s = 0; s <= steps; ++s) {
+    if (t.fire(static_cast<std::uint64_t>(s), s * dt, dt))
+      at.push_back(static_cast<std::uint64_t>(s));
+  }
+  return at;
+}
+
+}  // namespace
+
+TEST(Trigger, EveryNStepsCountsFromStepZero) {
+  EXPECT_EQ(fired(engine::Trigger::every_steps(3), 1e-3, 10),
+            (std::vector<std::uint64_t>{0, 3, 6, 9}));
+  EXPECT_EQ(fired(engine::Trigger::every_step(), 1e-3, 3),
+            (std::vector<std::uint64_t>{0, 1, 2, 3}));
+}
+
+TEST(Trigger, AnIntervalWaitsForItsEventThenFiresAtTheFirstStepOnEachMultiple) {
+  engine::Trigger t = engine::Trigger::interval(0.0025);
+  EXPECT_TRUE(fired(t, 1e-3, 10).empty());  // idle until started
+  t.start(0.0031);
+  // 0.0031, 0.0056, 0.0081: the first steps at or after them are 3 (within half a step), 6, 8.
+  EXPECT_EQ(fired(t, 1e-3, 10), (std::vector<std::uint64_t>{3, 6, 8}));
+}
+
+TEST(Observers, TheLoopCallsAnObserverOnlyWhenItsTriggerFires) {
+  auto s = test::make_sim(test::glass_table(0.9, 0.3), {}, 1e-5);
+  s.add_particle({0, 0, 0.001, {0, 0, 0}, {0.1, 0, 0}, {}});
+  Counter every("every", engine::Trigger::every_step());
+  Counter fifth("fifth", engine::Trigger::every_steps(5));
+  std::vector<engine::Observer*> observers{&every, &fifth};
+  engine::run_until(s, 20 * 1e-5, observers);
+  EXPECT_EQ(every.steps.size(), 21u);  // before the first step, and after each of 20
+  EXPECT_EQ(fifth.steps, (std::vector<std::uint64_t>{0, 5, 10, 15, 20}));
+}
+
+TEST(Observers, CheckpointsKeepTheirStatesByName) {
+  Counter a("vtk", engine::Trigger::every_steps(2)), b("monitor-0", engine::Trigger::interval(0.1));
+  a.steps = {0, 2, 4};
+  b.trigger().start(0.3);
+  b.steps = {7};
+  core::ArchiveWriter out;
+  const std::vector<const engine::Observer*> saved{&a, &b};
+  engine::save_observers(out, saved);
+
+  // Restored in another order, each finds its own state and its trigger's.
+  Counter b2("monitor-0", engine::Trigger::interval(0.1)),
+      a2("vtk", engine::Trigger::every_steps(2));
+  {
+    core::ArchiveReader in(out.data());
+    const std::vector<engine::Observer*> run{&b2, &a2};
+    engine::restore_observers(in, run);
+    EXPECT_TRUE(in.at_end());
+  }
+  EXPECT_EQ(a2.steps, a.steps);
+  EXPECT_EQ(b2.steps, b.steps);
+  EXPECT_FALSE(b2.trigger().fire(1, 0.29, 0.001));  // started at 0.3, as saved
+  EXPECT_TRUE(b2.trigger().fire(2, 0.3, 0.001));
+
+  // A run without one of the saved outputs, or with one that was not saved, is refused.
+  auto refused = [&](std::vector<engine::Observer*> run, const std::string& what) {
+    core::ArchiveReader in(out.data());
+    try {
+      engine::restore_observers(in, run);
+      ADD_FAILURE() << "restored; expected: " << what;
+    } catch (const core::ArchiveError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  Counter only("vtk", engine::Trigger::every_steps(2));
+  refused({&only}, "the output 'monitor-0', which this run does not have");
+  Counter extra("trajectory", engine::Trigger::every_step());
+  Counter a3("vtk", engine::Trigger::every_steps(2)),
+      b3("monitor-0", engine::Trigger::interval(0.1));
+  refused({&a3, &b3, &extra}, "no saved state for the output 'trajectory'");
+}

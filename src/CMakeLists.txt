@@ -16,6 +16,7 @@ add_library(talus_lib STATIC
   talus/neighbor/verlet_list.cpp
   talus/neighbor/wall_candidates.cpp
   # contact
+  talus/contact/contact_store.cpp
   talus/contact/force_loops.cpp
   talus/contact/pair_table.cpp
   # integrate

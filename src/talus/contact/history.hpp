@@ -83,10 +83,14 @@ class SavedWalls {
     collect_springs(keys, xi, entries_);
   }
 
+  // The springs saved, for a checkpoint, and put back from one.
+  const std::vector<SavedSpring>& entries() const { return entries_; }
+  void set_entries(std::vector<SavedSpring> entries) { entries_ = std::move(entries); }
+
   // Fills xi for the new candidates (particle slots `particle`, keys `keys`): the saved spring
-  // where the key matches, else zero.
-  void restore(const state::ParticleStore& p, std::span<const std::uint32_t> particle,
-               std::span<const std::uint64_t> keys, std::span<Vec3> xi) {
+  // where the key matches, else zero. Returns how many saved springs were put back.
+  std::size_t restore(const state::ParticleStore& p, std::span<const std::uint32_t> particle,
+                      std::span<const std::uint64_t> keys, std::span<Vec3> xi) {
     // The saved springs of each particle, as a chain from its slot.
     slots_.build(p);
     head_.assign(p.size(), kNone);
@@ -97,14 +101,17 @@ class SavedWalls {
       next_[s] = head_[slot];
       head_[slot] = static_cast<std::uint32_t>(s);
     }
+    std::size_t put = 0;
     for (std::size_t e = 0; e < keys.size(); ++e) {
       xi[e] = {};
       for (std::uint32_t s = head_[particle[e]]; s != kNone; s = next_[s]) {
         if (entries_[s].key != keys[e]) continue;
         xi[e] = entries_[s].xi;
+        ++put;
         break;
       }
     }
+    return put;
   }
 
   std::size_t size() const { return entries_.size(); }

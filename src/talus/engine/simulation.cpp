@@ -26,21 +26,14 @@ std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
   return particles_.add(p, table_.materials()[p.material].density);
 }
 
-void Simulation::save_pair_springs() {
-  if (pair_springs_saved_) return;
-  // After a pair pass on the list as it is, only its contacts can have a spring: a few
-  // thousand of the listed pairs, not a pass over all of them.
-  saved_pairs_.save(list_, particles_.id, pair_xi_, pair_buffer_.contacts);
-  pair_springs_saved_ = true;
-}
-
 const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector<char>& flag) {
   slot_after_ = state::ParticleStore::slots_after_removal(flag);
   if (!prepared_ || topology_changed_) {
     // The lists are rebuilt at the next step anyway; springs are keyed by id, so saving
     // before the removal (while the list's slots still name the particles) and rebuilding
-    // after it keeps every surviving contact.
-    save_pair_springs();
+    // after it keeps every surviving contact. After a pair pass on the list as it is, only its
+    // contacts can have a spring: those are looked at, not every listed pair.
+    history_.save_pairs(list_, particles_.id, pair_buffer_.contacts);
     particles_.remove_flagged(flag);
     topology_changed_ = true;
     return slot_after_;
@@ -53,10 +46,10 @@ const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector
   // near pairs again and looking at every wall candidate after each removal would be work for
   // nothing.
   list_.remove_particles(slot_after_, kept_);
-  neighbor::keep_entries(pair_xi_, kept_);
+  history_.keep_pairs(kept_);
   pair_buffer_.remove(kept_, slot_after_);
   wall_cand_.remove_particles(slot_after_, kept_);
-  neighbor::keep_entries(wall_xi_, kept_);
+  history_.keep_walls(kept_);
   wall_buffer_.remove(kept_);
   return slot_after_;
 }
@@ -68,8 +61,8 @@ void Simulation::deactivate_wall(std::size_t w) {
 }
 
 void Simulation::rebuild_neighbors() {
-  save_pair_springs();
-  saved_walls_.save(wall_cand_.key, wall_xi_);
+  history_.save_pairs(list_, particles_.id, pair_buffer_.contacts);
+  history_.save_walls(wall_cand_);
   if (settings_.box.any()) {
     // On the threads' halves, as the kick leaves the positions in their cores' caches.
     core::in_blocks(particles_.size(),
@@ -83,11 +76,8 @@ void Simulation::rebuild_neighbors() {
     reorder_particles();
   build_pair_list();
   find_wall_candidates();
-  pair_xi_.resize(list_.pair_count());
-  saved_pairs_.restore(particles_, list_, pair_xi_);
-  pair_springs_saved_ = false;
-  wall_xi_.resize(wall_cand_.size());
-  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_xi_);
+  history_.restore_pairs(particles_, list_);
+  history_.restore_walls(particles_, wall_cand_);
   topology_changed_ = false;
 }
 
@@ -111,10 +101,9 @@ void Simulation::find_wall_candidates() {
 }
 
 void Simulation::rebuild_wall_candidates() {
-  saved_walls_.save(wall_cand_.key, wall_xi_);
+  history_.save_walls(wall_cand_);
   find_wall_candidates();
-  wall_xi_.resize(wall_cand_.size());
-  saved_walls_.restore(particles_, wall_cand_.particle, wall_cand_.key, wall_xi_);
+  history_.restore_walls(particles_, wall_cand_);
 }
 
 void Simulation::save(core::ArchiveWriter& out) const {
@@ -138,25 +127,10 @@ void Simulation::save(core::ArchiveWriter& out) const {
   out.put(drift_centre_);
   out.put_vector(wall_cand_.at_build);
   out.put(static_cast<std::uint64_t>(wall_cand_.builds));
-  // The pair springs by key: those saved for the next rebuild, or the list's.
-  std::vector<contact::SavedSpring> springs;
-  if (pair_springs_saved_)
-    springs = saved_pairs_.entries();
-  else
-    contact::collect_pair_springs(list_, particles_.id, pair_xi_, springs, pair_buffer_.contacts);
-  std::vector<std::uint64_t> spring_keys(springs.size());
-  std::vector<Vec3> spring_xi(springs.size());
-  for (std::size_t s = 0; s < springs.size(); ++s) {
-    spring_keys[s] = springs[s].key;
-    spring_xi[s] = springs[s].xi;
-  }
+  // What the lists must rebuild to (checked on restoring), and the springs by key.
   out.put(static_cast<std::uint64_t>(list_.pair_count()));
-  out.put_vector(spring_keys);
-  out.put_vector(spring_xi);
-  out.put_vector(wall_cand_.particle);
-  out.put_vector(wall_cand_.wall);
   out.put_vector(wall_cand_.key);
-  out.put_vector(wall_xi_);
+  history_.save(out, list_, particles_.id, pair_buffer_.contacts, wall_cand_);
 }
 
 void Simulation::restore(core::ArchiveReader& in) {
@@ -188,18 +162,8 @@ void Simulation::restore(core::ArchiveReader& in) {
   auto wall_ref = in.get_vector<Vec3>();
   const auto wall_builds = in.get<std::uint64_t>();
   const auto pair_count = in.get<std::uint64_t>();
-  const auto spring_keys = in.get_vector<std::uint64_t>();
-  const auto spring_xi = in.get_vector<Vec3>();
-  const auto cand_particle = in.get_vector<std::uint32_t>();
-  const auto cand_wall = in.get_vector<std::uint16_t>();
   const auto cand_key = in.get_vector<std::uint64_t>();
-  in.get_vector(wall_xi_);
-  if (spring_xi.size() != spring_keys.size() || cand_wall.size() != cand_particle.size() ||
-      cand_key.size() != cand_particle.size() || wall_xi_.size() != cand_particle.size())
-    throw core::ArchiveError("contact arrays of different lengths");
-  std::vector<contact::SavedSpring> springs(spring_keys.size());
-  for (std::size_t s = 0; s < springs.size(); ++s) springs[s] = {spring_keys[s], spring_xi[s]};
-  saved_pairs_.set_entries(std::move(springs));
+  history_.restore(in);
   if (prepared_ && !topology_changed_) {
     // The lists as they were: each built from the positions it was built from, with the pair
     // list's drift as it was (its next tests depend on it).
@@ -221,19 +185,14 @@ void Simulation::restore(core::ArchiveReader& in) {
     std::swap(particles_.x, wall_ref);
     list_.set_drift(list_drift, common_drift);
     wall_cand_.drift.forget();
-    pair_xi_.resize(list_.pair_count());
+    const std::size_t pairs = history_.saved_pair_count();
+    const std::size_t walls = history_.saved_wall_count();
     if (list_.pair_count() != pair_count || wall_cand_.key != cand_key ||
-        saved_pairs_.restore(particles_, list_, pair_xi_) != spring_keys.size())
+        history_.restore_pairs(particles_, list_) != pairs ||
+        history_.restore_walls(particles_, wall_cand_) != walls)
       throw core::ArchiveError("the contact lists do not rebuild as saved");
-    pair_springs_saved_ = false;
-  } else {
-    // The next step rebuilds the lists; until then only the springs matter, by key.
-    pair_springs_saved_ = true;
-    pair_xi_.assign(list_.pair_count(), {});
-    wall_cand_.particle = cand_particle;
-    wall_cand_.wall = cand_wall;
-    wall_cand_.key = cand_key;
   }
+  // Else the next step rebuilds the lists; until then the springs wait in the store, by key.
   list_.set_builds(builds);
   wall_cand_.builds = wall_builds;
 }
@@ -242,14 +201,14 @@ double Simulation::compute_forces(double spring_dt, double spread, Vec3 common) 
   contact::ContactStats pair, wall;
   {
     ScopedPhase timer(times_, Phase::kPairForces);
-    pair = contact::pair_forces(particles_, list_, table_, pair_xi_, pair_buffer_, spring_dt,
-                                settings_.gravity, settings_.box.any() ? &shifts_ : nullptr, spread,
-                                common);
+    pair = contact::pair_forces(particles_, list_, table_, history_.pair_springs(), pair_buffer_,
+                                spring_dt, settings_.gravity,
+                                settings_.box.any() ? &shifts_ : nullptr, spread, common);
   }
   {
     ScopedPhase timer(times_, Phase::kWallForces);
-    wall = contact::wall_forces(particles_, wall_cand_, walls_, table_, wall_xi_, wall_buffer_,
-                                spring_dt);
+    wall = contact::wall_forces(particles_, wall_cand_, walls_, table_, history_.wall_springs(),
+                                wall_buffer_, spring_dt);
   }
   contacts_ = pair.contacts + wall.contacts;
   const double step_overlap = std::max(pair.max_overlap_ratio, wall.max_overlap_ratio);

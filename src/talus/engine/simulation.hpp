@@ -8,8 +8,8 @@
 
 #include "talus/core/archive.hpp"
 
+#include "talus/contact/contact_store.hpp"
 #include "talus/contact/force_loops.hpp"
-#include "talus/contact/history.hpp"
 #include "talus/contact/pair_table.hpp"
 #include "talus/engine/phase_timer.hpp"
 #include "talus/geometry/wall.hpp"
@@ -88,9 +88,9 @@ class Simulation {
   const std::vector<geometry::Wall>& walls() const { return walls_; }
   bool wall_active(std::size_t w) const { return wall_active_[w]; }
   const neighbor::VerletList& neighbor_list() const { return list_; }
-  const std::vector<Vec3>& pair_history() const { return pair_xi_; }
+  const std::vector<Vec3>& pair_history() const { return history_.pair_history(); }
   const neighbor::WallCandidates& wall_candidates() const { return wall_cand_; }
-  const std::vector<Vec3>& wall_history() const { return wall_xi_; }
+  const std::vector<Vec3>& wall_history() const { return history_.wall_history(); }
   const PhaseTimes& phase_times() const { return times_; }
   PhaseTimes& phase_times() { return times_; }
   std::size_t contact_count() const { return contacts_; }
@@ -118,8 +118,6 @@ class Simulation {
   void build_pair_list();
   void find_wall_candidates();
   void reorder_particles();
-  // Saves the list's springs by key for the next rebuild, unless they already are.
-  void save_pair_springs();
   // The forces of the step; returns its largest overlap ratio. `spread`: how far any particle
   // may have moved since the last call from `common`, the flow's displacement (infinity:
   // unknown).
@@ -142,16 +140,10 @@ class Simulation {
   neighbor::VerletList list_;
   neighbor::CellGrid order_grid_;  // for reorder_particles
   std::array<Vec3, 27> shifts_{};
-  std::vector<Vec3> pair_xi_;
   contact::PairBuffer pair_buffer_;
   contact::WallBuffer wall_buffer_;
   neighbor::WallCandidates wall_cand_;
-  std::vector<Vec3> wall_xi_;
-  contact::SavedPairs saved_pairs_;
-  // Whether the pair springs are in saved_pairs_ for the next rebuild (saved before a removal
-  // that left the list's slots naming other particles), not in pair_xi_.
-  bool pair_springs_saved_ = false;
-  contact::SavedWalls saved_walls_;
+  contact::ContactStore history_;  // the pair and wall springs, and what carries them by key
 
   // The centre of the last drift's velocities: the next drift's spread is measured about it.
   Vec3 drift_centre_;

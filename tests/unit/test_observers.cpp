@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -106,4 +107,85 @@ TEST(Observers, CheckpointsKeepTheirStatesByName) {
   Counter a3("vtk", engine::Trigger::every_steps(2)),
       b3("monitor-0", engine::Trigger::interval(0.1));
   refused({&a3, &b3, &extra}, "no saved state for the output 'trajectory'");
+}
+
+namespace {
+
+// A jittered 6 x 6 x 6 grid of 2 mm beads 1.98 mm apart: every neighbour pair overlaps by
+// about 1 %, no gravity.
+engine::Simulation packed_grid() {
+  auto s = test::make_sim(test::glass_table(0.9, 0.3), {}, 1e-6);
+  std::uint32_t seed = 5;
+  auto jitter = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return (static_cast<double>(seed >> 8) / 16777216.0 - 0.5) * 1e-5;
+  };
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b)
+      for (int c = 0; c < 6; ++c)
+        s.add_particle({0,
+                        0,
+                        0.001,
+                        {0.00198 * a + jitter(), 0.00198 * b + jitter(), 0.00198 * c + jitter()},
+                        {jitter() * 1e3, 0, 0},
+                        {}});
+  return s;
+}
+
+// Each particle's force summed from the contacts an observer sees, in list order (as the
+// pair loop sums them on one thread).
+std::vector<core::Vec3> forces_from_contacts(const engine::Simulation& s) {
+  std::vector<core::Vec3> f(s.particles().size());
+  s.for_each_pair_contact([&](const engine::PairContact& c) {
+    f[c.i] += c.force;
+    f[c.j] -= c.force;
+  });
+  return f;
+}
+
+}  // namespace
+
+TEST(Observers, PairContactsCarryTheForcesOfTheStep) {
+  engine::Simulation s = packed_grid();
+  for (int step = 0; step < 3; ++step) s.step();
+  const auto& p = s.particles();
+  std::size_t contacts = 0;
+  s.for_each_pair_contact([&](const engine::PairContact& c) {
+    ++contacts;
+    EXPECT_EQ(c.branch, p.x[c.j] - p.x[c.i]);
+    EXPECT_LT(core::norm(c.branch), p.radius[c.i] + p.radius[c.j]);
+  });
+  EXPECT_EQ(contacts, s.contact_count());  // no walls here
+  EXPECT_EQ(contacts, 3u * 5u * 36u);      // the grid's neighbour pairs
+  const std::vector<core::Vec3> f = forces_from_contacts(s);
+  for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(f[i], p.f[i]) << "particle " << i;
+}
+
+TEST(Observers, PairContactsSurviveARemovalByTheirNewSlots) {
+  engine::Simulation s = packed_grid();
+  s.step();
+  // The forces each pair of ids carried before, and the ids taken out.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, core::Vec3> before;
+  const auto& p = s.particles();
+  s.for_each_pair_contact([&](const engine::PairContact& c) {
+    before[{p.id[c.i], p.id[c.j]}] = c.force;
+  });
+  std::vector<char> flag(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); i += 7) flag[i] = 1;
+  std::vector<char> gone_id(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) gone_id[p.id[i]] = flag[i];
+  s.remove_particles(flag);
+  std::size_t after = 0;
+  s.for_each_pair_contact([&](const engine::PairContact& c) {
+    ++after;
+    const auto it = before.find({p.id[c.i], p.id[c.j]});
+    ASSERT_NE(it, before.end());
+    EXPECT_EQ(c.force, it->second);
+    EXPECT_EQ(c.branch, p.x[c.j] - p.x[c.i]);
+  });
+  std::size_t kept = 0;
+  for (const auto& [ids, f] : before) kept += !gone_id[ids.first] && !gone_id[ids.second];
+  EXPECT_EQ(after, kept);
+  EXPECT_GT(after, 0u);
+  EXPECT_LT(after, before.size());
 }

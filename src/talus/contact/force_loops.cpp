@@ -756,21 +756,45 @@ ContactStats wall_loop(state::ParticleStore& p, const neighbor::WallCandidates& 
 
 }  // namespace
 
+namespace {
+
+// Of the pair indices a[0 .. n), in list order, those whose pairs the list kept, by their new
+// indices, in place: each run of pairs kept together moved down by one shift, and those
+// between runs were dropped. on_kept(to, from) hears of each, where it goes and where it was.
+// Returns how many are left.
+template <class F>
+std::size_t keep_pair_indices(std::uint32_t* a, std::size_t n, std::span<const std::uint32_t> kept,
+                              F&& on_kept) {
+  std::size_t left = 0, c = 0;
+  neighbor::for_each_kept_run(kept, [&](std::size_t to, std::size_t from, std::size_t length) {
+    while (c < n && a[c] < from) ++c;
+    const auto shift = static_cast<std::uint32_t>(from - to);
+    for (; c < n && a[c] < from + length; ++c) {
+      on_kept(left, c);
+      a[left++] = a[c] - shift;
+    }
+  });
+  return left;
+}
+
+}  // namespace
+
 void PairBuffer::remove(std::span<const std::uint32_t> kept,
                         std::span<const std::uint32_t> slot_after) {
-  contacts.clear();
   next_start.clear();
   if (!kept.empty() && kept.back() >= touching.size()) return reset(kept.size(), near_skin);
   neighbor::keep_entries(touching, kept);
-  // The near pairs left, by their new indices: each run of pairs kept together moved down
-  // by one shift (both lists are in list order; those between runs were dropped).
-  std::size_t left = 0, c = 0;
-  neighbor::for_each_kept_run(kept, [&](std::size_t to, std::size_t from, std::size_t length) {
-    while (c < near.size() && near[c] < from) ++c;
-    const auto shift = static_cast<std::uint32_t>(from - to);
-    for (; c < near.size() && near[c] < from + length; ++c) near[left++] = near[c] - shift;
-  });
-  near.resize(left);
+  near.resize(keep_pair_indices(near.data(), near.size(), kept, [](std::size_t, std::size_t) {}));
+  // The last pass's contacts left, with their results, which hold as they did: nothing moved.
+  for (std::size_t t = 0; t < contacts.size(); ++t) {
+    ContactShare& s = shares[t];
+    s.pair.size = keep_pair_indices(s.pair.data.data(), s.pair.size, kept,
+                                    [&s](std::size_t to, std::size_t from) {
+                                      for (std::vector<double>& column : s.law)
+                                        column[to] = column[from];
+                                    });
+    contacts[t] = {s.pair.data.data(), s.pair.size};
+  }
   if (near_at.size() == slot_after.size())
     state::ParticleStore::keep_slots(near_at, slot_after);
   else

@@ -107,9 +107,20 @@ struct PairBuffer {
   }
   // For the pairs left after the list lost some with their particles (VerletList::
   // remove_particles: `kept`, each remaining pair's index before, and `slot_after`, each
-  // slot's new slot): their flags and near pairs, which hold as they did, since no particle
-  // moved. The contacts are forgotten (the next pass finds them) and so is the plan of blocks.
+  // slot's new slot): their flags, near pairs and the last pass's contacts with their results,
+  // which hold as they did, since no particle moved. The plan of blocks is forgotten.
   void remove(std::span<const std::uint32_t> kept, std::span<const std::uint32_t> slot_after);
+
+  // The last pass's contacts (as the list names them now) in list order, with the force on
+  // their first particle: f(pair index, force).
+  template <class F>
+  void for_each_contact(F&& f) const {
+    for (std::size_t t = 0; t < contacts.size(); ++t) {
+      const ContactShare& s = shares[t];
+      for (std::size_t c = 0; c < s.pair.size; ++c)
+        f(s.pair.data[c], Vec3{s.law[0][c], s.law[1][c], s.law[2][c]});
+    }
+  }
 };
 
 // The touching wall candidates, in candidate order, with what the law needs of each: its

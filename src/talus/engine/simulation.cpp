@@ -34,6 +34,7 @@ const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector
     // after it keeps every surviving contact. After a pair pass on the list as it is, only its
     // contacts can have a spring: those are looked at, not every listed pair.
     history_.save_pairs(list_, particles_.id, pair_buffer_.contacts);
+    pair_buffer_.contacts.clear();  // they name slots that are going
     particles_.remove_flagged(flag);
     topology_changed_ = true;
     return slot_after_;

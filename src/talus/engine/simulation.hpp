@@ -35,6 +35,15 @@ struct StepContext {
 // moved half of it relative to the flow (bench/README.md).
 inline constexpr double kNearSkinFraction = 0.2;
 
+// A contact between two particles at the last step, as observers see it (stresses, contact
+// networks): the slots of i and j, the branch vector from i's centre to j's (through the
+// periodic image the list names), and the force on i (j gets -force).
+struct PairContact {
+  std::uint32_t i = 0, j = 0;
+  Vec3 branch;  // m
+  Vec3 force;   // N
+};
+
 struct Settings {
   double time_step = 0.0;  // s
   Vec3 gravity;            // m/s^2
@@ -97,6 +106,17 @@ class Simulation {
   std::size_t listed_pair_count() const { return list_.pair_count(); }
   double max_overlap_ratio() const { return max_overlap_ratio_; }
   std::size_t neighbor_builds() const { return list_.builds(); }
+  // f(PairContact) for every contact between particles that the last step's forces came from,
+  // in list order (after a removal, the surviving ones by their new slots).
+  template <class F>
+  void for_each_pair_contact(F&& f) const {
+    pair_buffer_.for_each_contact([&](std::uint32_t k, const Vec3& force) {
+      const std::uint32_t i = list_.owner[k], j = list_.second[k];
+      Vec3 d = particles_.x[j] - particles_.x[i];
+      if (settings_.box.any()) d += shifts_[list_.image[k]];
+      f(PairContact{i, j, d, force});
+    });
+  }
 
   // Builds the lists and computes the forces of the current state, so that the first half
   // kick uses them; step() calls it when needed. Springs are not advanced by it.

@@ -179,7 +179,18 @@ int main(int argc, char** argv) {
   CLI::App* sweep_cmd = add_sweep(app, o);
   CLI::App* plot_cmd = add_plot(app, o);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // Every invalid invocation (no subcommand, an unknown option, a missing or unreadable
+    // case file, a value out of range) is invalid input: exit 2, one line and the hint.
+    fmt::print(stderr,
+               "error: {}\nRun 'talus --help' or 'talus SUBCOMMAND --help' for the options.\n",
+               e.what());
+    return 2;
+  }
   talus::core::install_stop_handlers();
 
   try {

@@ -51,8 +51,30 @@ def main():
         assert r.returncode == 0 and "Usage" in r.stdout, (args, r.stdout)
     assert "--set" in run(talus, "run", "--help").stdout
 
-    r = run(talus, "run", os.path.join(work, "missing.toml"))
-    assert r.returncode != 0
+    # Every invalid invocation exits 2, with one line naming the problem and the hint.
+    missing = os.path.join(work, "missing.toml")
+    for args in ([], ["frobnicate"], ["run"], ["run", missing], ["run", work],
+                 ["run", good, "--threads", "0"], ["run", good, "--bogus"], ["check", missing]):
+        r = run(talus, *args)
+        assert r.returncode == 2, (args, r.returncode, r.stderr)
+        assert r.stderr.startswith("error: ") and "--help" in r.stderr, (args, r.stderr)
+    r = run(talus, "--version")
+    assert r.returncode == 0 and r.stdout.strip(), r.stdout
+
+    # A FIFO as the case (or as a dump) is refused at once, not read for ever.
+    fifo = os.path.join(work, "case.fifo")
+    if not os.path.exists(fifo):
+        os.mkfifo(fifo)
+    r = subprocess.run([talus, "check", fifo], capture_output=True, text=True, timeout=20)
+    assert r.returncode == 2 and "not a regular file" in r.stderr, (r.returncode, r.stderr)
+    dump_case = os.path.join(work, "fifo_dump.toml")
+    with open(dump_case, "w") as f:
+        f.write(GOOD.split("[[particles]]")[0] +
+                '[initial_state]\nfile = "case.fifo"\nformat = "lammps-dump"\n'
+                'types = [ { type = 1, material = "glass" } ]\n')
+    r = subprocess.run([talus, "check", dump_case], capture_output=True, text=True, timeout=20)
+    assert r.returncode == 2 and "initial_state.file" in r.stderr and \
+        "not a regular file" in r.stderr, (r.returncode, r.stderr)
     print("command-line errors: ok")
 
 

@@ -305,3 +305,15 @@ friction = 0.3
 [[particles]])");
   expect_error(two, {"contacts[1].model", "one model"});
 }
+
+TEST(CaseFile, EndTimeOfNoStepIsRefusedAndOfTooManyStepsAWarning) {
+  expect_error(replace(kValid, "end_time = 0.002", "end_time = 1e-9"),
+               {"simulation.end_time", "less than one time step", "no step"}, 3);
+  const config::Case c =
+      config::parse_case(replace(kValid, "end_time = 0.002", "end_time = 1e300"), "case.toml");
+  ASSERT_FALSE(c.warnings.empty());
+  EXPECT_NE(c.warnings[0].find("more than 10^12"), std::string::npos) << c.warnings[0];
+  // talus check gives the step count in a few digits, not three hundred.
+  EXPECT_NE(run::check_report(c).find(": 1e+306 steps"), std::string::npos) << run::check_report(c);
+  EXPECT_TRUE(config::parse_case(kValid, "case.toml").warnings.empty());
+}

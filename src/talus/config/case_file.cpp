@@ -263,11 +263,21 @@ void check_time_step(const Case& c, io::TableReader& sim) {
                            dt, who, s.contact_time, t.typical_speed, steps, kMinStepsPerContact,
                            kWarnStepsPerContact));
   }
+  // After the time step's own test, which names the likelier mistake.
+  if (c.end_time < dt)
+    sim.fail("end_time", fmt::format("{} s is less than one time step ({} s): the run would make "
+                                     "no step",
+                                     c.end_time, dt));
 }
 
 void add_warnings(Case& c) {
   const TimingReport t = analyse_timing(c);
   const double dt = c.settings.time_step;
+  if (c.end_time / dt > kWarnSteps)
+    c.warnings.push_back(fmt::format(
+        "simulation.end_time = {:.3g} s is {:.3g} steps of {:.3g} s, more than 10^12: years of "
+        "computing at any speed",
+        c.end_time, c.end_time / dt, dt));
   for (const SpeciesTiming& s : t.species) {
     const std::string who = fmt::format("{} spheres of {:.4g} m", s.material, s.diameter);
     if (dt > kWarnRayleighFraction * s.rayleigh_time)
@@ -290,6 +300,7 @@ void read_times_and_gravity(io::TableReader& sim, bool chute, Case& c) {
     sim.fail("time_step", fmt::format("must be > 0 s, got {}", c.settings.time_step));
   c.end_time = sim.number("end_time");
   if (!(c.end_time > 0.0)) sim.fail("end_time", fmt::format("must be > 0 s, got {}", c.end_time));
+
   if (chute && sim.has("gravity"))
     sim.fail(
         "gravity",
@@ -470,6 +481,10 @@ Case parse_case(std::string_view text, const std::string& name,
   if (!sim)
     root.fail("simulation", "the case needs a [simulation] table with time_step and end_time");
   const bool chute = root.has("chute");
+  if (chute && sim->has("periodic"))
+    sim->fail("periodic",
+              "simulation.periodic with [chute]: a chute case has walls at its ends, and a "
+              "periodic chute is not built yet; leave simulation.periodic out");
   read_times_and_gravity(*sim, chute, c);
   const std::vector<state::Material> materials = read_materials(root);
   c.table = contact::PairTable(materials);

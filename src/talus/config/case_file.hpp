@@ -68,6 +68,8 @@ TimingReport analyse_timing(const Case& c);
 inline constexpr double kMinStepsPerContact = 5.0;
 // Below this many a warning (PHYSICS.md section 1: a contact should span about 20 steps).
 inline constexpr double kWarnStepsPerContact = 20.0;
+// More steps than this is a warning.
+inline constexpr double kWarnSteps = 1e12;
 // dt above this fraction of the Rayleigh time is a warning.
 inline constexpr double kWarnRayleighFraction = 0.2;
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "talus/core/error.hpp"
+#include "talus/io/input_file.hpp"
 
 namespace talus::io {
 
@@ -16,12 +17,16 @@ namespace {
 // Reads lines from a plain or gzip file (zlib reads both).
 class LineReader {
  public:
-  explicit LineReader(const std::string& path) : path_(path), file_(gzopen(path.c_str(), "rb")) {
+  explicit LineReader(const std::string& path) : path_(path), file_(open(path)) {
     if (!file_)
       throw core::InputError("initial_state.file", 0,
                              fmt::format("{}: cannot open the dump file", path));
   }
   ~LineReader() { gzclose(file_); }
+  static gzFile open(const std::string& path) {
+    require_regular_file(path, "initial_state.file");
+    return gzopen(path.c_str(), "rb");
+  }
   LineReader(const LineReader&) = delete;
   LineReader& operator=(const LineReader&) = delete;
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "talus/core/error.hpp"
+#include "talus/io/input_file.hpp"
 
 namespace talus::io {
 
@@ -252,6 +253,7 @@ toml::table parse_toml_text(std::string_view text, const std::string& name) {
 }
 
 std::string read_text_file(const std::string& file) {
+  require_regular_file(file, "");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw core::InputError("", 0, fmt::format("{}: cannot open the file", file));
   std::ostringstream buf;

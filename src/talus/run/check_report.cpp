@@ -14,8 +14,9 @@ std::string check_report(const config::Case& c) {
   const double dt = c.settings.time_step;
   const double steps = std::ceil(c.end_time / dt - 0.5);
   std::string out = fmt::format("{}: valid\n", c.file);
-  out +=
-      fmt::format("time step {:.4g} s, end time {:.4g} s: {:.0f} steps\n", dt, c.end_time, steps);
+  out += fmt::format(
+      "time step {:.4g} s, end time {:.4g} s: {} steps\n", dt, c.end_time,
+      steps < config::kWarnSteps ? fmt::format("{:.0f}", steps) : fmt::format("{:.3g}", steps));
   out += fmt::format("{} particles, {} walls, neighbour skin {:.4g} m\n", c.particles.size(),
                      c.walls.size(), c.settings.skin);
   if (!t.species.empty()) {

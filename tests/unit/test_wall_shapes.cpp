@@ -109,3 +109,22 @@ TEST(WallShapes, VariantDispatchMatchesTheShape) {
   const geometry::WallShape w = geometry::Plane{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
   EXPECT_DOUBLE_EQ(geometry::nearest(w, {0.0, 0.0, 0.25}).distance, 0.25);
 }
+
+TEST(WallShapes, ASphereOnACylindersAxisIsARadiusAway) {
+  // On the axis the radial direction is undefined (zero) or noise (1.7e-18 m off it): the
+  // distance is the radius whatever the direction taken, and the normal is perpendicular to
+  // the axis.
+  const Vec3 axis = core::normalized(Vec3{1.0, 2.0, -0.5});
+  const geometry::Cylinder full{{0.1, 0.0, 0.0}, axis, 0.5, 0.02, false, {}};
+  for (const Vec3 off : {Vec3{}, Vec3{1.7e-18, 0.0, 0.0}, Vec3{0.0, -1.2e-17, 3e-18}}) {
+    const geometry::SurfacePoint sp = full.nearest(full.origin + axis * 0.2 + off);
+    EXPECT_NEAR(sp.distance, 0.02, 1e-15);
+    EXPECT_NEAR(core::norm(sp.normal), 1.0, 1e-15);
+    EXPECT_NEAR(core::dot(sp.normal, axis), 0.0, 1e-15);
+  }
+  // A half pipe's axis point is the radius above its bottom.
+  const geometry::Cylinder half{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, 0.5, 0.02, true, {0.0, 0.0, 1.0}};
+  const geometry::SurfacePoint sp = half.nearest({0.2, 0.0, 0.0});
+  EXPECT_NEAR(sp.distance, 0.02, 1e-15);
+  expect_vec_near(sp.normal, {0.0, 0.0, 1.0}, 1e-15);
+}

@@ -12,6 +12,7 @@
 #include "talus/contact/kinematics.hpp"
 #include "talus/contact/normal.hpp"
 #include "talus/contact/tangential.hpp"
+#include "talus/core/constants.hpp"
 
 namespace talus::contact {
 
@@ -39,7 +40,7 @@ struct Hooke {
   // The damped oscillator's half period, the same at every speed:
   // t_c = pi / sqrt(k_n/m* - (c_n / 2m*)^2) = pi / (sqrt(k_n/m*) sqrt(1 - zeta^2)).
   static double contact_time(const Params& c, double m_eff, double /*r_eff*/, double /*v0*/) {
-    return 3.14159265358979323846 /
+    return core::kPi /
            (std::sqrt(c.stiffness / m_eff) * std::sqrt(1.0 - c.damping_ratio * c.damping_ratio));
   }
 

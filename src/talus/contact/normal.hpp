@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "talus/core/constants.hpp"
+
 namespace talus::contact {
 
 inline constexpr double kTwoSqrtFiveSixths = 1.8257418583505538;  // 2 sqrt(5/6)
@@ -30,7 +32,7 @@ inline constexpr double kTwoSqrtFiveSixths = 1.8257418583505538;  // 2 sqrt(5/6)
 // speed: e = exp(-pi zeta / sqrt(1 - zeta^2)), so zeta = -ln e / sqrt(pi^2 + ln^2 e).
 inline double linear_damping_ratio(double restitution) {
   const double l = std::log(restitution);
-  return -l / std::sqrt(l * l + 3.14159265358979323846 * 3.14159265358979323846);
+  return -l / std::sqrt(l * l + core::kPi * core::kPi);
 }
 
 }  // namespace talus::contact

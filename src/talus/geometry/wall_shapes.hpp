@@ -29,6 +29,16 @@ struct SurfacePoint {
 
 // The surface point for x given its closest point cp; `fallback` is the normal used when x
 // lies exactly on the surface.
+// A unit vector perpendicular to the unit vector a.
+inline Vec3 perpendicular(const Vec3& a) {
+  // Crossed with the axis a is least along, so the cross product is far from zero.
+  const double ax = std::fabs(a.x), ay = std::fabs(a.y), az = std::fabs(a.z);
+  const Vec3 e = ax <= ay && ax <= az ? Vec3{1.0, 0.0, 0.0}
+                 : ay <= az           ? Vec3{0.0, 1.0, 0.0}
+                                      : Vec3{0.0, 0.0, 1.0};
+  return core::normalized(core::cross(a, e));
+}
+
 inline SurfacePoint from_closest(const Vec3& x, const Vec3& cp, const Vec3& fallback) {
   const Vec3 diff = x - cp;
   const double dist = core::norm(diff);
@@ -94,7 +104,9 @@ struct Cylinder {
     const double s = std::clamp(s_raw, 0.0, length);
     const Vec3 radial = d - axis * s_raw;
     const double r = core::norm(radial);
-    Vec3 dir = r > 0.0 ? radial / r : -open;
+    // On the axis, or within rounding of it, the radial direction is noise and every
+    // direction is as near: take the bottom of a half pipe, or any perpendicular of the axis.
+    Vec3 dir = r > 1e-12 * radius ? radial / r : half ? -open : perpendicular(axis);
     if (half && core::dot(dir, open) > 0.0) {
       // Beyond the rim: the nearest point is on the rim line on the same side.
       const Vec3 side = core::cross(axis, open);

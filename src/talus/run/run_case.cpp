@@ -14,8 +14,6 @@
 #include "talus/io/atomic_file.hpp"
 #include "talus/io/checkpoint_file.hpp"
 #include "talus/output/progress.hpp"
-#include "talus/output/trajectory_writer.hpp"
-#include "talus/output/vtk_writer.hpp"
 #include "talus/run/checkpointer.hpp"
 #include "talus/run/figures.hpp"
 #include "talus/run/summary.hpp"

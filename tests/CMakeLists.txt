@@ -34,6 +34,7 @@ talus_test(physics_tests
   physics/test_hooke.cpp
   physics/test_energy.cpp
   physics/test_rolling.cpp
+  physics/test_mesh_walls.cpp
   physics/test_determinism.cpp
   physics/test_run_checks.cpp
 )

@@ -58,8 +58,8 @@ TEST(Checkpoint, ContainerRoundTripsAndRefusesDamage) {
   EXPECT_NE(decode_error(bytes.substr(0, 10), "abc").find("not a Talus checkpoint"),
             std::string::npos);
   std::string version = bytes;
-  version[8] = 7;
-  EXPECT_NE(decode_error(version, "abc").find("format version 7"), std::string::npos);
+  version[8] = 99;
+  EXPECT_NE(decode_error(version, "abc").find("format version 99"), std::string::npos);
   EXPECT_NE(decode_error(bytes, "xyz").find("different case"), std::string::npos);
 }
 

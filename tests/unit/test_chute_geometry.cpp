@@ -124,7 +124,7 @@ TEST(ChuteSurface, NearestPointsIsNearestForEveryPoint) {
     for (std::size_t n :
          {std::size_t{1}, std::size_t{63}, std::size_t{64}, std::size_t{65}, x.size()}) {
       std::vector<geometry::SurfacePoint> out(n);
-      geometry::nearest_points(*s, {x.data(), n}, out.data());
+      geometry::nearest_points(*s, {x.data(), n}, nullptr, out.data());
       for (std::size_t q = 0; q < n; ++q) {
         const geometry::SurfacePoint want = s->nearest(x[q]);
         EXPECT_EQ(out[q].distance, want.distance) << q << " of " << n;

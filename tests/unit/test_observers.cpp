@@ -189,3 +189,53 @@ TEST(Observers, PairContactsSurviveARemovalByTheirNewSlots) {
   EXPECT_GT(after, 0u);
   EXPECT_LT(after, before.size());
 }
+
+namespace {
+
+// Five beads apart on a floor, pressed into it a little, under gravity: a contact each.
+engine::Simulation beads_on_floor() {
+  auto s = test::make_sim(test::glass_table(0.5, 0.3), {test::floor_wall()}, 1e-6, {0, 0, -9.81});
+  for (int k = 0; k < 5; ++k)
+    s.add_particle({0, 0, 0.001, {0.005 * k, 0, 0.001 - 1e-6 * (k + 1)}, {0.01 * k, 0, 0}, {}});
+  return s;
+}
+
+}  // namespace
+
+TEST(Observers, WallContactsCarryTheForcesOfTheStep) {
+  engine::Simulation s = beads_on_floor();
+  for (int step = 0; step < 3; ++step) s.step();
+  const auto& p = s.particles();
+  std::vector<core::Vec3> f(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) f[i] = core::Vec3{0, 0, -9.81} * p.mass[i];
+  std::size_t contacts = 0;
+  s.for_each_wall_contact([&](const engine::WallContact& c) {
+    ++contacts;
+    EXPECT_EQ(c.wall, 0u);
+    EXPECT_EQ(c.primitive, 0u);
+    EXPECT_EQ(c.normal, (core::Vec3{0, 0, -1}));
+    EXPECT_NEAR(c.overlap, p.radius[c.i] - p.x[c.i].z, 1e-18);
+    EXPECT_GT(c.force.z, 0.0);
+    f[c.i] += c.force;
+  });
+  EXPECT_EQ(contacts, 5u);
+  EXPECT_EQ(contacts, s.contact_count());
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(f[i], p.f[i]) << "particle " << i;
+}
+
+TEST(Observers, WallContactsSurviveARemovalByTheirNewSlots) {
+  engine::Simulation s = beads_on_floor();
+  s.step();
+  const auto& p = s.particles();
+  std::vector<core::Vec3> by_id(p.size());
+  s.for_each_wall_contact([&](const engine::WallContact& c) { by_id[p.id[c.i]] = c.force; });
+  std::vector<char> flag(p.size(), 0);
+  flag[1] = flag[3] = 1;
+  s.remove_particles(flag);
+  std::vector<std::uint32_t> ids;
+  s.for_each_wall_contact([&](const engine::WallContact& c) {
+    ids.push_back(p.id[c.i]);
+    EXPECT_EQ(c.force, by_id[p.id[c.i]]);
+  });
+  EXPECT_EQ(ids, (std::vector<std::uint32_t>{0, 2, 4}));
+}

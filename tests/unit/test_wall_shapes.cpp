@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "talus/geometry/wall_shapes.hpp"
@@ -32,7 +35,7 @@ TEST(WallShapes, PlaneNearestPointsIsNearest) {
   const geometry::Plane p{{1.0, 2.0, 3.0}, core::normalized(Vec3{1.0, -1.0, 0.5})};
   const std::vector<Vec3> x = {{2.0, 2.0, 7.0}, {0.0, 2.0, 0.0}, {1.0, 2.0, 3.0}};
   std::vector<geometry::SurfacePoint> out(x.size(), {9.0, {9, 9, 9}, 9});
-  geometry::nearest_points(p, x, out.data());
+  geometry::nearest_points(p, x, nullptr, out.data());
   for (std::size_t q = 0; q < x.size(); ++q) {
     const geometry::SurfacePoint want = p.nearest(x[q]);
     EXPECT_EQ(out[q].distance, want.distance) << q;
@@ -127,4 +130,102 @@ TEST(WallShapes, ASphereOnACylindersAxisIsARadiusAway) {
   const geometry::SurfacePoint sp = half.nearest({0.2, 0.0, 0.0});
   EXPECT_NEAR(sp.distance, 0.02, 1e-15);
   expect_vec_near(sp.normal, {0.0, 0.0, 1.0}, 1e-15);
+}
+
+namespace {
+
+// The distance from x to segment [a, b].
+double segment_distance(const Vec3& x, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp(core::dot(x - a, ab) / core::norm2(ab), 0.0, 1.0);
+  return core::norm(x - (a + ab * t));
+}
+
+// The distance from x to triangle (a, b, c) another way: to its plane where x projects inside
+// it (all three edge tests agree with the normal), else to the nearest of its three edges.
+double triangle_distance(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = core::normalized(core::cross(b - a, c - a));
+  const double h = core::dot(x - a, n);
+  const Vec3 q = x - n * h;
+  const bool inside = core::dot(core::cross(b - a, q - a), n) >= 0.0 &&
+                      core::dot(core::cross(c - b, q - b), n) >= 0.0 &&
+                      core::dot(core::cross(a - c, q - c), n) >= 0.0;
+  if (inside) return std::fabs(h);
+  return std::min(
+      {segment_distance(x, a, b), segment_distance(x, b, c), segment_distance(x, c, a)});
+}
+
+}  // namespace
+
+TEST(WallShapes, TriangleNearestPointOnFaceEdgeAndCorner) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int t = 0; t < 50; ++t) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)}, c{u(rng), u(rng), u(rng)};
+    const geometry::TriangleMesh mesh = geometry::TriangleMesh::make({{a, b, c}});
+    for (int k = 0; k < 40; ++k) {
+      const Vec3 x{2.0 * u(rng), 2.0 * u(rng), 2.0 * u(rng)};
+      const geometry::SurfacePoint sp = mesh.nearest(x, 0);
+      EXPECT_NEAR(sp.distance, triangle_distance(x, a, b, c), 1e-12) << t << " " << k;
+      EXPECT_NEAR(core::norm(sp.normal), 1.0, 1e-12);
+      // The nearest point x - d n is on the triangle: its distance to it is zero.
+      EXPECT_NEAR(triangle_distance(x - sp.normal * sp.distance, a, b, c), 0.0, 1e-12);
+    }
+  }
+  // The regions by hand: the unit right triangle in z = 0.
+  const geometry::TriangleMesh m =
+      geometry::TriangleMesh::make({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}});
+  EXPECT_NEAR(m.nearest({0.2, 0.3, 0.5}, 0).distance, 0.5, 1e-15);             // face
+  expect_vec_near(m.nearest({0.2, 0.3, -0.5}, 0).normal, {0, 0, -1}, 1e-15);   // face, below
+  EXPECT_NEAR(m.nearest({0.5, -0.3, 0.4}, 0).distance, 0.5, 1e-15);            // edge y = 0
+  EXPECT_NEAR(m.nearest({1.0, 1.0, 0.0}, 0).distance, std::sqrt(0.5), 1e-15);  // hypotenuse
+  EXPECT_NEAR(m.nearest({-0.3, -0.4, 0.0}, 0).distance, 0.5, 1e-15);           // corner a
+  EXPECT_NEAR(m.nearest({1.3, -0.4, 0.0}, 0).distance, 0.5, 1e-15);            // corner b
+  const geometry::SurfacePoint on = m.nearest({0.2, 0.2, 0.0}, 0);             // on the face
+  EXPECT_EQ(on.distance, 0.0);
+  expect_vec_near(on.normal, {0, 0, 1}, 1e-15);
+}
+
+TEST(WallShapes, AMeshNamesEachFacetNearASphere) {
+  // Two facets meeting at a right angle along the x axis (a V-groove) and one far away.
+  const geometry::WallShape groove = geometry::TriangleMesh::make({
+      {{-1, 0, 0}, {1, 0, 0}, {0, -1, 1}},
+      {{-1, 0, 0}, {1, 0, 0}, {0, 1, 1}},
+      {{5, 5, 5}, {6, 5, 5}, {5, 6, 5}},
+  });
+  EXPECT_EQ(geometry::primitive_count(groove), 3u);
+  const double r = 0.1;
+  const Vec3 x{0.0, 0.0, r * std::sqrt(2.0)};  // resting in the groove, touching both sides
+  std::vector<geometry::SurfacePoint> near;
+  geometry::for_each_primitive_near(groove, x, r * 1.01,
+                                    [&](const geometry::SurfacePoint& sp) { near.push_back(sp); });
+  ASSERT_EQ(near.size(), 2u);
+  EXPECT_EQ(near[0].primitive, 0u);
+  EXPECT_EQ(near[1].primitive, 1u);
+  for (const auto& sp : near) EXPECT_NEAR(sp.distance, r, 1e-15);
+  expect_vec_near(near[0].normal, core::normalized(Vec3{0, 1, 1}), 1e-15);
+  expect_vec_near(near[1].normal, core::normalized(Vec3{0, -1, 1}), 1e-15);
+  // The whole surface's nearest point is one of the two; each facet's by its index.
+  EXPECT_LT(geometry::nearest(groove, x).primitive, 2u);
+  EXPECT_NEAR(geometry::nearest(groove, x).distance, r, 1e-15);
+  const std::vector<Vec3> xs{x, x};
+  const std::uint32_t prim[] = {1, 2};
+  std::vector<geometry::SurfacePoint> out(2);
+  geometry::nearest_points(groove, xs, prim, out.data());
+  EXPECT_EQ(out[0].primitive, 1u);
+  EXPECT_NEAR(out[1].distance, core::norm(Vec3{5, 5, 5} - x), 1e-12);
+}
+
+TEST(WallShapes, AMeshRefusesAFacetWithoutArea) {
+  auto refused = [](std::vector<geometry::Facet> f, const std::string& what) {
+    try {
+      geometry::TriangleMesh::make(std::move(f));
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), what);
+    }
+  };
+  refused({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}},
+          "facet 1 has no area");
+  refused({{{0, 0, 0}, {1, 0, NAN}, {0, 1, 0}}}, "facet 0 has a coordinate that is not finite");
 }

@@ -602,7 +602,14 @@ void nearest_of_looked(const state::ParticleStore& p, const neighbor::WallCandid
         std::partition_point(list + q0, list + looks,
                              [&](std::uint32_t e) { return cand.wall[e] == w; }) -
         list);
-    geometry::nearest_points(walls[w].shape, {share.at.data() + q0, q1 - q0},
+    // A wall of several primitives is told each candidate's.
+    const std::uint32_t* primitive = nullptr;
+    if (geometry::primitive_count(walls[w].shape) > 1) {
+      if (share.primitive.size() < looks) share.primitive.resize(looks);
+      for (std::size_t q = q0; q < q1; ++q) share.primitive[q] = cand.primitive[list[q]];
+      primitive = share.primitive.data() + q0;
+    }
+    geometry::nearest_points(walls[w].shape, {share.at.data() + q0, q1 - q0}, primitive,
                              share.nearest.data() + q0);
   }
 }
@@ -689,8 +696,8 @@ double wall_law_run(state::ParticleStore& p, const neighbor::WallCandidates& can
   for (std::size_t l = 0; l < m; ++l) {
     xi[e[l]] = {b.sx[l], b.sy[l], b.sz[l]};
     const Vec3 force{b.fx[l], b.fy[l], b.fz[l]}, torque{b.tx[l], b.ty[l], b.tz[l]};
+    buf.force[c0 + l] = force;
     if (on_team) {
-      buf.force[c0 + l] = force;
       buf.torque[c0 + l] = torque;
     } else {
       p.f[i[l]] += force;
@@ -729,6 +736,8 @@ ContactStats wall_loop(state::ParticleStore& p, const neighbor::WallCandidates& 
       });
   // The contacts in candidate order: one share's as they are, several joined.
   const bool joined = blocks > 1;
+  buf.joined = joined;
+  buf.have_contacts = true;
   if (joined) {
     buf.contacts.size = 0;
     for (std::size_t t = 0; t < blocks; ++t) buf.contacts.append(buf.shares[t].touching);
@@ -738,10 +747,8 @@ ContactStats wall_loop(state::ParticleStore& p, const neighbor::WallCandidates& 
 
   const std::size_t runs = (contacts + WallLanes<M>::kSize - 1) / WallLanes<M>::kSize;
   const bool on_team = core::worth_a_team(contacts, kParallelMin);
-  if (on_team) {
-    buf.force.resize(contacts);
-    buf.torque.resize(contacts);
-  }
+  if (buf.force.size() < contacts) buf.force.resize(contacts);
+  if (on_team) buf.torque.resize(contacts);
   const double max_ratio = core::max_over<double>(runs, on_team, [&](std::size_t r) {
     return wall_law_run<M>(p, cand, walls, table, xi, buf, dt, all, r, on_team);
   });
@@ -799,6 +806,28 @@ void PairBuffer::remove(std::span<const std::uint32_t> kept,
     state::ParticleStore::keep_slots(near_at, slot_after);
   else
     near_fresh = false;
+}
+
+void WallBuffer::remove(std::span<const std::uint32_t> kept,
+                        std::span<const std::uint32_t> slot_after) {
+  if (!kept.empty() && kept.back() >= clearance.size()) return reset(kept.size());
+  neighbor::keep_entries(clear_at, kept);
+  neighbor::keep_entries(clearance, kept);
+  if (!have_contacts) return;
+  // The contacts and `kept` are both in candidate order: one walk through the two.
+  WallContacts& c = joined ? contacts : shares[0].touching;
+  std::size_t left = 0, k = 0;
+  for (std::size_t q = 0; q < c.size; ++q) {
+    while (k < kept.size() && kept[k] < c.candidate[q]) ++k;
+    if (k == kept.size() || kept[k] != c.candidate[q]) continue;
+    c.candidate[left] = static_cast<std::uint32_t>(k);
+    c.particle[left] = slot_after[c.particle[q]];
+    c.overlap[left] = c.overlap[q];
+    c.normal[left] = c.normal[q];
+    force[left] = force[q];
+    ++left;
+  }
+  c.size = left;
 }
 
 ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& list,

@@ -156,6 +156,7 @@ struct alignas(64) WallShare {
   ScratchRow clear;
   std::vector<double> gap;  // per clear one
   std::vector<Vec3> at;
+  std::vector<std::uint32_t> primitive;  // of a wall of several
   std::vector<geometry::SurfacePoint> nearest;
   WallContacts touching;
 };
@@ -171,19 +172,33 @@ struct WallBuffer {
   std::vector<double> clearance;               // 0: look again at the next step
   std::vector<geometry::DistanceBound> bound;  // per wall
   WallContacts contacts;                       // of every share, when there are several
-  std::vector<Vec3> force, torque;             // per contact, when the law runs on a team
+  std::vector<Vec3> force;                     // per contact, on its particle
+  std::vector<Vec3> torque;                    // per contact, when the law runs on a team
   std::vector<WallShare> shares;               // per thread
+  // Where the last pass's contacts are: in `contacts` (joined from several shares) or in the
+  // first share's `touching`; none before a pass on the candidates as they are.
+  bool joined = false;
+  bool have_contacts = false;
   // For a freshly built candidate list of n: look at every candidate.
   void reset(std::size_t n) {
     clear_at.resize(n);
     clearance.assign(n, 0.0);
+    have_contacts = false;
   }
   // For the candidates left after the list lost some with their particles (WallCandidates::
-  // remove_particles' `kept`): each keeps where and by how much it was clear, as it did.
-  void remove(std::span<const std::uint32_t> kept) {
-    if (!kept.empty() && kept.back() >= clearance.size()) return reset(kept.size());
-    neighbor::keep_entries(clear_at, kept);
-    neighbor::keep_entries(clearance, kept);
+  // remove_particles' `kept`, `slot_after` each slot's new slot): each keeps where and by how
+  // much it was clear, and the last pass's contacts left keep their results, as they were,
+  // since nothing moved.
+  void remove(std::span<const std::uint32_t> kept, std::span<const std::uint32_t> slot_after);
+
+  // The last pass's contacts, in candidate order (as the candidates are numbered now):
+  // f(candidate, particle slot, unit normal towards the wall, overlap, force on the particle).
+  template <class F>
+  void for_each_contact(F&& f) const {
+    if (!have_contacts) return;
+    const WallContacts& c = joined ? contacts : shares[0].touching;
+    for (std::size_t k = 0; k < c.size; ++k)
+      f(c.candidate[k], c.particle[k], c.normal[k], c.overlap[k], force[k]);
   }
 };
 

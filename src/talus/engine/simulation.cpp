@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "talus/core/error.hpp"
@@ -19,7 +20,11 @@ Simulation::Simulation(contact::PairTable table, std::vector<geometry::Wall> wal
       walls_(std::move(walls)),
       wall_active_(walls_.size(), 1),
       settings_(settings),
-      shifts_(settings.box.shifts()) {}
+      shifts_(settings.box.shifts()) {
+  if (walls_.size() > std::numeric_limits<std::uint16_t>::max())
+    throw std::invalid_argument("more than 65535 walls");
+  neighbor::WallCandidates::first_primitive(walls_);  // throws if the keys cannot name them all
+}
 
 std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
   topology_changed_ = true;
@@ -35,6 +40,7 @@ const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector
     // contacts can have a spring: those are looked at, not every listed pair.
     history_.save_pairs(list_, particles_.id, pair_buffer_.contacts);
     pair_buffer_.contacts.clear();  // they name slots that are going
+    wall_buffer_.have_contacts = false;
     particles_.remove_flagged(flag);
     topology_changed_ = true;
     return slot_after_;
@@ -51,7 +57,7 @@ const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector
   pair_buffer_.remove(kept_, slot_after_);
   wall_cand_.remove_particles(slot_after_, kept_);
   history_.keep_walls(kept_);
-  wall_buffer_.remove(kept_);
+  wall_buffer_.remove(kept_, slot_after_);
   return slot_after_;
 }
 
@@ -277,7 +283,8 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
     const std::uint32_t i = wall_cand_.particle[e];
     const geometry::Wall& w = walls_[wall_cand_.wall[e]];
     const double r =
-        (p.radius[i] - geometry::nearest(w.shape, p.x[i]).distance) / (2.0 * p.radius[i]);
+        (p.radius[i] - geometry::nearest(w.shape, p.x[i], wall_cand_.primitive[e]).distance) /
+        (2.0 * p.radius[i]);
     if (r > worst) {
       worst = r;
       who = fmt::format("particle {} and wall '{}' at {}", p.id[i], w.name, where(p.x[i]));

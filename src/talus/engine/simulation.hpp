@@ -44,6 +44,19 @@ struct PairContact {
   Vec3 force;   // N
 };
 
+// A contact between a particle and a wall at the last step, as observers see it (the wall's
+// load, its force network): the particle's slot, the wall and the primitive of it touched,
+// the unit normal from the particle's centre towards the wall, the overlap and the force on
+// the particle (the wall gets -force).
+struct WallContact {
+  std::uint32_t i = 0;
+  std::uint32_t wall = 0;
+  std::uint32_t primitive = 0;
+  Vec3 normal;
+  double overlap = 0.0;  // m
+  Vec3 force;            // N
+};
+
 struct Settings {
   double time_step = 0.0;  // s
   Vec3 gravity;            // m/s^2
@@ -115,6 +128,16 @@ class Simulation {
       Vec3 d = particles_.x[j] - particles_.x[i];
       if (settings_.box.any()) d += shifts_[list_.image[k]];
       f(PairContact{i, j, d, force});
+    });
+  }
+
+  // f(WallContact) for every contact with a wall that the last step's forces came from, in
+  // candidate order (wall by wall; after a removal, the surviving ones by their new slots).
+  template <class F>
+  void for_each_wall_contact(F&& f) const {
+    wall_buffer_.for_each_contact([&](std::uint32_t e, std::uint32_t i, const Vec3& normal,
+                                      double overlap, const Vec3& force) {
+      f(WallContact{i, wall_cand_.wall[e], wall_cand_.primitive[e], normal, overlap, force});
     });
   }
 

@@ -5,8 +5,9 @@
 // from the surface towards x. A plane is one-sided (a half-space: distance is signed, so a
 // sphere that has passed through it is still pushed back); the bounded shapes are thin
 // two-sided sheets, exact up to their edges, where the nearest point is on the edge.
-// ChuteSurface (chute_surface.hpp) is the swept chute wall. A triangle mesh fits the same
-// interface, with the triangle index as the primitive.
+// ChuteSurface (chute_surface.hpp) is the swept chute wall. Each of these is one primitive
+// (0); a TriangleMesh (triangle_mesh.hpp) has one per facet, and a sphere may be near, and
+// touch, several of them, each its own contact.
 
 #include <algorithm>
 #include <cstdint>
@@ -16,19 +17,13 @@
 
 #include "talus/core/vec3.hpp"
 #include "talus/geometry/chute_surface.hpp"
+#include "talus/geometry/surface_point.hpp"
+#include "talus/geometry/triangle_mesh.hpp"
 
 namespace talus::geometry {
 
 using core::Vec3;
 
-struct SurfacePoint {
-  double distance = 0.0;  // from the surface to x, m (signed for a plane)
-  Vec3 normal;            // unit, from the surface towards x
-  std::uint32_t primitive = 0;
-};
-
-// The surface point for x given its closest point cp; `fallback` is the normal used when x
-// lies exactly on the surface.
 // A unit vector perpendicular to the unit vector a.
 inline Vec3 perpendicular(const Vec3& a) {
   // Crossed with the axis a is least along, so the cross product is far from zero.
@@ -37,13 +32,6 @@ inline Vec3 perpendicular(const Vec3& a) {
                  : ay <= az           ? Vec3{0.0, 1.0, 0.0}
                                       : Vec3{0.0, 0.0, 1.0};
   return core::normalized(core::cross(a, e));
-}
-
-inline SurfacePoint from_closest(const Vec3& x, const Vec3& cp, const Vec3& fallback) {
-  const Vec3 diff = x - cp;
-  const double dist = core::norm(diff);
-  if (dist > 0.0) return {dist, diff / dist, 0};
-  return {0.0, fallback, 0};
 }
 
 // Infinite plane through `point` with unit `normal`; the solid side is behind the normal.
@@ -116,20 +104,52 @@ struct Cylinder {
   }
 };
 
-using WallShape = std::variant<Plane, Rectangle, Cylinder, ChuteSurface>;
+using WallShape = std::variant<Plane, Rectangle, Cylinder, ChuteSurface, TriangleMesh>;
 
+// How many primitives the shape has: the key of a contact names one of them.
+inline std::uint32_t primitive_count(const WallShape& shape) {
+  if (const auto* mesh = std::get_if<TriangleMesh>(&shape)) return mesh->primitive_count();
+  return 1;
+}
+
+// The nearest point of the whole surface (the nearest of a mesh's facets).
 inline SurfacePoint nearest(const WallShape& shape, const Vec3& x) {
   return std::visit([&](const auto& s) { return s.nearest(x); }, shape);
 }
 
-// nearest(shape, x[q]) into out[q] for every q: one dispatch on the shape for all of them,
-// the chute's wall in a vector loop (ChuteSurface::nearest_points), a plane's without a copy.
-inline void nearest_points(const WallShape& shape, std::span<const Vec3> x, SurfacePoint* out) {
+// The nearest point of the shape's `primitive` (of the whole surface, for a shape of one).
+inline SurfacePoint nearest(const WallShape& shape, const Vec3& x, std::uint32_t primitive) {
+  if (const auto* mesh = std::get_if<TriangleMesh>(&shape)) return mesh->nearest(x, primitive);
+  return nearest(shape, x);
+}
+
+// f(point) for every primitive of the shape nearer x than `reach`, in primitive order.
+template <class F>
+void for_each_primitive_near(const WallShape& shape, const Vec3& x, double reach, F&& f) {
+  std::visit(
+      [&](const auto& s) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(s)>, TriangleMesh>) {
+          s.for_each_near(x, reach, f);
+        } else {
+          const SurfacePoint sp = s.nearest(x);
+          if (sp.distance < reach) f(sp);
+        }
+      },
+      shape);
+}
+
+// nearest(shape, x[q], primitive[q]) into out[q] for every q: one dispatch on the shape for all
+// of them, the chute's wall in a vector loop (ChuteSurface::nearest_points), a plane's without
+// a copy. `primitive` is read only for a shape of several.
+inline void nearest_points(const WallShape& shape, std::span<const Vec3> x,
+                           const std::uint32_t* primitive, SurfacePoint* out) {
   std::visit(
       [&](const auto& s) {
         using S = std::decay_t<decltype(s)>;
         if constexpr (std::is_same_v<S, ChuteSurface> || std::is_same_v<S, Plane>) {
           s.nearest_points(x, out);
+        } else if constexpr (std::is_same_v<S, TriangleMesh>) {
+          for (std::size_t q = 0; q < x.size(); ++q) out[q] = s.nearest(x[q], primitive[q]);
         } else {
           for (std::size_t q = 0; q < x.size(); ++q) out[q] = s.nearest(x[q]);
         }

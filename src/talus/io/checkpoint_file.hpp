@@ -19,7 +19,7 @@
 
 namespace talus::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 6;
+inline constexpr std::uint32_t kCheckpointVersion = 7;
 
 class CheckpointError : public std::runtime_error {
  public:

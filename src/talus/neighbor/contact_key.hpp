@@ -1,6 +1,6 @@
 #pragma once
 // The keys that name a contact across neighbour rebuilds, re-orderings and removals: stable
-// particle ids (and a wall and its primitive), never array slots. The lists make them; the
+// particle ids (and a wall's primitive), never array slots. The lists make them; the
 // contact history is stored and found by them.
 
 #include <algorithm>
@@ -16,11 +16,11 @@ inline std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
 inline double pair_orientation(std::uint32_t id_a, std::uint32_t id_b) {
   return id_a < id_b ? 1.0 : -1.0;
 }
-inline std::uint64_t wall_key(std::uint32_t wall, std::uint32_t primitive,
-                              std::uint32_t particle_id) {
-  // 16 bits of wall, 16 of primitive, 32 of particle id.
-  return (static_cast<std::uint64_t>(wall) << 48) |
-         (static_cast<std::uint64_t>(primitive & 0xffffu) << 32) | particle_id;
+// A wall contact's surface: its primitive numbered across all the walls of a simulation, the
+// primitives of wall 0 first, then those of wall 1, ... (WallCandidates::first_primitive),
+// so that 32 bits name any facet of any mesh.
+inline std::uint64_t wall_key(std::uint32_t surface, std::uint32_t particle_id) {
+  return (static_cast<std::uint64_t>(surface) << 32) | particle_id;
 }
 
 }  // namespace talus::neighbor

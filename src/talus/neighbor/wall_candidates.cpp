@@ -1,14 +1,32 @@
 #include "talus/neighbor/wall_candidates.hpp"
 
+#include <limits>
+#include <stdexcept>
+
 #include "talus/neighbor/contact_key.hpp"
 
 namespace talus::neighbor {
+
+std::vector<std::uint32_t> WallCandidates::first_primitive(
+    const std::vector<geometry::Wall>& walls) {
+  std::vector<std::uint32_t> first(walls.size());
+  std::uint64_t next = 0;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    first[w] = static_cast<std::uint32_t>(next);
+    next += geometry::primitive_count(walls[w].shape);
+    if (next > std::numeric_limits<std::uint32_t>::max())
+      throw std::invalid_argument("the walls have more than 2^32 - 1 primitives in all");
+  }
+  return first;
+}
 
 void WallCandidates::build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
                            const std::vector<char>& wall_active, double skin) {
   particle.clear();
   wall.clear();
+  primitive.clear();
   key.clear();
+  const std::vector<std::uint32_t> first = first_primitive(walls);
   at_build = p.x;
   drift.reset();
   ++builds;
@@ -23,12 +41,13 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
     if (!wall_active[w]) continue;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.is_fixed(i)) continue;
-      const geometry::SurfacePoint sp = geometry::nearest(walls[w].shape, p.x[i]);
-      if (sp.distance < p.radius[i] + skin) {
-        particle.push_back(static_cast<std::uint32_t>(i));
-        wall.push_back(static_cast<std::uint16_t>(w));
-        key.push_back(wall_key(static_cast<std::uint32_t>(w), sp.primitive, p.id[i]));
-      }
+      geometry::for_each_primitive_near(walls[w].shape, p.x[i], p.radius[i] + skin,
+                                        [&](const geometry::SurfacePoint& sp) {
+                                          particle.push_back(static_cast<std::uint32_t>(i));
+                                          wall.push_back(static_cast<std::uint16_t>(w));
+                                          primitive.push_back(sp.primitive);
+                                          key.push_back(wall_key(first[w] + sp.primitive, p.id[i]));
+                                        });
     }
   }
 }
@@ -42,12 +61,14 @@ void WallCandidates::remove_particles(std::span<const std::uint32_t> slot_after,
     if (i == state::ParticleStore::kRemoved) continue;
     particle[out] = i;
     wall[out] = wall[e];
+    primitive[out] = primitive[e];
     key[out] = key[e];
     kept.push_back(static_cast<std::uint32_t>(e));
     ++out;
   }
   particle.resize(out);
   wall.resize(out);
+  primitive.resize(out);
   key.resize(out);
   state::ParticleStore::keep_slots(at_build, slot_after);
 }

@@ -1,10 +1,10 @@
 #pragma once
-// Particle-wall candidate contacts: every (particle, wall) with the sphere's surface within
-// the skin of the wall. Removed walls are left out. The walls stay where they are, so the
-// candidates hold while every particle is within `reach` of where it was when they were found
-// (absolute displacement, unlike the pair list, which follows the flow): they are found again
-// at each rebuild of the pair list, and on their own in between when some particle has moved
-// that far.
+// Particle-wall candidate contacts: every (particle, wall, primitive) with the sphere's surface
+// within the skin of the primitive (the whole surface of an analytic wall, a facet of a mesh).
+// Removed walls are left out. The walls stay where they are, so the candidates hold while every
+// particle is within `reach` of where it was when they were found (absolute displacement, unlike
+// the pair list, which follows the flow): they are found again at each rebuild of the pair list,
+// and on their own in between when some particle has moved that far.
 
 #include <cstdint>
 #include <span>
@@ -16,14 +16,15 @@
 
 namespace talus::neighbor {
 
-// In wall order (all the candidates of wall 0, then those of wall 1, ...): the wall loop
-// finds each wall's run by bisection.
+// In wall order (all the candidates of wall 0, then those of wall 1, ...; within a wall by
+// particle slot, then primitive): the wall loop finds each wall's run by bisection.
 struct WallCandidates {
-  std::vector<std::uint32_t> particle;  // slot
-  std::vector<std::uint16_t> wall;      // index into the wall list
-  std::vector<std::uint64_t> key;       // contact-history key
-  std::vector<state::Vec3> at_build;    // per particle slot: where it was when they were found
-  DriftBound drift;                     // since then
+  std::vector<std::uint32_t> particle;   // slot
+  std::vector<std::uint16_t> wall;       // index into the wall list
+  std::vector<std::uint32_t> primitive;  // of its wall
+  std::vector<std::uint64_t> key;        // contact-history key (neighbor::wall_key)
+  std::vector<state::Vec3> at_build;     // per particle slot: where it was when they were found
+  DriftBound drift;                      // since then
   std::size_t builds = 0;
   // How far a particle may move from where it was at the build before the candidates must be
   // found again. Only the particle moves, not the wall: a sphere found farther than the skin
@@ -39,6 +40,9 @@ struct WallCandidates {
   }
 
   std::size_t size() const { return particle.size(); }
+  // Where each wall's primitives start in the numbering across all walls that the keys use;
+  // throws std::invalid_argument when they are more than 32 bits can number.
+  static std::vector<std::uint32_t> first_primitive(const std::vector<geometry::Wall>& walls);
   void build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
              const std::vector<char>& wall_active, double skin);
   // For particles removed (as VerletList::remove_particles): drops their candidates and

@@ -141,6 +141,19 @@ void find_rows(const RowSearch& s, std::size_t lo, std::size_t hi,
   }
 }
 
+// With fewer than 3 cells along a periodic axis a neighbour cell would be visited twice
+// through the period.
+void require_three_cells(const CellGrid& grid, const PeriodicBox& box, double reach) {
+  for (int g = 0; g < 3; ++g) {
+    const int a = grid.axis(g);
+    if (box.periodic[a] && grid.dim(g) < 3)
+      throw core::SimulationError(
+          fmt::format("the periodic box is {:.4g} m along axis {}, less than 3 cut-offs "
+                      "({:.4g} m each)",
+                      box.length(a), "xyz"[a], reach));
+  }
+}
+
 }  // namespace
 
 void VerletList::build(const state::ParticleStore& p, double skin, const PeriodicBox& box) {
@@ -164,15 +177,7 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   // at least one cut-off wide.
   const double reach = cutoff(p, skin);
   grid_.build(p, reach, box);
-  for (int g = 0; g < 3; ++g) {
-    // With fewer than 3 cells a neighbour cell would be visited twice through the period.
-    const int a = grid_.axis(g);
-    if (box.periodic[a] && grid_.dim(g) < 3)
-      throw core::SimulationError(
-          fmt::format("the periodic box is {:.4g} m along axis {}, less than 3 cut-offs "
-                      "({:.4g} m each)",
-                      box.length(a), "xyz"[a], reach));
-  }
+  require_three_cells(grid_, box, reach);
   const auto shifts = box.shifts();
   // Particles stored in cell order (Simulation re-orders them so before a build): then every
   // partner j > i lies in i's own cell or in a cell of higher index, and the cells of lower

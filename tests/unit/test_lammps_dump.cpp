@@ -120,9 +120,26 @@ TEST(LammpsDump, BadDumpsNameTheLine) {
   std::string no_radius = kDump;
   no_radius.replace(no_radius.find(" radius"), 7, "");
   fails(no_radius, "lack 'radius'");
-  std::string nan = kDump;
-  nan.replace(nan.find("0.5 0 -0.1"), 3, "nan");
-  fails(nan, "bad.dump:11: expected 13 numbers on the line");
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string t = kDump;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  fails(with("0.5 0 -0.1", "nan 0 -0.1"), "bad.dump:11: column 'vx' holds 'nan', not a finite");
+  fails(with("0.5 0 -0.1", "inf 0 -0.1"), "bad.dump:11: column 'vx' holds 'inf', not a finite");
+  fails(with("0.5 0 -0.1", "fast 0 -0.1"), "bad.dump:11: column 'vx' holds 'fast', not a number");
+  fails(with("0 3 0 0.001", "0 3 0"), "bad.dump:11: 12 values on the line, for the 13 ATOMS");
+  // The count, the ids and the types.
+  fails(with("ATOMS\n3\n", "ATOMS\n2\n"), "bad.dump:12: more atom lines than NUMBER OF ATOMS = 2");
+  fails(kDump + kDump, "bad.dump:13: a second snapshot");
+  fails(with("2 1 0.01", "1 1 0.01"), "bad.dump:11: id 1 again");
+  fails(with("2 1 0.01", "-2 1 0.01"), "bad.dump:11: id -2 is not an integer from 0");
+  fails(with("2 1 0.01", "2147483648 1 0.01"), "bad.dump:11: id 2147483648 is not an integer");
+  fails(with("2 1 0.01", "2.5 1 0.01"), "bad.dump:11: id 2.5 is not an integer");
+  fails(with("2 1 0.01", "2 0 0.01"), "bad.dump:11: type 0 is not an integer >= 1");
+  fails(with("ATOMS\n3\n", "ATOMS\n1000000000000\n"), "1000000000000 atoms: more than");
+  // A count far beyond the lines: the file's end, not a failed allocation.
+  fails(with("ATOMS\n3\n", "ATOMS\n2000000000\n"), "ends after 3 of 2000000000 atoms");
 }
 
 TEST(LammpsDump, UnmappedTypeIsAnInputError) {

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
+#include <unordered_set>
 
 #include "talus/core/error.hpp"
 #include "talus/io/input_file.hpp"
@@ -60,6 +62,30 @@ class LineReader {
   int number_ = 0;
 };
 
+// Particle ids are 32-bit in Talus, and the sign bit is kept clear.
+constexpr double kMaxId = 2147483647.0;
+
+// The numbers of an ATOMS line into vals, one per column, each a finite number: a word, a
+// NaN or an infinity is named with its column.
+void read_row(LineReader& in, const std::string& line, const std::vector<std::string>& cols,
+              std::vector<double>& vals) {
+  std::istringstream row(line);
+  std::string word;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    if (!(row >> word))
+      in.fail(fmt::format("{} values on the line, for the {} ATOMS columns", c, cols.size()));
+    const char* begin = word.c_str();
+    char* end = nullptr;
+    vals[c] = std::strtod(begin, &end);
+    if (end == begin || *end != '\0')
+      in.fail(fmt::format("column '{}' holds '{}', not a number", cols[c], word));
+    if (!std::isfinite(vals[c]))
+      in.fail(fmt::format("column '{}' holds '{}', not a finite number", cols[c], word));
+  }
+  if (row >> word)
+    in.fail(fmt::format("more values on the line than the {} ATOMS columns", cols.size()));
+}
+
 }  // namespace
 
 Dump read_lammps_dump(const std::string& path) {
@@ -72,6 +98,8 @@ Dump read_lammps_dump(const std::string& path) {
   std::int64_t n = 0;
   if (!in.next(line) || !(std::istringstream(line) >> n) || n < 0)
     in.fail("expected the number of atoms");
+  if (n > static_cast<std::int64_t>(kMaxId) + 1)
+    in.fail(fmt::format("{} atoms: more than Talus numbers (2^31)", n));
   std::istringstream flags(in.expect("ITEM: BOX BOUNDS"));
   for (int a = 0; a < 3; ++a) {
     std::string f;
@@ -95,17 +123,21 @@ Dump read_lammps_dump(const std::string& path) {
   const int cv[3] = {col("vx"), col("vy"), col("vz")};
   const int cw[3] = {col("omegax"), col("omegay"), col("omegaz")};
   std::vector<double> vals(cols.size());
-  d.atoms.reserve(static_cast<std::size_t>(n));
+  // Room for the atoms as they come, not for what the header claims: a damaged count must
+  // not allocate terabytes before the file runs out.
+  d.atoms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(n, 1 << 16)));
+  std::unordered_set<std::int64_t> ids;
   for (std::int64_t k = 0; k < n; ++k) {
     if (!in.next(line)) in.fail(fmt::format("the file ends after {} of {} atoms", k, n));
-    std::istringstream row(line);
-    for (double& v : vals) {
-      if (!(row >> v)) in.fail(fmt::format("expected {} numbers on the line", cols.size()));
-    }
-    if (!std::all_of(vals.begin(), vals.end(), [](double v) { return std::isfinite(v); }))
-      in.fail("a value is not finite");
+    read_row(in, line, cols, vals);
     DumpAtom a;
-    a.id = static_cast<std::int64_t>(vals[cid]);
+    const double id = vals[cid];
+    if (!(id >= 0.0 && id <= kMaxId) || id != std::floor(id))
+      in.fail(fmt::format("id {} is not an integer from 0 to 2^31 - 1", vals[cid]));
+    a.id = static_cast<std::int64_t>(id);
+    if (!ids.insert(a.id).second) in.fail(fmt::format("id {} again", a.id));
+    if (!(vals[ctype] >= 1.0 && vals[ctype] <= kMaxId) || vals[ctype] != std::floor(vals[ctype]))
+      in.fail(fmt::format("type {} is not an integer >= 1", vals[ctype]));
     a.type = static_cast<int>(vals[ctype]);
     a.radius = vals[cr];
     if (!(a.radius > 0.0)) in.fail("the radius must be > 0");
@@ -115,6 +147,16 @@ Dump read_lammps_dump(const std::string& path) {
       if (cw[c] >= 0) a.w[c] = vals[cw[c]];
     }
     d.atoms.push_back(a);
+  }
+  // Nothing may follow but blank lines: more atom lines mean a wrong count, another ITEM a
+  // second snapshot, and either would be read silently as something it is not.
+  while (in.next(line)) {
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    if (line.rfind("ITEM:", 0) == 0)
+      in.fail(
+          "a second snapshot: the file must hold only the state to start from (keep one "
+          "snapshot, e.g. LAMMPS' write_dump)");
+    in.fail(fmt::format("more atom lines than NUMBER OF ATOMS = {}", n));
   }
   return d;
 }

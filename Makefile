@@ -20,11 +20,11 @@ build: deps build/release/CMakeCache.txt
 	cmake --build --preset release -j $(JOBS)
 
 demo: build
-	$(TALUS) run examples/paper-chute.toml --out out/demo
+	$(TALUS) run examples/paper-chute.toml --out out/demo --overwrite
 
 # Five beads dropped on a plane: the contact law at a glance (bounce heights and restitution).
 demo-drop: build
-	$(TALUS) run examples/drop.toml --out out/demo-drop
+	$(TALUS) run examples/drop.toml --out out/demo-drop --overwrite
 	$(PY) tools/bounces.py out/demo-drop/trajectory.csv --particle 0 --radius 0.0015 --restitution 0.9
 
 test: build

@@ -7,13 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "talus/chute/chute_output.hpp"
 #include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
 #include "talus/core/stop_signal.hpp"
 #include "talus/core/version.hpp"
 #include "talus/run/check_report.hpp"
-#include "talus/run/run_case.hpp"
+#include "talus/run/run_command.hpp"
 #include "talus/sweep/sweep.hpp"
 
 namespace {
@@ -23,45 +22,6 @@ constexpr const char* kDescription =
     "spring-dashpot (hooke) contacts.\n"
     "Case files are TOML in SI units; see README.md and examples/.";
 
-int run(const std::string& case_file, std::string out, const std::string& resume,
-        const std::vector<std::string>& sets, int threads, bool quiet, bool figures) {
-  if (!resume.empty()) {
-    if (!out.empty() && std::filesystem::path(out) != std::filesystem::path(resume))
-      throw talus::core::InputError(
-          "--resume", 0, "--resume DIR writes into DIR: leave --out out or give the same");
-    out = resume;
-  }
-  const talus::config::Case c = talus::config::load_case(case_file, sets);
-  for (const std::string& w : c.warnings) fmt::print(stderr, "warning: {}\n", w);
-  talus::run::RunOptions opt;
-  opt.out_dir = out.empty() ? std::filesystem::path("out") / std::filesystem::path(case_file).stem()
-                            : std::filesystem::path(out);
-  opt.threads = threads;
-  opt.progress = !quiet && isatty(fileno(stderr));
-  opt.figures = figures;
-  opt.resume = !resume.empty();
-  const talus::run::CaseResult r = talus::run::run_case(c, opt);
-  if (!quiet) {
-    if (c.chute) fmt::print("{}\n", talus::chute::chute_report(r.summary));
-    if (!r.figures.empty()) fmt::print("{}\n", r.figures);
-    fmt::print(
-        "{}: {} steps to t = {:.6g} s in {:.3g} s wall time, {:.3g} particle-steps/s "
-        "({} threads)\nresults in {}\n",
-        case_file, r.run.steps, r.summary["simulated_time"].value_or(0.0), r.run.wall_time,
-        r.run.particle_steps_per_second(), r.summary["threads"].value_or(0), opt.out_dir.string());
-  }
-  if (!r.resumed_from.empty() && !quiet) fmt::print("resumed from {}\n", r.resumed_from);
-  if (r.interrupted) {
-    fmt::print(stderr,
-               "stopped by signal {}: partial results in {} (summary.json status \"interrupted\"); "
-               "go on with: talus run {} --resume {}\n",
-               talus::core::stop_signal().load(), opt.out_dir.string(), case_file,
-               opt.out_dir.string());
-    return talus::core::kExitInterrupted;
-  }
-  return 0;
-}
-
 // Every option of every subcommand.
 struct Options {
   std::string case_file, out, resume;
@@ -69,7 +29,9 @@ struct Options {
   int threads = 1;
   bool quiet = false;
   bool no_figures = false;
+  bool overwrite = false;
   int jobs = 0;
+  int sweep_threads = 0;
   bool dry = false;
 };
 
@@ -89,6 +51,9 @@ CLI::App* add_run(CLI::App& app, Options& o) {
                   "Go on from the newest usable checkpoint of an earlier run of this case\n"
                   "into DIR (stopped by a signal, killed, or crashed); writes into DIR")
       ->check(CLI::ExistingDirectory);
+  cmd->add_flag("--overwrite", o.overwrite,
+                "Replace the results of an earlier run in the output folder (Talus' own files\n"
+                "only; without it a fresh run into a folder holding results is refused)");
   cmd->add_flag("--quiet,-q", o.quiet, "No progress line and no closing message");
   cmd->add_flag("--no-figures", o.no_figures, "Do not draw the chute figures (PNG)");
   cmd->footer(
@@ -97,15 +62,20 @@ CLI::App* add_run(CLI::App& app, Options& o) {
       "when [output.vtk] is set. A chute case ([chute]) also writes bins.csv, exit.csv,\n"
       "discharge.csv, monitor_K.csv, chute.vtp and the figures bins.png, monitors.png and\n"
       "discharge.png, and prints the bin table and the segregation intensity S.\n"
+      "A fresh run into a folder that holds an earlier run's results is refused unless\n"
+      "--overwrite is given; two runs into one folder at once are refused (exit 2).\n"
       "Checkpoints of the whole state go to OUT/checkpoint/ every [checkpoint] every_wall\n"
-      "seconds of wall time (default 600) or every simulated seconds, and when a signal stops\n"
-      "the run; the newest `keep` (default 2) are kept. --resume OUT continues a stopped or\n"
-      "killed run and gives the same results, bit for bit, as a run never stopped.\n"
+      "seconds of wall time (default 600) or every simulated seconds, when a signal stops\n"
+      "the run, and at its end (at_end = false: not); the newest `keep` (default 2) are kept.\n"
+      "--resume OUT continues a stopped or killed run, with the --set options it was started\n"
+      "with (and any given now on top), and gives the same results, bit for bit, as a run\n"
+      "never stopped; a finished run goes on to a later --set simulation.end_time.\n"
       "SIGINT or SIGTERM stops the run cleanly after the current step, with a checkpoint and\n"
       "partial results (summary.json status \"interrupted\").\n"
       "A step that fails (non-finite values, an overlap beyond simulation.max_overlap) writes\n"
       "its state to OUT/checkpoint/failed.tck and failed.vtp (for ParaView).\n"
-      "Exit status: 0 success, 2 invalid input, 3 run failed, 4 stopped by a signal.");
+      "Exit status: 0 success, 2 invalid input (or the folder in use), 3 run failed (a step,\n"
+      "or a file the disk would not take), 4 stopped by a signal.");
   return cmd;
 }
 
@@ -126,7 +96,12 @@ CLI::App* add_sweep(CLI::App& app, Options& o) {
       app.add_subcommand("sweep", "Run a parameter study: a base case over axes of values");
   cmd->add_option("sweep", o.case_file, "Sweep file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out,-o", o.out, "Output folder (default: out/<sweep name>)");
-  cmd->add_option("--jobs,-j", o.jobs, "Runs at a time (default: one per core)")
+  cmd->add_option("--jobs,-j", o.jobs,
+                  "Runs at a time (default: one per core this process may use, as taskset or\n"
+                  "a container's CPU set allows)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o.sweep_threads,
+                  "OpenMP threads per run (default: the usable cores over --jobs, at least 1)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet,-q", o.quiet, "No progress line");
   cmd->add_flag("--dry-run", o.dry, "Check every run's case and list the runs; run none");
@@ -136,9 +111,11 @@ CLI::App* add_sweep(CLI::App& app, Options& o) {
       "  [[axes]]  key = \"fill.fraction\"  values = [0.2, 0.4]  (or from, to, step; labels = "
       "[...])\n"
       "Every run is a separate `talus run` into DIR/runs/pNNN_rR; started again, a sweep skips\n"
-      "the runs that finished and redoes the others. Writes sweep.csv, sweep_points.csv (mean\n"
-      "and standard error per point), report.md and the figures (PNG and SVG).\n"
-      "SIGINT or SIGTERM stops it cleanly (running runs stop too and are redone on resume).\n"
+      "the runs that finished, goes on with those stopped from their checkpoints and redoes\n"
+      "the others. Writes sweep.csv, sweep_points.csv (mean and standard error per point),\n"
+      "report.md and the figures (PNG and SVG).\n"
+      "SIGINT or SIGTERM stops it cleanly: the running runs stop with a checkpoint\n"
+      "(\"interrupted\") and go on from it when the same command is run again.\n"
       "Exit status: 0 all runs finished, 1 some failed, 2 invalid input, 4 stopped by a signal.");
   return cmd;
 }
@@ -156,6 +133,7 @@ int sweep(const Options& o) {
   talus::sweep::SweepOptions s;
   s.out_dir = o.out;
   s.jobs = o.jobs;
+  s.threads = o.sweep_threads;
   s.progress = !o.quiet && isatty(fileno(stderr));
   s.talus = std::filesystem::read_symlink("/proc/self/exe");
   return talus::sweep::sweep_command(o.case_file, s);
@@ -195,7 +173,8 @@ int main(int argc, char** argv) {
 
   try {
     if (run_cmd->parsed())
-      return run(o.case_file, o.out, o.resume, o.sets, o.threads, o.quiet, !o.no_figures);
+      return talus::run::run_command(
+          {o.case_file, o.out, o.resume, o.sets, o.threads, o.quiet, !o.no_figures, o.overwrite});
     if (sweep_cmd->parsed()) return sweep(o);
     if (plot_cmd->parsed()) return plot(o);
     if (check_cmd->parsed()) {

@@ -1,4 +1,6 @@
 add_library(talus_lib STATIC
+  # core
+  talus/core/child_process.cpp
   # state
   talus/state/particle_store.cpp
   # geometry
@@ -8,6 +10,7 @@ add_library(talus_lib STATIC
   talus/geometry/cross_section.cpp
   # io
   talus/io/atomic_file.cpp
+  talus/io/folder_lock.cpp
   talus/io/checkpoint_file.cpp
   talus/io/lammps_dump.cpp
   talus/io/toml_reader.cpp
@@ -49,7 +52,9 @@ add_library(talus_lib STATIC
   talus/run/check_report.cpp
   talus/run/checkpointer.cpp
   talus/run/figures.cpp
+  talus/run/results_folder.cpp
   talus/run/run_case.cpp
+  talus/run/run_command.cpp
   talus/run/summary.cpp
   # sweep
   talus/sweep/sweep.cpp

@@ -54,6 +54,9 @@ add_test(NAME cli.bad_input_exit_codes
 add_test(NAME cli.bad_inputs_refused
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_bad_inputs.py ${TALUS_BIN}
           ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+add_test(NAME cli.output_folder_and_disk_faults
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_output_folder.py ${TALUS_BIN}
+          ${CMAKE_CURRENT_BINARY_DIR}/output_folder)
 add_test(NAME cli.tiny_chute_end_to_end
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_chute_run.py ${TALUS_BIN}
           ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-chute.toml ${CMAKE_CURRENT_BINARY_DIR}/tiny_chute)
@@ -77,5 +80,6 @@ add_test(NAME style.clang_format
   COMMAND make -s -C ${PROJECT_SOURCE_DIR} format-check)
 # ctest runs tests side by side: one OpenMP thread each keeps the cores from being oversubscribed.
 set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes cli.tiny_chute_end_to_end
+  cli.output_folder_and_disk_faults
   cli.sweep_resume_and_failure cli.plot_synthetic_sweep cli.signals_stop_cleanly
   cli.checkpoint_resume cli.bad_inputs_refused PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -8,6 +8,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 
@@ -61,6 +62,7 @@ def check_accounting(summary):
 
 def main():
     talus, case, out = sys.argv[1:4]
+    shutil.rmtree(out, ignore_errors=True)  # a run is refused a folder with another's results
 
     # 1. The case as written: semicircle, f = 0.4, layers.
     a = os.path.join(out, "semicircle")

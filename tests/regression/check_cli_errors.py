@@ -3,6 +3,7 @@
 line, before any output is written; --help answers; a good run exits 0."""
 
 import os
+import shutil
 import subprocess
 import sys
 
@@ -18,7 +19,8 @@ def run(talus, *args):
 
 def main():
     talus, work = sys.argv[1:3]
-    os.makedirs(work, exist_ok=True)
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
     good = os.path.join(work, "good.toml")
     with open(good, "w") as f:
         f.write(GOOD)

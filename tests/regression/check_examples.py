@@ -4,6 +4,7 @@
 import glob
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -11,6 +12,7 @@ import tomllib
 
 def main():
     talus, examples, out = sys.argv[1:4]
+    shutil.rmtree(out, ignore_errors=True)  # a run is refused a folder with another's results
     cases = sorted(glob.glob(os.path.join(examples, "**", "*.toml"), recursive=True))
     assert cases, f"no examples in {examples}"
     sweeps = [c for c in cases if os.sep + "sweeps" + os.sep in c]

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """SIGINT and SIGTERM stop a run and a sweep cleanly: exit status 4, partial results written
-and marked, and a stopped sweep resumes to completion, the stopped run from its checkpoint."""
+and marked, and a stopped sweep resumes to completion, the stopped run from its checkpoint. A
+run killed while it draws its figures leaves no plotting script behind."""
 
 import csv
 import json
@@ -22,10 +23,46 @@ def wait_for(path, proc, limit=120):
     assert os.path.exists(path), path
 
 
+def alive(pid):
+    """Whether the process runs (a zombie, dead but not yet reaped, does not)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def plotter_dies_with_its_run(talus, work):
+    """SIGKILL of a run while its figures are drawn takes the plotting script with it."""
+    tools = os.path.join(work, "tools")
+    os.makedirs(tools)
+    mark = os.path.join(work, "plotter.pid")
+    with open(os.path.join(tools, "plot_chute.py"), "w") as f:
+        f.write(f"import os, time\nopen({mark!r}, 'w').write(str(os.getpid()))\ntime.sleep(120)\n")
+    env = dict(os.environ, TALUS_TOOLS_DIR=tools)
+    p = subprocess.Popen([talus, "run", TINY, "--out", os.path.join(work, "plotted"), "--quiet",
+                          "--set", "simulation.end_time=0.002"], env=env,
+                         stderr=subprocess.DEVNULL)
+    wait_for(mark, p)
+    deadline = time.time() + 10
+    while not open(mark).read() and time.time() < deadline:
+        time.sleep(0.02)
+    plotter = int(open(mark).read())
+    assert alive(plotter)
+    p.kill()
+    p.wait()
+    deadline = time.time() + 10
+    while alive(plotter) and time.time() < deadline:
+        time.sleep(0.05)
+    assert not alive(plotter), f"the plotter {plotter} outlived its killed run"
+    print("signals: a run killed while drawing takes its plotter with it")
+
+
 def main():
     talus, work = sys.argv[1:3]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
+    plotter_dies_with_its_run(talus, work)
 
     # A run stopped by SIGINT while it settles.
     out = os.path.join(work, "run")
@@ -55,10 +92,12 @@ def main():
     p.send_signal(signal.SIGTERM)
     stdout, _ = p.communicate(timeout=60)
     assert p.returncode == 4, (p.returncode, stdout)
-    assert "resume" in stdout, stdout
+    # The stopped run is interrupted, not failed, and one command goes on.
+    assert "0 failed, 1 interrupted" in stdout and "failed:" not in stdout, stdout
+    assert f"go on with: talus sweep {sweep} --out {out}" in stdout, stdout
     with open(os.path.join(out, "sweep.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
-    assert rows[0]["status"] == "done", rows
+    assert [r["status"] for r in rows] == ["done", "interrupted", "not run"], rows
     r = subprocess.run([talus, "sweep", sweep, "--out", out, "--quiet"], capture_output=True, text=True)
     assert r.returncode == 0, (r.stdout, r.stderr)
     with open(os.path.join(out, "sweep.csv"), newline="") as f:

@@ -4,6 +4,7 @@ again redoes nothing that finished and leaves nothing missing; a run with a bad 
 alone, reported with its error, and the sweep exits non-zero; sweep.csv has its columns."""
 
 import csv
+import json
 import os
 import shutil
 import signal
@@ -99,6 +100,19 @@ def main():
     assert "(0, 1]" in table[1]["error"], table[1]
     assert "p001_r0" in open(os.path.join(out2, "report.md")).read()
     print("sweep: resume, failure and tables ok")
+
+    # Threads per run: the CPUs the sweep may use (one, as `taskset -c 0` gives), or --threads.
+    short = os.path.join(work, "short.toml")
+    write(short, f'base = "{TINY}"\n[[axes]]\nkey = "fill.fraction"\nvalues = [0.2]\n')
+    for extra, threads in (([], 1), (["--threads", "2"], 2)):
+        out3 = os.path.join(work, f"threads_{threads}")
+        r = subprocess.run([talus, "sweep", short, "--out", out3, "--quiet", *extra],
+                           capture_output=True, text=True, preexec_fn=lambda: os.sched_setaffinity(0, {0}))
+        assert r.returncode == 0, (r.stdout, r.stderr)
+        assert f"1 at a time with {threads} thread(s) each" in r.stdout, r.stdout
+        with open(os.path.join(out3, "runs", "p000_r0", "summary.json")) as f:
+            assert json.load(f)["threads"] == threads
+    print("sweep: runs take the CPUs the sweep may use, or --threads")
 
 
 if __name__ == "__main__":

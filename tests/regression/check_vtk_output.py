@@ -4,6 +4,7 @@ the particle count and the point-data fields must be there with the right shapes
 .pvd index must list every snapshot."""
 
 import os
+import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -14,6 +15,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 
 def main():
     talus, case, out = sys.argv[1:4]
+    shutil.rmtree(out, ignore_errors=True)  # a run is refused a folder with another's results
     subprocess.run([talus, "run", case, "--out", out, "--quiet",
                     "--set", "simulation.end_time=0.01", "--set", "output.vtk.every=200"],
                    check=True)

@@ -418,6 +418,7 @@ void read_checkpoint(io::TableReader& ck, engine::CheckpointSpec& spec) {
   spec.every = ck.number_or("every", spec.every);
   spec.every_wall = ck.number_or("every_wall", spec.every_wall);
   spec.keep = static_cast<int>(ck.integer_or("keep", spec.keep));
+  spec.at_end = ck.boolean_or("at_end", spec.at_end);
   if (!(spec.every >= 0.0))
     ck.fail("every", fmt::format("must be >= 0 s of simulated time (0: none), got {}", spec.every));
   if (!(spec.every_wall >= 0.0))

@@ -21,6 +21,7 @@ struct CheckpointSpec {
   double every = 0.0;         // simulated s between checkpoints; 0: none by simulated time
   double every_wall = 600.0;  // wall-clock s between checkpoints; 0: none by wall time
   int keep = 2;               // newest checkpoints kept
+  bool at_end = true;         // one when the run has finished, to go on from later
 };
 
 class Checkpoints {
@@ -35,6 +36,8 @@ class Checkpoints {
   virtual bool due(const Simulation& sim) = 0;
   // Writes a checkpoint of the state now; returns its file.
   virtual std::filesystem::path write(const Simulation& sim, const RunResult& so_far) = 0;
+  // At the end of the run's last phase: one to go on from later, where wanted.
+  virtual void write_at_end(const Simulation& sim, const RunResult& so_far) = 0;
   // After a failed step: the state as it failed, kept apart from the resumable checkpoints.
   // Returns what was written, for the message.
   virtual std::string write_failure(const Simulation& sim, const RunResult& so_far) = 0;

@@ -54,6 +54,9 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
   }
   if (loop.finish_observers) {
     ScopedPhase timer(sim.phase_times(), Phase::kObservers);
+    // The state the run ended in, before the observers close their files: a later run can go
+    // on from it to a later end time.
+    if (loop.checkpoint && !r.interrupted) loop.checkpoint->write_at_end(sim, so_far());
     for (Observer* o : loop.observers) o->finish(sim);
   }
   so_far();

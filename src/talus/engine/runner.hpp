@@ -34,7 +34,8 @@ struct Loop {
   std::span<Observer* const> observers;
   // Checked after each step; true ends the run early.
   std::function<bool(const Simulation&)> done;
-  // Observers' finish() is called at the end (false for a phase followed by another).
+  // Observers' finish() is called at the end, after a last checkpoint (false for a phase
+  // followed by another).
   bool finish_observers = true;
   // Writes checkpoints when due and when a signal stops the run (none when null).
   Checkpoints* checkpoint = nullptr;

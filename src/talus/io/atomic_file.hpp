@@ -1,24 +1,47 @@
 #pragma once
 // Results files appear complete or not at all: they are written beside their final name and
-// renamed into place when complete.
+// renamed into place when complete. Writes go straight to a file descriptor through a buffer of
+// our own, so that a failed one keeps the system's reason (No space left on device, File too
+// large) for the error.
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <memory>
+#include <ostream>
+#include <streambuf>
 #include <string>
 
 namespace talus::io {
+
+// An output buffer onto a file descriptor; the first failed write's errno is kept.
+class FdBuffer : public std::streambuf {
+ public:
+  explicit FdBuffer(int fd);
+  int error() const { return error_; }
+
+ protected:
+  int_type overflow(int_type c) override;
+  int sync() override;
+
+ private:
+  bool drain();
+  int fd_;
+  int error_ = 0;
+  char data_[1 << 16];
+};
 
 class AtomicFile {
  public:
   // open = false leaves the file alone until resume_at (a run resumed from a checkpoint).
   explicit AtomicFile(std::filesystem::path path, bool open = true);
-  ~AtomicFile();  // an uncommitted file is removed
+  // An uncommitted file is removed, unless a checkpoint holds a length of it (flush_position,
+  // resume_at): then its part file stays for a resumed run to continue.
+  ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  std::ofstream& stream() { return out_; }
-  // Flushes, closes and renames into place; throws when the write failed.
+  std::ostream& stream() { return out_; }
+  // Flushes, closes and renames into place; throws WriteError when the write failed.
   void commit();
 
   // Flushes and returns the length written so far (for a checkpoint).
@@ -29,11 +52,18 @@ class AtomicFile {
   void resume_at(std::uint64_t length);
 
  private:
+  void open_part(int flags);
+  void flush_or_throw();
+  void close_fd();
+
   std::filesystem::path path_;
   std::filesystem::path part_;
-  std::ofstream out_;
+  int fd_ = -1;
+  std::unique_ptr<FdBuffer> buffer_;
+  std::ostream out_{nullptr};
+  bool opened_ = false;  // by this object: it is this object's to remove
   bool committed_ = false;
-  bool opened_ = false;
+  bool resumable_ = false;
 };
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "talus/core/archive.hpp"
+#include "talus/io/write_error.hpp"
 
 namespace talus::io {
 
@@ -35,9 +36,7 @@ void write_all(int fd, const std::string& bytes, const std::filesystem::path& fi
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0)
-      throw CheckpointError(
-          fmt::format("writing {} failed: {}", file.string(), std::strerror(errno)));
+    if (n < 0) throw write_failed(file);
     done += static_cast<std::size_t>(n);
   }
 }
@@ -112,14 +111,15 @@ std::filesystem::path write_checkpoint(const std::filesystem::path& dir, std::ui
   const auto file = dir / fmt::format("ckpt-{:012d}.tck", step);
   const auto part = std::filesystem::path(file.string() + ".part");
   const int fd = ::open(part.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw CheckpointError(fmt::format("cannot write {}: {}", part.string(), std::strerror(errno)));
+  if (fd < 0) throw write_failed(part);
+  // A write that fails leaves no part file behind, and the checkpoints before it as they were.
   try {
     write_all(fd, encode_checkpoint(step, fingerprint, state), part);
-    if (::fsync(fd) != 0)
-      throw CheckpointError(fmt::format("fsync {}: {}", part.string(), std::strerror(errno)));
+    if (::fsync(fd) != 0) throw write_failed(part);
   } catch (...) {
     ::close(fd);
+    std::error_code ec;
+    std::filesystem::remove(part, ec);
     throw;
   }
   ::close(fd);

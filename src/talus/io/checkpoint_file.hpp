@@ -33,7 +33,9 @@ struct Checkpoint {
   std::string state;
 };
 
-// Writes dir/ckpt-<step>.tck atomically and removes all but the newest `keep` there.
+// Writes dir/ckpt-<step>.tck atomically and removes all but the newest `keep` there. Throws
+// WriteError (io/write_error.hpp) when the disk refuses it, leaving no part file and the
+// checkpoints there untouched.
 std::filesystem::path write_checkpoint(const std::filesystem::path& dir, std::uint64_t step,
                                        const std::string& fingerprint, const std::string& state,
                                        int keep);

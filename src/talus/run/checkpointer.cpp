@@ -46,6 +46,10 @@ std::filesystem::path Checkpointer::write(const engine::Simulation& sim,
   return last_;
 }
 
+void Checkpointer::write_at_end(const engine::Simulation& sim, const engine::RunResult& so_far) {
+  if (spec_.at_end) write(sim, so_far);
+}
+
 std::string Checkpointer::write_failure(const engine::Simulation& sim,
                                         const engine::RunResult& so_far) {
   core::ArchiveWriter a;

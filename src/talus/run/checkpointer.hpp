@@ -23,6 +23,8 @@ class Checkpointer : public engine::Checkpoints {
   // Writes a checkpoint of the state now; returns its file.
   std::filesystem::path write(const engine::Simulation& sim,
                               const engine::RunResult& so_far) override;
+  // As write, unless the case's [checkpoint] at_end is false.
+  void write_at_end(const engine::Simulation& sim, const engine::RunResult& so_far) override;
   // After a failed step: the state as it failed (failed.tck, which --resume never picks) and
   // its particles for ParaView (failed.vtp). Returns what was written, for the message.
   std::string write_failure(const engine::Simulation& sim,

@@ -1,13 +1,12 @@
 #include "talus/run/figures.hpp"
 
 #include <fmt/format.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
+#include <cerrno>
 #include <cstdlib>
-#include <vector>
 
-extern char** environ;
+#include "talus/core/child_process.hpp"
 
 namespace talus::run {
 
@@ -22,15 +21,12 @@ std::string draw_figures(const std::string& script_name, const std::filesystem::
   if (!std::filesystem::exists(python)) return "figures skipped: /usr/bin/python3 is not installed";
   if (!std::filesystem::exists(script))
     return fmt::format("figures skipped: {} not found", script.string());
-  std::vector<std::string> args = {python.string(), script.string(), out_dir.string()};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
-    return "figures skipped: could not start python3";
+  // A child that dies with the run: a run killed while it draws leaves no plotter behind.
+  const pid_t pid = core::start_child({python.string(), script.string(), out_dir.string()});
+  if (pid < 0) return "figures skipped: could not start python3";
   int status = 0;
-  waitpid(pid, &status, 0);
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
     return fmt::format("figures in {}", out_dir.string());
   if (WIFEXITED(status) && WEXITSTATUS(status) == 3)

@@ -13,6 +13,7 @@
 #include "talus/core/error.hpp"
 #include "talus/io/atomic_file.hpp"
 #include "talus/io/checkpoint_file.hpp"
+#include "talus/io/folder_lock.hpp"
 #include "talus/output/progress.hpp"
 #include "talus/run/checkpointer.hpp"
 #include "talus/run/figures.hpp"
@@ -47,10 +48,10 @@ void write_summaries(const std::filesystem::path& dir, const toml::table& summar
 
 // The newest checkpoint that reads and fits the case, with `start` given each one's state in
 // turn (newest first) until one restores without an ArchiveError; a rejected one is named on
-// stderr and the one before it tried.
+// stderr (`warn`) and the one before it tried. Throws core::InputError when none is usable.
 template <class Start>
-auto resume_newest(const std::filesystem::path& dir, const std::string& fingerprint,
-                   Start&& start) {
+auto resume_newest(const std::filesystem::path& dir, const std::string& fingerprint, Start&& start,
+                   bool warn = true) {
   std::vector<std::string> rejected;
   for (const auto& file : io::list_checkpoints(dir)) {
     try {
@@ -62,12 +63,18 @@ auto resume_newest(const std::filesystem::path& dir, const std::string& fingerpr
     } catch (const core::ArchiveError& e) {
       rejected.push_back(fmt::format("{}: {}", file.filename().string(), e.what()));
     }
-    fmt::print(stderr, "warning: checkpoint rejected, {}; trying the one before\n",
-               rejected.back());
+    if (warn)
+      fmt::print(stderr, "warning: checkpoint rejected, {}; trying the one before\n",
+                 rejected.back());
   }
-  std::string why = rejected.empty() ? "there is none" : "none is usable:";
+  std::string why = rejected.empty()
+                        ? "there is none (a run writes one every [checkpoint] interval, when a "
+                          "signal stops it, and at its end): start afresh without --resume, "
+                          "adding --overwrite to replace what the folder holds"
+                        : "none is usable:";
   for (const auto& r : rejected) why += "\n  " + r;
-  throw core::InputError("resume", 0, fmt::format("cannot resume from {}: {}", dir.string(), why));
+  throw core::InputError("--resume", 0,
+                         fmt::format("cannot resume from {}: {}", dir.string(), why));
 }
 
 CaseResult chute_case_result(const config::Case& c, int threads, const chute::ChuteResult& r) {
@@ -158,8 +165,23 @@ std::string case_fingerprint(const config::Case& c) {
 CaseResult run_case(const config::Case& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const int threads = omp_get_max_threads();
-  std::filesystem::create_directories(options.out_dir);
+  const io::FolderLock lock(options.out_dir);
   Checkpointer checkpoint(options.out_dir / "checkpoint", c.checkpoint, case_fingerprint(c));
+  if (options.resume) {
+    resume_newest(
+        checkpoint.dir(), checkpoint.fingerprint(),
+        [](const io::Checkpoint&) {
+          return 0;  // only whether one reads and fits: nothing restored or changed yet
+        },
+        false);
+    // Until the summaries are written again at the end, the folder's results are incomplete:
+    // the summary of the run stopped here must not vouch for files being rewritten.
+    for (const char* name : {"summary.json", "summary.toml"})
+      std::filesystem::remove(options.out_dir / name);
+  } else {
+    clear_for_fresh_run(options.out_dir, options.overwrite);
+  }
+  if (!options.record.case_file.empty()) write_run_record(checkpoint.dir(), options.record);
   if (c.chute) return run_chute_case(c, options, threads, checkpoint);
 
   struct Plain {

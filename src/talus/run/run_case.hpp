@@ -10,6 +10,7 @@
 
 #include "talus/config/case_file.hpp"
 #include "talus/engine/runner.hpp"
+#include "talus/run/results_folder.hpp"
 
 namespace talus::run {
 
@@ -19,8 +20,12 @@ struct RunOptions {
   bool progress = false;  // show the progress line on stderr
   bool figures = true;    // draw the chute figures (PNG) after a chute run
   // Go on from the newest usable checkpoint in out_dir/checkpoint (an earlier run of the
-  // same case into out_dir that was stopped or killed).
+  // same case into out_dir that was stopped, killed or finished).
   bool resume = false;
+  // A fresh run replaces an earlier run's results in out_dir (else it is refused).
+  bool overwrite = false;
+  // The command line, kept in the checkpoint folder for --resume (none when case_file is empty).
+  RunRecord record;
 };
 
 struct CaseResult {
@@ -34,6 +39,7 @@ struct CaseResult {
 // Builds the simulation of a case (particles added, not yet stepped).
 engine::Simulation build_simulation(const config::Case& c);
 
+// Runs the case into options.out_dir, which it holds locked (io::FolderLock) until it returns.
 CaseResult run_case(const config::Case& c, const RunOptions& options);
 
 }  // namespace talus::run

@@ -19,10 +19,9 @@ int sweep_command(const std::filesystem::path& file, SweepOptions options) {
   const SweepResult res = run_sweep(spec, runs, options);
   write_sweep_tables(spec, runs, res, options.out_dir);
   fmt::print(
-      "{}: {} runs over {} points ({} run now, {} finished before, {} failed) in {:.1f} s, {} at a "
-      "time "
-      "with {} thread(s) each\n",
-      file.string(), runs.size(), point_count(spec), res.ran, res.skipped, res.failed,
+      "{}: {} runs over {} points ({} run now, {} finished before, {} failed, {} interrupted) in "
+      "{:.1f} s, {} at a time with {} thread(s) each\n",
+      file.string(), runs.size(), point_count(spec), res.ran, res.skipped, res.failed, res.stopped,
       res.wall_time, res.jobs, res.threads_per_run);
   for (std::size_t k = 0; k < runs.size(); ++k) {
     if (res.outcomes[k].status == RunOutcome::Status::kFailed)
@@ -32,7 +31,12 @@ int sweep_command(const std::filesystem::path& file, SweepOptions options) {
   fmt::print("{}\nresults in {} (sweep.csv, sweep_points.csv, report.md)\n",
              plot_command(options.out_dir), options.out_dir.string());
   if (res.interrupted) {
-    fmt::print("stopped by a signal: run the same command again to resume\n");
+    std::size_t pending = 0;
+    for (const RunOutcome& o : res.outcomes) pending += o.status == RunOutcome::Status::kPending;
+    fmt::print(
+        "stopped by a signal: {} run(s) stopped with their checkpoints, {} not started; go on "
+        "with: talus sweep {} --out {}\n",
+        res.stopped, pending, file.string(), options.out_dir.string());
     return core::kExitInterrupted;
   }
   return res.failed ? 1 : 0;

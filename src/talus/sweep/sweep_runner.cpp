@@ -1,8 +1,7 @@
 #include "talus/sweep/sweep_runner.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/prctl.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +11,7 @@
 #include <map>
 #include <thread>
 
+#include "talus/core/child_process.hpp"
 #include "talus/core/stop_signal.hpp"
 #include "talus/io/atomic_file.hpp"
 #include "talus/io/checkpoint_file.hpp"
@@ -46,25 +46,7 @@ pid_t start(const SweepSpec& spec, const RunSpec& run, const SweepOptions& o, in
     args.push_back("--set");
     args.push_back(s);
   }
-  const std::string log = (dir / "log.txt").string();
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(127);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
-    }
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
+  return core::start_child(args, dir / "log.txt");
 }
 
 // The runs still to do: a run that finished (its .done mark) is skipped; one cut off earlier
@@ -121,15 +103,21 @@ class ProgressLine {
 };
 
 // A run's outcome from its exit status and files: done (exit 0 and both summaries; marked
-// .done so that a later sweep skips it) or failed, with the last line of its log.
-void record_outcome(int status, const std::filesystem::path& dir, RunOutcome& out,
+// .done so that a later sweep skips it), interrupted (stopped by the signal the sweep passed
+// on while `stopping`), or failed, with the last line of its log.
+void record_outcome(int status, const std::filesystem::path& dir, bool stopping, RunOutcome& out,
                     SweepResult& res) {
   const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const bool stopped = (WIFEXITED(status) && WEXITSTATUS(status) == core::kExitInterrupted) ||
+                       (WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
   if (clean && std::filesystem::exists(dir / "summary.toml") &&
       std::filesystem::exists(dir / "summary.json")) {
     out.status = RunOutcome::Status::kDone;
     io::write_file_atomically(dir / ".done", fmt::format("{:.3f}\n", out.wall_time));
     ++res.ran;
+  } else if (stopping && stopped) {
+    out.status = RunOutcome::Status::kInterrupted;
+    ++res.stopped;
   } else {
     out.status = RunOutcome::Status::kFailed;
     out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -141,14 +129,21 @@ void record_outcome(int status, const std::filesystem::path& dir, RunOutcome& ou
 
 }  // namespace
 
+int usable_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
                       const SweepOptions& o) {
   const auto t0 = Clock::now();
   SweepResult res;
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = usable_cores();
   res.jobs = o.jobs > 0 ? o.jobs : cores;
   // Threads per run so that jobs x threads does not oversubscribe the cores.
-  res.threads_per_run = std::max(1, cores / res.jobs);
+  res.threads_per_run = o.threads > 0 ? o.threads : std::max(1, cores / res.jobs);
   res.outcomes.resize(runs.size());
   const std::vector<std::size_t> todo = runs_to_do(runs, o, res);
 
@@ -181,7 +176,7 @@ SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
     ++finished;
     RunOutcome& out = res.outcomes[k];
     out.wall_time = std::chrono::duration<double>(Clock::now() - began).count();
-    record_outcome(status, run_dir(o.out_dir, runs[k]), out, res);
+    record_outcome(status, run_dir(o.out_dir, runs[k]), stopping, out, res);
   }
   progress.show(res, runs.size(), todo.size(), finished, running.size(), true);
   progress.end();

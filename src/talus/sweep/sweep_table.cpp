@@ -77,6 +77,20 @@ std::string csv_field(const std::string& s) {
 
 namespace {
 
+// A run's status in sweep.csv: done (its results read), failed, interrupted, or not run.
+const char* status_name(RunOutcome::Status s, bool read) {
+  switch (s) {
+    case RunOutcome::Status::kInterrupted:
+      return "interrupted";
+    case RunOutcome::Status::kPending:
+      return "not run";
+    case RunOutcome::Status::kFailed:
+      return "failed";
+    default:
+      return read ? "done" : "failed";
+  }
+}
+
 // sweep.csv: one row per run, its axes' labels, status, S, and the bins' phi and mass.
 std::string runs_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
                      const SweepResult& result, const std::vector<RunRow>& rows, std::size_t bins) {
@@ -94,7 +108,7 @@ std::string runs_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
     csv += fmt::format("{},{},{},{}", r.name, r.point, r.replicate, r.seed);
     for (std::size_t a = 0; a < spec.axes.size(); ++a)
       csv += "," + csv_field(spec.axes[a].labels[r.value_index[a]]);
-    csv += fmt::format(",{},{}", row.ok ? "done" : "failed", csv_field(o.error));
+    csv += fmt::format(",{},{}", status_name(o.status, row.ok), csv_field(o.error));
     if (row.ok) {
       csv += "," + num(row.fill) + "," + num(row.s) + "," + num(row.s_ballistic) + "," +
              num(row.s_layers);
@@ -218,7 +232,8 @@ void write_sweep_tables(const SweepSpec& spec, const std::vector<RunSpec>& runs,
   std::vector<RunRow> rows;
   std::size_t bins = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const bool finished = result.outcomes[k].status != RunOutcome::Status::kFailed;
+    const RunOutcome::Status s = result.outcomes[k].status;
+    const bool finished = s == RunOutcome::Status::kDone || s == RunOutcome::Status::kSkipped;
     rows.push_back(finished ? read_row(run_dir(out_dir, runs[k])) : RunRow{});
     bins = std::max(bins, rows.back().phi.size());
   }

@@ -1,0 +1,73 @@
+#include "talus/run/run_command.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "talus/chute/chute_output.hpp"
+#include "talus/config/case_file.hpp"
+#include "talus/core/error.hpp"
+#include "talus/core/stop_signal.hpp"
+#include "talus/run/results_folder.hpp"
+#include "talus/run/run_case.hpp"
+
+namespace talus::run {
+
+namespace {
+
+void print_report(const config::Case& c, const RunRequest& q, const RunOptions& opt,
+                  const CaseResult& r) {
+  if (c.chute) fmt::print("{}\n", chute::chute_report(r.summary));
+  if (!r.figures.empty()) fmt::print("{}\n", r.figures);
+  fmt::print(
+      "{}: {} steps to t = {:.6g} s in {:.3g} s wall time, {:.3g} particle-steps/s "
+      "({} threads)\nresults in {}\n",
+      q.case_file, r.run.steps, r.summary["simulated_time"].value_or(0.0), r.run.wall_time,
+      r.run.particle_steps_per_second(), r.summary["threads"].value_or(0), opt.out_dir.string());
+  if (!r.resumed_from.empty()) fmt::print("resumed from {}\n", r.resumed_from);
+}
+
+}  // namespace
+
+int run_command(const RunRequest& q) {
+  std::string out = q.out;
+  std::vector<std::string> sets = q.sets;
+  if (!q.resume.empty()) {
+    if (!out.empty() && std::filesystem::path(out) != std::filesystem::path(q.resume))
+      throw core::InputError("--resume", 0,
+                             "--resume DIR writes into DIR: leave --out out or give the same");
+    if (q.overwrite)
+      throw core::InputError("--overwrite", 0,
+                             "--overwrite starts afresh and --resume goes on: give one of them");
+    out = q.resume;
+    // The run goes on with the options it was started with, and any given now on top.
+    if (const auto record = read_run_record(std::filesystem::path(out) / "checkpoint"))
+      sets = sets_for_resume(record->sets, q.sets);
+  }
+  const config::Case c = config::load_case(q.case_file, sets);
+  for (const std::string& w : c.warnings) fmt::print(stderr, "warning: {}\n", w);
+  RunOptions opt;
+  opt.out_dir = out.empty()
+                    ? std::filesystem::path("out") / std::filesystem::path(q.case_file).stem()
+                    : std::filesystem::path(out);
+  opt.threads = q.threads;
+  opt.progress = !q.quiet && isatty(fileno(stderr));
+  opt.figures = q.figures;
+  opt.resume = !q.resume.empty();
+  opt.overwrite = q.overwrite;
+  opt.record = {q.case_file, sets};
+  const CaseResult r = run_case(c, opt);
+  if (!q.quiet) print_report(c, q, opt, r);
+  if (r.interrupted) {
+    fmt::print(stderr,
+               "stopped by signal {}: partial results in {} (summary.json status \"interrupted\"); "
+               "go on with: talus run {} --resume {}\n",
+               core::stop_signal().load(), opt.out_dir.string(), q.case_file, opt.out_dir.string());
+    return core::kExitInterrupted;
+  }
+  return 0;
+}
+
+}  // namespace talus::run

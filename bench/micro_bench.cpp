@@ -24,10 +24,12 @@ static void BM_HertzMindlinContact(benchmark::State& state) {
   k.r_eff = 6e-4;
   k.m_eff = 8e-6;
   core::Vec3 xi{1e-7, 0.0, 0.0};
+  // The law alone: the pair's parameters are looked up once, as the force loops do per run of
+  // lanes, not per contact.
+  const contact::HertzMindlin::Params& params = table.params<contact::HertzMindlin>(0, 0);
   for (auto _ : state) {
     benchmark::DoNotOptimize(k);
-    const auto c =
-        contact::HertzMindlin::force(table.params<contact::HertzMindlin>(0, 0), k, 1e-5, xi);
+    const auto c = contact::HertzMindlin::force(params, k, 1e-5, xi);
     benchmark::DoNotOptimize(c);
     xi *= 0.5;  // keep the spring bounded and the branch realistic
   }

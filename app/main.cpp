@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 
 #include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
@@ -184,6 +185,12 @@ int main(int argc, char** argv) {
   } catch (const talus::core::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr,
+               "error: out of memory {} {}: the case needs more memory than this machine has "
+               "('talus check' estimates it)\n",
+               run_cmd->parsed() ? "running" : "reading", o.case_file);
+    return 3;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 3;

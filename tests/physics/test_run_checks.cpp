@@ -43,6 +43,32 @@ TEST(RunChecks, TooDeepAnOverlapStopsTheRun) {
   EXPECT_LT(overlap / 0.002, 0.2 + 20.0 * 1e-7 / 0.002);
 }
 
+TEST(RunChecks, AnOverlapSaysWhetherTheStartTheMaterialOrTheStepIsToBlame) {
+  // Too fast: the impact above, in the default glass with gravity on.
+  auto fast = test::make_sim(test::glass_table(0.9, 0.3), {}, 1e-7, {0, 0, -9.81});
+  fast.add_particle({0, 0, 0.001, {-0.0011, 0, 0}, {10.0, 0, 0}, {}});
+  fast.add_particle({0, 0, 0.001, {0.0011, 0, 0}, {-10.0, 0, 0}, {}});
+  std::string msg = run_until_error(fast, 20000);
+  EXPECT_NE(msg.find("too fast for this material and time step"), std::string::npos) << msg;
+  // The start: beads placed 30 % into each other (as a dump may place them).
+  auto start = test::make_sim(test::glass_table(0.9, 0.3), {}, 1e-7);
+  start.add_particle({0, 0, 0.001, {0.0, 0, 0}, {}, {}});
+  start.add_particle({0, 0, 0.001, {0.0014, 0, 0}, {}, {}});
+  msg = run_until_error(start, 10);
+  EXPECT_NE(msg.find("in the initial state"), std::string::npos) << msg;
+  EXPECT_EQ(start.step_count(), 0u);
+  // The material: E = 5 Pa cannot carry a bead's weight. Hertz: m g = (4/3) Y* sqrt(R) d^1.5,
+  // with Y* = E / (2 (1 - nu^2)) = 3.13 Pa against a wall of the same material, gives
+  // d = 8.45 mm, 423 % of the diameter.
+  contact::PairTable soft({state::Material{"soft", 2500.0, 5.0, 0.45}});
+  test::set_hertz(soft, 0, 0, 0.9, 0.3);
+  auto s = test::make_sim(soft, {test::floor_wall()}, 1e-4, {0, 0, -9.81});
+  s.add_particle({0, 0, 0.001, {0, 0, 0.00101}, {}, {}});
+  msg = run_until_error(s, 100000);
+  EXPECT_NE(msg.find("the material is too soft for its beads"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("rest 423 %"), std::string::npos) << msg;
+}
+
 TEST(RunChecks, AGentleImpactRunsThrough) {
   auto s = test::make_sim(test::glass_table(0.9, 0.3), {}, 1e-6);
   s.add_particle({0, 0, 0.001, {-0.0011, 0, 0}, {0.5, 0, 0}, {}});

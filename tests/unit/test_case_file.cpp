@@ -224,6 +224,23 @@ TEST(CaseFile, CheckReportShowsDerivedQuantities) {
   EXPECT_NE(r.find("0.0001259"), std::string::npos) << r;  // T_R of the 2 mm bead
   EXPECT_NE(r.find("2 particles"), std::string::npos) << r;
   EXPECT_NE(r.find("estimated cost"), std::string::npos) << r;
+  EXPECT_NE(r.find("timed over the first steps of this case"), std::string::npos) << r;
+  EXPECT_NE(r.find("memory: about"), std::string::npos) << r;
+  EXPECT_EQ(r.find("periodic"), std::string::npos) << r;
+}
+
+TEST(CaseFile, CheckReportShowsPeriodicAxesAndFixedBeads) {
+  // Fixed beads come from a dump's types (fixed = true); here set on the parsed case.
+  config::Case c = config::parse_case(kValid, "case.toml");
+  c.particles[1].fixed = true;
+  c.settings.box.periodic = {true, true, false};
+  c.settings.box.lo = {-0.1, -0.1, 0.0};
+  c.settings.box.hi = {0.1, 0.1, 0.0};
+  const std::string r = run::check_report(c);
+  EXPECT_NE(r.find("2 particles (1 fixed)"), std::string::npos) << r;
+  EXPECT_NE(r.find("periodic along x, y: x in [-0.1, 0.1] m; y in [-0.1, 0.1] m"),
+            std::string::npos)
+      << r;
 }
 
 TEST(EditDistance, Basics) {

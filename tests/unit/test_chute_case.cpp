@@ -1,6 +1,7 @@
 // Chute case files: the paper's example reads as the paper describes it, and impossible
 // chutes, fills and bins are errors naming the key and line.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "talus/chute/chute_run.hpp"
 #include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
+#include "talus/run/check_report.hpp"
 
 using namespace talus;
 
@@ -122,6 +124,38 @@ TEST(ChuteCase, AFillThatDoesNotFitIsAnInputError) {
     ADD_FAILURE() << "no error";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("does not fit behind the gate"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ChuteCase, CheckPlacesTheFillAsTheRunDoes) {
+  // The report counts the fill the run's first attempt places, per species, with its mass.
+  const config::Case c = config::parse_case(kPaper, "chute.toml");
+  const std::string r = run::check_report(c);
+  std::vector<std::size_t> counts;
+  chute::first_fill(c.chute_input(), counts);
+  ASSERT_EQ(counts.size(), 2u);
+  EXPECT_NE(r.find(fmt::format("fill: {} particles", counts[0] + counts[1])), std::string::npos)
+      << r;
+  EXPECT_NE(r.find(fmt::format("0.002 {:>8}", counts[0])), std::string::npos) << r;
+  EXPECT_EQ(r.find("0 particles"), std::string::npos) << r;
+  EXPECT_NE(r.find("timed on a dense bed of its beads"), std::string::npos) << r;
+  // A fill that does not fit is refused by check, not only by the run.
+  const std::string big = replace(kPaper, "fraction = 0.4\n", "count = 200000\n");
+  EXPECT_THROW(run::check_report(config::parse_case(big, "chute.toml")), core::InputError);
+}
+
+TEST(ChuteCase, AFillBeyondTheMachinesMemoryIsRefusedBeforeItIsMade) {
+  const std::string huge = replace(kPaper, "fraction = 0.4\n", "count = 1000000000\n");
+  const config::Case c = config::parse_case(huge, "chute.toml");
+  try {
+    std::vector<std::size_t> counts;
+    chute::first_fill(c.chute_input(), counts);
+    ADD_FAILURE() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.key(), "fill");
+    EXPECT_NE(std::string(e.what()).find("1e+09 particles needs about 1.54e+03 GB"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -11,6 +11,7 @@
 #include "talus/chute/roughness.hpp"
 #include "talus/core/constants.hpp"
 #include "talus/core/error.hpp"
+#include "talus/core/memory.hpp"
 #include "talus/insert/random_fill.hpp"
 #include "talus/output/progress.hpp"
 
@@ -83,6 +84,41 @@ void place_fill(engine::Simulation& s, const geometry::Chute& chute, const FillS
       if (reach >= gate - d_max) throw;
       reach = std::min(gate - d_max, 1.5 * reach);
     }
+  }
+}
+
+// The counts of a fill attempt aiming at a solid `volume` (the fraction mode's; the others
+// name their counts or mass).
+std::vector<std::size_t> fill_counts(const FillSpec& fill, double volume) {
+  switch (fill.mode) {
+    case FillSpec::Mode::kFraction:
+      return insert::counts_for_volume(fill.mix, volume);
+    case FillSpec::Mode::kMass:
+      return insert::counts_for_mass(fill.mix, fill.target);
+    case FillSpec::Mode::kCount:
+      break;
+  }
+  return insert::counts_for_total(fill.mix, static_cast<std::size_t>(fill.target));
+}
+
+// Places an attempt's fill; InputError when it does not fit, or would not fit in memory.
+void place_or_refuse(engine::Simulation& s, const ChuteInput& c, const geometry::Chute& chute,
+                     const std::vector<std::size_t>& counts, core::Rng& rng) {
+  double n = 0.0;
+  for (std::size_t k : counts) n += static_cast<double>(k);
+  const double need = core::estimated_memory(n), have = core::available_memory();
+  if (have > 0.0 && need > have)
+    throw core::InputError(
+        "fill", 0,
+        fmt::format("{}: [fill] of {:.3g} particles needs about {:.3g} GB of memory; this machine "
+                    "has {:.3g} GB available",
+                    c.file, n, need / 1e9, have / 1e9));
+  try {
+    place_fill(s, chute, *c.chute.fill, counts, rng);
+  } catch (const insert::FillError& e) {
+    throw core::InputError("fill", 0,
+                           fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}",
+                                       c.file, chute.spec().gate, e.what()));
   }
 }
 
@@ -163,26 +199,9 @@ class ChuteRun {
 };
 
 void ChuteRun::start_attempt() {
-  const FillSpec& fill = *cc_.fill;
-  switch (fill.mode) {
-    case FillSpec::Mode::kFraction:
-      counts_ = insert::counts_for_volume(fill.mix, volume_);
-      break;
-    case FillSpec::Mode::kMass:
-      counts_ = insert::counts_for_mass(fill.mix, fill.target);
-      break;
-    case FillSpec::Mode::kCount:
-      counts_ = insert::counts_for_total(fill.mix, static_cast<std::size_t>(fill.target));
-      break;
-  }
+  counts_ = fill_counts(*cc_.fill, volume_);
   sim_.emplace(empty_chute(c_, chute_, roughness_));
-  try {
-    place_fill(*sim_, chute_, fill, counts_, rng_);
-  } catch (const insert::FillError& e) {
-    throw core::InputError("fill", 0,
-                           fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}",
-                                       c_.file, chute_.spec().gate, e.what()));
-  }
+  place_or_refuse(*sim_, c_, chute_, counts_, rng_);
   exit_ = std::make_unique<ExitRemoval>(chute_);
   next_check_ = 0.05;
 }
@@ -421,6 +440,20 @@ void ChuteRun::restore(std::string_view state) {
 }
 
 }  // namespace
+
+engine::Simulation first_fill(const ChuteInput& c, std::vector<std::size_t>& counts) {
+  const FillSpec& fill = *c.chute.fill;
+  const geometry::Chute chute(c.chute.chute);
+  const double volume = fill.mode == FillSpec::Mode::kFraction
+                            ? kSettledFraction * bed_volume(chute, fill.target)
+                            : 0.0;
+  counts = fill_counts(fill, volume);
+  std::size_t roughness = 0;
+  engine::Simulation s = empty_chute(c, chute, roughness);
+  core::Rng rng(fill.seed);
+  place_or_refuse(s, c, chute, counts, rng);
+  return s;
+}
 
 ChuteResult run_chute(const ChuteInput& c, const ChuteRunOptions& options) {
   return ChuteRun(c, options).run();

@@ -72,6 +72,11 @@ struct ChuteRunOptions {
 // Throws InputError when the fill cannot be placed (it does not fit behind the gate).
 ChuteResult run_chute(const ChuteInput& c, const ChuteRunOptions& options);
 
+// The chute with its roughness and the fill as the run's first attempt places it (the same
+// counts, in `counts` per species of the mixture, the same positions), not yet settled.
+// Throws InputError when the fill does not fit behind the gate.
+engine::Simulation first_fill(const ChuteInput& c, std::vector<std::size_t>& counts);
+
 // The volume of a bed filled to fraction f at the gate with a level (horizontal) free
 // surface, held by the gate on the inclined base (m^3, bulk, not solid).
 double bed_volume(const geometry::Chute& chute, double fraction);

@@ -1,5 +1,6 @@
 #include "talus/contact/pair_table.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +28,31 @@ double contact_time(const PairTable& table, std::size_t a, std::size_t b, double
   return with_model(table(a, b).index(), [&](auto model) {
     using M = decltype(model);
     return M::contact_time(table.params<M>(a, b), m_eff, r_eff, v0);
+  });
+}
+
+double rest_overlap(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
+                    double r_eff, double load) {
+  return with_model(table(a, b).index(), [&](auto model) {
+    using M = decltype(model);
+    const typename M::Params& c = table.params<M>(a, b);
+    auto normal_force = [&](double overlap) {
+      Kinematics k;
+      k.overlap = overlap;
+      k.normal = {0.0, 0.0, 1.0};
+      k.r_eff = r_eff;
+      k.m_eff = m_eff;
+      Vec3 xi;
+      return M::force(c, k, 1.0, xi).normal_force;
+    };
+    // The elastic force grows with the overlap: bisection, in the logarithm of the overlap.
+    double lo = 1e-12 * r_eff, hi = 10.0 * r_eff;
+    if (normal_force(hi) < load) return hi;
+    for (int k = 0; k < 200 && hi > lo * (1.0 + 1e-12); ++k) {
+      const double mid = std::sqrt(lo * hi);
+      (normal_force(mid) < load ? lo : hi) = mid;
+    }
+    return hi;
   });
 }
 

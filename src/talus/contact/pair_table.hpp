@@ -46,4 +46,10 @@ class PairTable {
 double contact_time(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
                     double r_eff, double v0);
 
+// The overlap at which a pair of this table carries `load` (N) at rest, by its model's own
+// normal force (for telling a material too soft for its beads' weight from a time step too
+// large); 10 r_eff when even that does not carry it.
+double rest_overlap(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
+                    double r_eff, double load);
+
 }  // namespace talus::contact

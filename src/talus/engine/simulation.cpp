@@ -264,9 +264,11 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
     }
   }
   if (step_overlap <= settings_.max_overlap) return;
-  // Find the deepest contact to name it.
+  // Find the deepest contact to name it, and what it is made of to say why.
   double worst = 0.0;
   std::string who;
+  std::size_t mat_a = 0, mat_b = 0;
+  double m_eff = 0.0, r_eff = 0.0, lighter = 0.0, d_min = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
       const std::uint32_t j = list_.second[k];
@@ -276,6 +278,12 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
       if (r > worst) {
         worst = r;
         who = fmt::format("particles {} and {} at {}", p.id[i], p.id[j], where(p.x[i]));
+        mat_a = p.material[i];
+        mat_b = p.material[j];
+        m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+        lighter = std::min(p.mass[i], p.mass[j]);
+        d_min = 2.0 * std::min(p.radius[i], p.radius[j]);
       }
     }
   }
@@ -288,12 +296,37 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
     if (r > worst) {
       worst = r;
       who = fmt::format("particle {} and wall '{}' at {}", p.id[i], w.name, where(p.x[i]));
+      mat_a = p.material[i];
+      mat_b = w.material;
+      m_eff = lighter = p.mass[i];
+      r_eff = p.radius[i];
+      d_min = 2.0 * p.radius[i];
     }
   }
-  throw core::SimulationError(fmt::format(
+  const std::string head = fmt::format(
       "t = {:.9g} s: {} overlap by {:.1f} % of the smaller diameter, beyond the limit "
-      "simulation.max_overlap = {}: the contacts are too fast for this material and time step",
-      t, who, 100.0 * worst, settings_.max_overlap));
+      "simulation.max_overlap = {}",
+      t, who, 100.0 * worst, settings_.max_overlap);
+  // The cause: the initial state as given; a material too soft to carry its beads' own weight
+  // within the limit; or else contacts too fast for the material and the time step.
+  if (!prepared_ && step_ == 0)
+    throw core::SimulationError(
+        fmt::format("{}: they overlap so in the initial state, as the case places them (the "
+                    "[[particles]], or the dump of [initial_state]): move them apart",
+                    head));
+  const double g = core::norm(settings_.gravity);
+  const double rest =
+      g > 0.0 && d_min > 0.0
+          ? contact::rest_overlap(table_, mat_a, mat_b, m_eff, r_eff, lighter * g) / d_min
+          : 0.0;
+  if (rest > settings_.max_overlap)
+    throw core::SimulationError(fmt::format(
+        "{}: the material is too soft for its beads: under the weight of one bead alone the "
+        "contact would rest {:.3g} % of the diameter deep; raise the Young's modulus (or the "
+        "stiffness)",
+        head, 100.0 * rest));
+  throw core::SimulationError(
+      fmt::format("{}: the contacts are too fast for this material and time step", head));
 }
 
 void Simulation::prepare() {

@@ -1,13 +1,162 @@
 #include "talus/run/check_report.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
+#include <chrono>
 #include <cmath>
+#include <map>
+#include <optional>
 
 #include "talus/chute/chute_run.hpp"
 #include "talus/core/constants.hpp"
+#include "talus/core/error.hpp"
+#include "talus/core/memory.hpp"
+#include "talus/run/run_case.hpp"
 
 namespace talus::run {
+
+namespace {
+
+// The species table, with each species' count: the case's particles, or the fill as placed.
+std::string species_table(const config::Case& c, const config::TimingReport& t,
+                          const std::map<std::pair<std::string, double>, std::size_t>* placed) {
+  const double dt = c.settings.time_step;
+  std::string out =
+      fmt::format("\n{:<12} {:>10} {:>8} {:>12} {:>9} {:>14} {:>14}\n", "material", "diameter/m",
+                  "count", "T_Rayleigh/s", "dt/T_R", "t_contact/s", "steps/contact");
+  for (const config::SpeciesTiming& s : t.species) {
+    std::size_t count = s.count;
+    if (placed) {
+      const auto it = placed->find({s.material, s.diameter});
+      count += it == placed->end() ? 0 : it->second;
+    }
+    out += fmt::format("{:<12} {:>10.4g} {:>8} {:>12.4g} {:>9.3f} {:>14.4g} {:>14.1f}\n",
+                       s.material, s.diameter, count, s.rayleigh_time, dt / s.rayleigh_time,
+                       s.contact_time, s.contact_time / dt);
+  }
+  const std::string_view model = contact::kModelNames[c.table.model()];
+  if (model == contact::HertzMindlin::kName)
+    out += fmt::format(
+        "(Hertz contact time at a typical impact speed of {:.3g} m/s, the shortest "
+        "of the sphere-sphere and sphere-wall contacts)\n",
+        t.typical_speed);
+  else
+    out += fmt::format(
+        "({} contact time, the same at any impact speed, the shortest of the sphere-sphere "
+        "and sphere-wall contacts)\n",
+        model);
+  return out;
+}
+
+// Particle-steps per second over the first steps of `sim` (at most `steps`, or half a second
+// of wall time), on one thread; nullopt when it has no particle that moves, or when a step
+// fails (its message then in `failure`).
+std::optional<double> measured_speed(engine::Simulation& sim, int steps, std::string& failure) {
+  if (sim.particles().mobile_count() == 0) return std::nullopt;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  double particle_steps = 0.0, wall = 0.0;
+  try {
+    sim.step();  // the first builds the lists: not what a step costs
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < steps && wall < 0.5; ++k) {
+      particle_steps += static_cast<double>(sim.particles().mobile_count());
+      sim.step();
+      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  } catch (const core::SimulationError& e) {
+    failure = e.what();
+  }
+  omp_set_num_threads(threads);
+  if (!failure.empty() || wall <= 0.0) return std::nullopt;
+  return particle_steps / wall;
+}
+
+// Particle-steps per second of a dense bed of the case's beads (diameter d, `material`): a
+// periodic 12 x 12 x 12 lattice pressed 1 % together, every bead touching six, with the
+// case's contact law, time step and skin. A chute's fill starts loose and contact-free, so
+// timing it would promise a settled bed's and a flow's steps several times too fast.
+std::optional<double> dense_bed_speed(const config::Case& c, double d, std::uint16_t material,
+                                      std::string& failure) {
+  constexpr int kSide = 12;
+  const double a = 0.99 * d;
+  engine::Settings s = c.settings;
+  s.gravity = {};
+  s.domain_lo = s.domain_hi = {};
+  s.box.periodic = {true, true, true};
+  s.box.lo = {};
+  s.box.hi = {kSide * a, kSide * a, kSide * a};
+  engine::Simulation sim(c.table, {}, s);
+  for (int i = 0; i < kSide; ++i)
+    for (int j = 0; j < kSide; ++j)
+      for (int k = 0; k < kSide; ++k)
+        sim.add_particle(
+            {0, material, 0.5 * d, {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a}, {}, {}});
+  return measured_speed(sim, 200, failure);
+}
+
+struct ChuteLines {
+  std::string text;
+  double particles = 0.0;  // at the start of the flow
+  std::optional<engine::Simulation> fill;
+  std::map<std::pair<std::string, double>, std::size_t> placed;  // by material and diameter
+};
+
+ChuteLines chute_lines(const config::Case& c) {
+  const auto& cc = *c.chute;
+  ChuteLines r;
+  r.text = fmt::format("\nchute: {} m at {} degrees, {} cross-section {} m deep, {} base{}\n",
+                       cc.chute.length, cc.chute.inclination_deg, cc.chute.section->shape(),
+                       cc.chute.section->depth(), cc.chute.base->kind(),
+                       cc.chute.gate > 0 ? fmt::format(", gate at s = {} m", cc.chute.gate) : "");
+  if (cc.fill) {
+    std::vector<std::size_t> counts;
+    r.fill.emplace(chute::first_fill(c.chute_input(), counts));
+    double mass = 0.0;
+    for (std::size_t k = 0; k < counts.size(); ++k) {
+      const auto& m = cc.fill->mix[k];
+      r.particles += static_cast<double>(counts[k]);
+      mass += static_cast<double>(counts[k]) * core::sphere_mass(0.5 * m.diameter, m.density);
+      r.placed[{c.table.materials()[m.material].name, m.diameter}] += counts[k];
+    }
+    r.text += fmt::format(
+        "fill: {:.0f} particles ({:.3g} kg) placed behind the gate, as the run's first attempt "
+        "places them{}\n",
+        r.particles, mass,
+        cc.fill->mode == chute::FillSpec::Mode::kFraction
+            ? fmt::format(" (for f = {} at the gate, assuming a settled packing of 0.55)",
+                          cc.fill->target)
+            : "");
+  }
+  if (cc.inflow) {
+    double per_kg = 0.0;  // particles per kg of the fed mixture: sum of w_k / m_k
+    for (const auto& m : cc.inflow->mix)
+      per_kg += m.fraction / core::sphere_mass(0.5 * m.diameter, m.density);
+    r.particles = cc.inflow->rate * cc.inflow->duration * per_kg;
+    r.text += fmt::format("inflow: {} kg/s at s = {} m for {} s: about {:.0f} particles\n",
+                          cc.inflow->rate, cc.inflow->position, cc.inflow->duration, r.particles);
+  }
+  if (cc.roughness)
+    r.text +=
+        fmt::format("roughness: spheres of {} m at coverage {} ({})\n", cc.roughness->diameter,
+                    cc.roughness->coverage, cc.roughness->regular ? "regular" : "random");
+  return r;
+}
+
+std::string periodic_line(const neighbor::PeriodicBox& box) {
+  if (!box.any()) return "";
+  std::string axes, extent;
+  for (int a = 0; a < 3; ++a) {
+    if (!box.periodic[a]) continue;
+    axes += fmt::format("{}{}", axes.empty() ? "" : ", ", "xyz"[a]);
+    extent += fmt::format("{}{} in [{:.4g}, {:.4g}] m", extent.empty() ? "" : "; ", "xyz"[a],
+                          box.lo[a], box.hi[a]);
+  }
+  return fmt::format("periodic along {}: {}\n", axes, extent);
+}
+
+}  // namespace
 
 std::string check_report(const config::Case& c) {
   const config::TimingReport t = config::analyse_timing(c);
@@ -17,74 +166,43 @@ std::string check_report(const config::Case& c) {
   out += fmt::format(
       "time step {:.4g} s, end time {:.4g} s: {} steps\n", dt, c.end_time,
       steps < config::kWarnSteps ? fmt::format("{:.0f}", steps) : fmt::format("{:.3g}", steps));
-  out += fmt::format("{} particles, {} walls, neighbour skin {:.4g} m\n", c.particles.size(),
-                     c.walls.size(), c.settings.skin);
-  if (!t.species.empty()) {
-    out +=
-        fmt::format("\n{:<12} {:>10} {:>8} {:>12} {:>9} {:>14} {:>14}\n", "material", "diameter/m",
-                    "count", "T_Rayleigh/s", "dt/T_R", "t_contact/s", "steps/contact");
-    for (const config::SpeciesTiming& s : t.species)
-      out += fmt::format("{:<12} {:>10.4g} {:>8} {:>12.4g} {:>9.3f} {:>14.4g} {:>14.1f}\n",
-                         s.material, s.diameter, s.count, s.rayleigh_time, dt / s.rayleigh_time,
-                         s.contact_time, s.contact_time / dt);
-    const std::string_view model = contact::kModelNames[c.table.model()];
-    if (model == contact::HertzMindlin::kName)
-      out += fmt::format(
-          "(Hertz contact time at a typical impact speed of {:.3g} m/s, the shortest "
-          "of the sphere-sphere and sphere-wall contacts)\n",
-          t.typical_speed);
-    else
-      out += fmt::format(
-          "({} contact time, the same at any impact speed, the shortest of the sphere-sphere "
-          "and sphere-wall contacts)\n",
-          model);
+  std::size_t fixed = 0;
+  for (const auto& p : c.particles) fixed += p.fixed;
+  if (!c.chute || !c.particles.empty())
+    out += fmt::format("{} particles{}, ", c.particles.size(),
+                       fixed ? fmt::format(" ({} fixed)", fixed) : "");
+  out += fmt::format("{} walls, neighbour skin {:.4g} m\n", c.walls.size(), c.settings.skin);
+  out += periodic_line(c.settings.box);
+  std::optional<ChuteLines> chute;
+  if (c.chute) chute.emplace(chute_lines(c));
+  if (!t.species.empty()) out += species_table(c, t, chute ? &chute->placed : nullptr);
+  if (chute) out += chute->text;
+
+  const double particles = chute ? chute->particles : static_cast<double>(c.particles.size());
+  out += fmt::format("\nmemory: about {:.3g} MB for {:.0f} particles ({:.3g} GB available)\n",
+                     core::estimated_memory(particles) / 1e6, particles,
+                     core::available_memory() / 1e9);
+  // The cost: timed on the case's own start where it has particles (the fill as placed), the
+  // flow counted as if every particle stayed to the end; settling is not counted.
+  std::optional<double> speed;
+  std::string failure;
+  const char* how = "timed over the first steps of this case";
+  if (chute) {
+    const auto& mix = c.chute->fill ? c.chute->fill->mix : c.chute->inflow->mix;
+    speed = dense_bed_speed(c, mix.front().diameter, mix.front().material, failure);
+    how = "timed on a dense bed of its beads; a dilute flow steps faster";
+  } else {
+    engine::Simulation sim = build_simulation(c);
+    speed = measured_speed(sim, 300, failure);
   }
-  double particles = static_cast<double>(c.particles.size());
-  if (c.chute) {
-    const auto& cc = *c.chute;
-    const geometry::Chute chute(cc.chute);
-    out += fmt::format("\nchute: {} m at {} degrees, {} cross-section {} m deep, {} base{}\n",
-                       cc.chute.length, cc.chute.inclination_deg, cc.chute.section->shape(),
-                       cc.chute.section->depth(), cc.chute.base->kind(),
-                       cc.chute.gate > 0 ? fmt::format(", gate at s = {} m", cc.chute.gate) : "");
-    if (cc.fill) {
-      double per_particle = 0.0;  // mean solid volume per particle of the mixture
-      double sum = 0.0;
-      for (const auto& m : cc.fill->mix) sum += m.fraction / core::sphere_volume(0.5 * m.diameter);
-      per_particle = 1.0 / sum;
-      if (cc.fill->mode == chute::FillSpec::Mode::kFraction) {
-        const double volume = 0.6 * chute::bed_volume(chute, cc.fill->target);
-        particles = volume / per_particle;
-        out += fmt::format(
-            "fill: f = {} at the gate: about {:.0f} particles ({:.3g} kg), settled packing 0.6 "
-            "assumed\n",
-            cc.fill->target, particles, volume * cc.fill->mix.front().density);
-      } else if (cc.fill->mode == chute::FillSpec::Mode::kCount) {
-        particles = cc.fill->target;
-      } else {
-        double rho = 0.0;
-        for (const auto& m : cc.fill->mix) rho += m.fraction * m.density;
-        particles = cc.fill->target / rho / per_particle;
-      }
-    }
-    if (cc.inflow) {
-      double per_kg = 0.0;  // particles per kg of the fed mixture: sum of w_k / m_k
-      for (const auto& m : cc.inflow->mix)
-        per_kg += m.fraction / core::sphere_mass(0.5 * m.diameter, m.density);
-      particles = cc.inflow->rate * cc.inflow->duration * per_kg;
-      out += fmt::format("inflow: {} kg/s at s = {} m for {} s: about {:.0f} particles\n",
-                         cc.inflow->rate, cc.inflow->position, cc.inflow->duration, particles);
-    }
-    if (cc.roughness)
-      out += fmt::format("roughness: spheres of {} m at coverage {} ({})\n", cc.roughness->diameter,
-                         cc.roughness->coverage, cc.roughness->regular ? "regular" : "random");
-  }
-  // Settling is not counted; the flow is counted as if every particle stayed to the end.
+  const double rate = speed.value_or(kEstimateParticleStepsPerSecond);
   const double ps = steps * particles;
   out += fmt::format(
-      "\nestimated cost: {:.3g} particle-steps, about {:.3g} s on one core at "
-      "{:.2g} particle-steps/s\n",
-      ps, ps / kEstimateParticleStepsPerSecond, kEstimateParticleStepsPerSecond);
+      "estimated cost: {:.3g} particle-steps, about {:.3g} s on one thread at {:.2g} "
+      "particle-steps/s ({})\n",
+      ps, ps / rate, rate, speed ? how : "assumed: nothing to time");
+  if (!failure.empty())
+    out += fmt::format("warning: the first steps, timed for this estimate, failed: {}\n", failure);
   for (const std::string& w : c.warnings) out += fmt::format("warning: {}\n", w);
   return out;
 }

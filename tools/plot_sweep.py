@@ -8,6 +8,7 @@ Exits 3 when matplotlib is missing."""
 
 import csv
 import json
+import math
 import os
 import sys
 
@@ -32,6 +33,23 @@ def as_float(s):
         return float(s)
     except ValueError:
         return None
+
+
+def errorbars(ax, xs, ys, errs, **kw):
+    """Points with their standard errors as bars. A point of one run has no standard error:
+    it is drawn hollow, without a bar; a point with no data (NaN) leaves a gap. Returns whether
+    any point was of one run."""
+    line = ax.errorbar(xs, ys, yerr=[0.0 if math.isnan(e) else e for e in errs], **kw)
+    lone = [(x, y) for x, y, e in zip(xs, ys, errs) if math.isnan(e) and not math.isnan(y)]
+    if lone:
+        ax.plot(*zip(*lone), ls="none", marker=kw.get("marker", "o"), ms=9, mfc="white",
+                mec=line[0].get_color(), zorder=3)
+    return bool(lone)
+
+
+def note_lone(fig, lone):
+    if lone:
+        fig.text(0.01, 0.01, "hollow: a point of one run (no standard error)", fontsize=8)
 
 
 def save(fig, out, name):
@@ -84,11 +102,13 @@ def main():
 
     # Figure 2: phi per bin against the factor.
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    lone = False
     for name, pts in series.items():
         for b in bins:
-            ax.errorbar([x_of(p) for p in pts], [float(p[f"phi_{b}"]) for p in pts],
-                        yerr=[float(p[f"phi_{b}_sem"]) for p in pts], marker="o", capsize=3,
-                        label=f"bin {b}" + (f" ({name})" if name else ""))
+            lone |= errorbars(ax, [x_of(p) for p in pts], [float(p[f"phi_{b}"]) for p in pts],
+                              [float(p[f"phi_{b}_sem"]) for p in pts], marker="o", capsize=3,
+                              label=f"bin {b}" + (f" ({name})" if name else ""))
+    note_lone(fig, lone)
     if phi_bar is not None:
         ax.axhline(phi_bar, color="k", ls="--", lw=1, label=f"mixture ({phi_bar:.2f})")
     axis(ax)
@@ -99,10 +119,13 @@ def main():
 
     # Figure 3: S against the factor, the case's method and both methods.
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    lone = False
     for name, pts in series.items():
         for col, lab in (("S_ballistic", "ballistic bins"), ("S_layers", "layer bins")):
-            ax.errorbar([x_of(p) for p in pts], [float(p[col]) for p in pts], yerr=[float(p[f"{col}_sem"]) for p in pts],
-                        marker="o", capsize=3, label=lab + (f" ({name})" if name else ""))
+            lone |= errorbars(ax, [x_of(p) for p in pts], [float(p[col]) for p in pts],
+                              [float(p[f"{col}_sem"]) for p in pts], marker="o", capsize=3,
+                              label=lab + (f" ({name})" if name else ""))
+    note_lone(fig, lone)
     axis(ax)
     ax.set_ylabel("segregation intensity S")
     ax.set_title("Segregation intensity (mean +- standard error)")
@@ -112,11 +135,13 @@ def main():
 
     # Bin masses: unequal masses can mislead (the paper's warning).
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    lone = False
     for name, pts in series.items():
         for b in bins:
-            ax.errorbar([x_of(p) for p in pts], [1e3 * float(p[f"mass_{b}"]) for p in pts],
-                        yerr=[1e3 * float(p[f"mass_{b}_sem"]) for p in pts], marker="s", capsize=3,
-                        label=f"bin {b}" + (f" ({name})" if name else ""))
+            lone |= errorbars(ax, [x_of(p) for p in pts], [1e3 * float(p[f"mass_{b}"]) for p in pts],
+                              [1e3 * float(p[f"mass_{b}_sem"]) for p in pts], marker="s",
+                              capsize=3, label=f"bin {b}" + (f" ({name})" if name else ""))
+    note_lone(fig, lone)
     axis(ax)
     ax.set_ylabel("mass in bin / g")
     ax.set_title(f"Mass per bin ({method} bins)")

@@ -40,7 +40,10 @@ def check_bins(out, summary):
         phis = []
         for r in table:
             vol = {lab: int(r[f"count_{lab}"]) * d ** 3 for lab, d in species.items()}
-            phi = vol[small] / sum(vol.values()) if sum(vol.values()) else 0.0
+            if not sum(vol.values()):  # no composition: no data, not zero
+                assert r["phi"] == "nan", (method, r)
+                continue
+            phi = vol[small] / sum(vol.values())
             assert abs(phi - float(r["phi"])) < 1e-5, (method, r, phi)
             if sum(vol.values()):  # an empty bin has no composition and is left out of S
                 phis.append(phi)

@@ -98,7 +98,14 @@ def main():
     table = rows(os.path.join(out2, "sweep.csv"))
     assert table[0]["status"] == "done" and table[1]["status"] == "failed", table
     assert "(0, 1]" in table[1]["error"], table[1]
-    assert "p001_r0" in open(os.path.join(out2, "report.md")).read()
+    report = open(os.path.join(out2, "report.md")).read()
+    assert "p001_r0" in report
+    # The point whose only run failed has no data: a dash in the report, nan in the table,
+    # never 0.000 +- 0.0000; a point of one run has no standard error to give.
+    assert "| 1 | 1.5 | 0 | — | — |" in report, report
+    assert "(one run)" in report, report
+    points = rows(os.path.join(out2, "sweep_points.csv"))
+    assert points[1]["S"] == "nan" and points[0]["S_sem"] == "nan", points
     print("sweep: resume, failure and tables ok")
 
     # Threads per run: the CPUs the sweep may use (one, as `taskset -c 0` gives), or --threads.

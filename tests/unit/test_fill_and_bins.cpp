@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "talus/chute/chute_output.hpp"
+
 #include <cmath>
 #include <memory>
 
@@ -110,6 +112,33 @@ TEST(Collection, TallyGivesPhiAndS) {
   EXPECT_NEAR(c.bins[0].mass, 2 * recs[0].mass + recs[2].mass, 1e-18);
   EXPECT_NEAR(c.segregation_intensity,
               measure::segregation_intensity({c.bins[0].phi, 0.0, 1.0}, 0.3), 1e-15);
+}
+
+TEST(Collection, NothingCollectedIsNoDataNotZero) {
+  // S = 0 would read as perfectly mixed, phi = 0 as a bin of large beads only.
+  EXPECT_TRUE(std::isnan(measure::small_fraction(0.0, 0.0)));
+  EXPECT_TRUE(std::isnan(measure::segregation_intensity({}, 0.3)));
+  const auto none = chute::tally("test", {}, {}, 3, 2, 0, 0.3);
+  for (const auto& b : none.bins) EXPECT_TRUE(std::isnan(b.phi));
+  EXPECT_TRUE(std::isnan(none.segregation_intensity));
+  // One bin empty: its phi is no data, S is over the others.
+  const auto some = chute::tally("test", {record(0, 0, 0), record(0, 1, 0)}, {0, 2}, 3, 2, 0, 0.3);
+  EXPECT_TRUE(std::isnan(some.bins[1].phi));
+  EXPECT_NEAR(some.segregation_intensity, std::sqrt((0.7 * 0.7 + 0.3 * 0.3) / 2.0), 1e-15);
+  // The report shows a dash, not a number.
+  toml::table col{
+      {"segregation_intensity", none.segregation_intensity},
+      {"bins",
+       toml::array{toml::table{
+           {"index", 1}, {"mass", 0.0}, {"counts", toml::table{}}, {"phi", none.bins[0].phi}}}}};
+  const toml::table summary{
+      {"fill", toml::table{}},
+      {"method", "layers"},
+      {"collection_methods", toml::table{{"ballistic", col}, {"layers", col}}},
+      {"particles", toml::table{}}};
+  const std::string r = chute::chute_report(summary);
+  EXPECT_NE(r.find("segregation intensity S = — (nothing collected)"), std::string::npos) << r;
+  EXPECT_EQ(r.find("S = 0"), std::string::npos) << r;
 }
 
 TEST(Collection, LayersSplitTheLocalDepth) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "talus/io/atomic_file.hpp"
+#include "talus/measure/segregation.hpp"
 
 namespace talus::chute {
 
@@ -186,6 +187,15 @@ std::string chute_vtp(const geometry::Chute& chute, int sections) {
 
 namespace talus::chute {
 
+namespace {
+
+// A number for a table, or a dash where there is no data (NaN).
+std::string or_dash(double x, const char* format) {
+  return std::isnan(x) ? std::string("—") : fmt::format(fmt::runtime(format), x);
+}
+
+}  // namespace
+
 std::string chute_report(const toml::table& s) {
   std::string out;
   const auto& fill = *s["fill"].as_table();
@@ -206,11 +216,13 @@ std::string chute_report(const toml::table& s) {
       const auto& t = *b.as_table();
       std::int64_t count = 0;
       for (auto&& [k, v] : *t["counts"].as_table()) count += v.value_or<std::int64_t>(0);
-      out += fmt::format("{:>4} {:>10.2f} {:>8} {:>8.4f}\n", t["index"].value_or(0),
-                         1e3 * t["mass"].value_or(0.0), count, t["phi"].value_or(0.0));
+      out += fmt::format("{:>4} {:>10.2f} {:>8} {:>8}\n", t["index"].value_or(0),
+                         1e3 * t["mass"].value_or(0.0), count,
+                         or_dash(t["phi"].value_or(measure::kNoData), "{:.4f}"));
     }
-    out += fmt::format("segregation intensity S = {:.4f}\n",
-                       col["segregation_intensity"].value_or(0.0));
+    const double S = col["segregation_intensity"].value_or(measure::kNoData);
+    out += fmt::format("segregation intensity S = {}\n",
+                       std::isnan(S) ? "— (nothing collected)" : fmt::format("{:.4f}", S));
   }
   const auto& p = *s["particles"].as_table();
   out += fmt::format("\nparticles: {} inserted = {} collected + {} in the chute + {} escaped{}\n",

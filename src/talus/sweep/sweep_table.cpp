@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "talus/io/atomic_file.hpp"
+#include "talus/measure/segregation.hpp"
 
 namespace talus::sweep {
 
@@ -28,14 +29,15 @@ RunRow read_row(const std::filesystem::path& dir) {
     return r;
   }
   r.ok = true;
-  r.fill = t["fill"]["achieved_fraction"].value_or(0.0);
-  r.s = t["segregation_intensity"].value_or(0.0);
-  r.s_ballistic = t["collection_methods"]["ballistic"]["segregation_intensity"].value_or(0.0);
-  r.s_layers = t["collection_methods"]["layers"]["segregation_intensity"].value_or(0.0);
+  const double none = measure::kNoData;
+  r.fill = t["fill"]["achieved_fraction"].value_or(none);
+  r.s = t["segregation_intensity"].value_or(none);
+  r.s_ballistic = t["collection_methods"]["ballistic"]["segregation_intensity"].value_or(none);
+  r.s_layers = t["collection_methods"]["layers"]["segregation_intensity"].value_or(none);
   r.wall = t["wall_time"].value_or(0.0);
   if (const toml::array* bins = t["bins"].as_array()) {
     for (const auto& b : *bins) {
-      r.phi.push_back(b.as_table()->at_path("phi").value_or(0.0));
+      r.phi.push_back(b.as_table()->at_path("phi").value_or(none));
       r.mass.push_back(b.as_table()->at_path("mass").value_or(0.0));
     }
   }
@@ -50,9 +52,15 @@ struct Stat {
   double mean = 0.0, sem = 0.0;
 };
 
-Stat stat(const std::vector<double>& v) {
-  Stat s;
+// Mean and standard error over the values that are data (not NaN); no data (NaN) for none,
+// and a standard error only from two values or more.
+Stat stat(const std::vector<double>& all) {
+  std::vector<double> v;
+  for (double x : all)
+    if (!std::isnan(x)) v.push_back(x);
+  Stat s{measure::kNoData, measure::kNoData};
   if (v.empty()) return s;
+  s.mean = 0.0;
   for (double x : v) s.mean += x;
   s.mean /= static_cast<double>(v.size());
   if (v.size() > 1) {
@@ -62,6 +70,14 @@ Stat stat(const std::vector<double>& v) {
     s.sem = std::sqrt(var / static_cast<double>(v.size()));
   }
   return s;
+}
+
+// A mean and its standard error for a table: a dash for no data, the mean alone for one value.
+std::string mean_pm(const Stat& s, const char* format) {
+  if (std::isnan(s.mean)) return "—";
+  const std::string m = fmt::format(fmt::runtime(format), s.mean);
+  return std::isnan(s.sem) ? m + " (one run)"
+                           : m + " +- " + fmt::format(fmt::runtime(format), s.sem);
 }
 
 std::string num(double x) { return fmt::format("{:.6g}", x); }
@@ -189,8 +205,8 @@ std::pair<std::string, std::string> point_tables(const SweepSpec& spec,
     md_table += fmt::format("| {} |", p);
     for (std::size_t a = 0; a < spec.axes.size(); ++a)
       md_table += " " + spec.axes[a].labels[r.first->value_index[a]] + " |";
-    md_table += fmt::format(" {} | {:.3f} | {:.4f} +- {:.4f} |\n", r.s.size(), stat(r.fill).mean,
-                            S.mean, S.sem);
+    md_table += fmt::format(" {} | {} | {} |\n", r.s.size(), mean_pm(stat(r.fill), "{:.3f}"),
+                            mean_pm(S, "{:.4f}"));
   }
   return {pts, md_table};
 }

@@ -71,6 +71,13 @@ add_test(NAME cli.signals_stop_cleanly
 if(CMAKE_CXX_FLAGS MATCHES "sanitize")
   set(TALUS_RESUME_SIZE --small)
 endif()
+# The README's demo output, from the demo itself (a minute's run: not under the sanitizers).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME docs.readme_demo_output
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_readme_demo.py ${TALUS_BIN}
+            ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_demo)
+  set_tests_properties(docs.readme_demo_output PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
 add_test(NAME cli.checkpoint_resume
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_resume.py ${TALUS_BIN}
           ${CMAKE_CURRENT_BINARY_DIR}/resume ${TALUS_RESUME_SIZE})

@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Draw the figures of a chute run from the files in its output folder:
-bins.png (phi of the small particles and mass per bin, both bin methods), monitors.png
-(per monitor: mean streamwise and transverse velocity per species and phi against time) and
+bins.png (phi of the small particles and mass per bin, both bin methods, and where the
+ballistic bin walls stand), monitors.png (per monitor: the mean streamwise velocity and the
+spread of the transverse velocity per species, and phi, against time) and
 discharge.png (mass out of the exit against time). Exits 3 when matplotlib is missing."""
 
 import csv
 import glob
 import json
+import math
 import os
 import sys
 
@@ -29,14 +31,26 @@ def bins_figure(out, summary):
     phi_bar = summary["fill"]["phi_bar"]
     fig, (ax_phi, ax_mass) = plt.subplots(1, 2, figsize=(10, 4.2))
     methods = ["ballistic", "layers"]
+    chosen = summary.get("method", "")
+    what = {"ballistic": "where each bead lands", "layers": "height in the flow at the exit"}
     width = 0.38
     for m, method in enumerate(methods):
         r = [x for x in rows if x["method"] == method]
         idx = [int(x["bin"]) for x in r]
         pos = [i + (m - 0.5) * width for i in idx]
-        s = summary["collection_methods"][method]["segregation_intensity"]
-        ax_phi.bar(pos, [float(x["phi"]) for x in r], width, label=f"{method} (S = {s:.3f})")
+        s = float(summary["collection_methods"][method]["segregation_intensity"])
+        s_text = "no data" if math.isnan(s) else f"S = {s:.3f}"
+        mark = ", the case's" if method == chosen else ""
+        ax_phi.bar(pos, [float(x["phi"]) for x in r], width,
+                   label=f"{method}: {what[method]} ({s_text}{mark})")
         ax_mass.bar(pos, [1e3 * float(x["mass"]) for x in r], width, label=method)
+    walls = summary["collection_methods"]["ballistic"].get("walls", [])
+    fig.text(0.01, 0.01,
+             "The two ways to fill the bins differ where beads leaving at one height land in "
+             "different bins. Ballistic bin walls at "
+             + ", ".join(f"{1e3 * float(w):.1f}" for w in walls)
+             + f" mm from the lip ({summary['collection_methods']['ballistic'].get('walls_from', '')}).",
+             fontsize=8)
     ax_phi.axhline(phi_bar, color="k", ls="--", lw=1, label=f"mixture, phi_bar = {phi_bar:.3f}")
     ax_phi.set_xlabel("bin (1 = bottom of the flow)")
     ax_phi.set_ylabel("volume fraction of small particles, phi")
@@ -48,7 +62,7 @@ def bins_figure(out, summary):
         ax.set_xticks(sorted({int(x["bin"]) for x in rows}))
         ax.legend(fontsize=9)
         ax.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(os.path.join(out, "bins.png"), dpi=120)
     plt.close(fig)
 
@@ -63,11 +77,12 @@ def monitors_figure(out, summary):
     for row, path in enumerate(files):
         data = read_csv(path)
         where = f"s = {positions[row]} m" if row < len(positions) else os.path.basename(path)
-        for col, (key, name) in enumerate([("vs", "streamwise velocity v_s / (m/s)"),
-                                           ("vt", "transverse velocity v_t / (m/s)")]):
+        # The mean transverse velocity is zero by symmetry but for noise: its spread is drawn.
+        for col, (key, name) in enumerate([("vs", "mean streamwise velocity v_s / (m/s)"),
+                                           ("vt_sd", "spread of the transverse velocity, sd(v_t) / (m/s)")]):
             ax = axes[row][col]
             for lab in labels:
-                if f"count_{lab}" not in data[0]:
+                if f"count_{lab}" not in data[0] or f"{key}_{lab}" not in data[0]:
                     continue
                 # Mean velocities of species absent from the slab are left out.
                 kept = [d for d in data if int(d[f"count_{lab}"]) > 0]

@@ -2,9 +2,10 @@
 """Draw the figures of a sweep folder (written by `talus sweep`), as PNG and SVG:
 phi_per_bin (the paper's Figure 2), segregation_intensity (Figure 3, error bars: standard
 error over replicates), bin_masses, and the midpoint monitor series of the small particles'
-streamwise and transverse velocity and of phi, one curve per factor value (Figures 4-6).
+streamwise velocity, of the spread of their transverse velocity (its mean is zero by symmetry)
+and of phi, one curve per factor value (Figures 4-6).
 The first axis of the sweep is the horizontal axis; further axes become separate series.
-Exits 3 when matplotlib is missing."""
+Exits 3 when matplotlib is missing, 4 when the runs are not chute runs (nothing to draw)."""
 
 import csv
 import json
@@ -52,6 +53,25 @@ def note_lone(fig, lone):
         fig.text(0.01, 0.01, "hollow: a point of one run (no standard error)", fontsize=8)
 
 
+# Axis labels with units for the keys the example sweeps vary; any other key is shown as it is.
+KEY_LABELS = {
+    "fill.fraction": "fill fraction f at the gate",
+    "fill.mass": "fill mass / kg",
+    "fill.count": "particles filled",
+    "chute.inclination_deg": "inclination / degrees",
+    "chute.length": "chute length / m",
+    "chute.cross_section": "cross-section",
+    "chute.base_profile": "base profile",
+    "chute.roughness.coverage": "roughness coverage",
+    "chute.roughness.diameter": "roughness sphere diameter / m",
+    "inflow.mass_rate": "inflow mass rate / (kg/s)",
+}
+
+
+def key_label(key):
+    return KEY_LABELS.get(key, key)
+
+
 def save(fig, out, name):
     fig.tight_layout()
     for ext in ("png", "svg"):
@@ -90,12 +110,14 @@ def main():
     if done:
         with open(os.path.join(out, "runs", done[0]["run"], "summary.json")) as f:
             summary = json.load(f)
+    if done and "fill" not in summary:
+        sys.exit(4)  # the runs are not chute runs: no bins, S or monitors to draw
     phi_bar = summary.get("fill", {}).get("phi_bar")
     small = summary.get("small_species", "")
     method = summary.get("method", "")
 
     def axis(ax):
-        ax.set_xlabel(factor)
+        ax.set_xlabel(key_label(factor))
         if not numeric:
             uniq = list(dict.fromkeys(labels))
             ax.set_xticks(range(len(uniq)), uniq)
@@ -136,15 +158,26 @@ def main():
     # Bin masses: unequal masses can mislead (the paper's warning).
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     lone = False
+    masses = [float(p[f"mass_{b}"]) for p in points for b in bins if not math.isnan(float(p[f"mass_{b}"]))]
+    equal = all(abs(float(p[f"mass_{b}"]) - float(p["mass_1"])) <= 1e-9 * abs(float(p["mass_1"]))
+                for p in points for b in bins if not math.isnan(float(p["mass_1"])))
+    if masses and equal:
+        # Equal-mass bin walls make the masses equal by construction: one line says so.
+        bins_drawn = [1]
+        ax.set_title(f"Mass per bin ({method} bins: equal by construction)")
+    else:
+        bins_drawn = bins
     for name, pts in series.items():
-        for b in bins:
+        for b in bins_drawn:
             lone |= errorbars(ax, [x_of(p) for p in pts], [1e3 * float(p[f"mass_{b}"]) for p in pts],
                               [1e3 * float(p[f"mass_{b}_sem"]) for p in pts], marker="s",
-                              capsize=3, label=f"bin {b}" + (f" ({name})" if name else ""))
+                              capsize=3, label=("each bin" if bins_drawn != bins else f"bin {b}")
+                              + (f" ({name})" if name else ""))
     note_lone(fig, lone)
     axis(ax)
     ax.set_ylabel("mass in bin / g")
-    ax.set_title(f"Mass per bin ({method} bins)")
+    if bins_drawn == bins:
+        ax.set_title(f"Mass per bin ({method} bins)")
     ax.legend(fontsize=9)
     save(fig, out, "bin_masses")
 
@@ -152,8 +185,13 @@ def main():
     first = {}
     for r in done:
         first.setdefault(r["point"], r)
+    monitors = summary.get("case", {}).get("monitors", [])
+    where = f"at s = {monitors[0]['position']} m" if monitors else "1"
+    # The mean transverse velocity is zero by the chute's symmetry, but for noise: its spread
+    # (standard deviation over the slab's particles) is drawn instead.
     for col, name, ylabel in (("vs", "monitor_streamwise_velocity", "mean streamwise velocity v_s / (m/s)"),
-                              ("vt", "monitor_transverse_velocity", "mean transverse velocity v_t / (m/s)"),
+                              ("vt_sd", "monitor_transverse_velocity",
+                               "spread of the transverse velocity, sd(v_t) / (m/s)"),
                               ("phi", "monitor_phi", "volume fraction of small particles, phi")):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for p in points:
@@ -163,21 +201,23 @@ def main():
                 continue
             data = read_csv(path)
             key = "phi" if col == "phi" else f"{col}_{small}"
+            if key not in data[0]:
+                continue
             # Samples of an empty slab have no composition or mean velocity: left out.
             counts = [c for c in data[0] if c.startswith("count_")] if col == "phi" else [f"count_{small}"]
             kept = [d for d in data if sum(int(d[c]) for c in counts) > 0]
             t = [float(d["time"]) for d in kept]
             y = [float(d[key]) for d in kept]
-            ax.plot(t, y, label=f"{factor} = {p[factor]}" + (f", {series_key(p)}" if n_axes > 1 else ""))
+            ax.plot(t, y, label=p[factor] + (f", {series_key(p)}" if n_axes > 1 else ""))
         if col == "phi" and phi_bar is not None:
             ax.axhline(phi_bar, color="k", ls="--", lw=1, label="mixture")
             ax.set_ylim(0, 1)
         ax.set_xlabel("time since release / s")
         ax.set_ylabel(ylabel)
-        who = "" if col == "phi" else f" of the small particles ({small})"
-        ax.set_title(f"Monitor 1{who}")
+        who = "" if col == "phi" else f", small particles ({small.replace('_', ' ')})"
+        ax.set_title(f"Monitor {where}{who}")
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=9)
+            ax.legend(fontsize=9, title=key_label(factor), title_fontsize=9)
         save(fig, out, name)
 
 

@@ -9,6 +9,7 @@ import json
 import math
 import os
 import shutil
+import xml.etree.ElementTree as ET
 import subprocess
 import sys
 
@@ -114,7 +115,15 @@ def main():
     with open(by_count, "w") as f:
         f.write(text.replace("fraction = 0.4", "count = 300"))
     s = run(talus, by_count, b, 'chute.cross_section={shape="v",half_angle_deg=45.0,height=0.04}',
-            'collection.method="ballistic"', "collection.walls=[0.05,0.1]")
+            'collection.method="ballistic"', "collection.walls=[0.05,0.1]", "output.vtk.every=2000")
+    # One time origin, the release: the VTK series' settling snapshots are at negative times,
+    # its last at the end of the flow, as exit.csv's and the monitors' times count.
+    pvd = ET.parse(os.path.join(b, "particles.pvd")).getroot()
+    times = [float(d.get("timestep")) for d in pvd.iter("DataSet")]
+    assert abs(times[0] + s["fill"]["settle_time"]) < 1e-9, (times[0], s["fill"])
+    assert abs(times[-1] - s["flow_time"]) < 1e-9, (times[-1], s["flow_time"])
+    exits = rows(os.path.join(b, "exit.csv"))
+    assert 0 < min(float(e["time"]) for e in exits) <= max(float(e["time"]) for e in exits) <= times[-1]
     assert s["fill"]["count"] == 300 and "target_fraction" not in s["fill"], s["fill"]
     assert s["method"] == "ballistic" and s["walls"] == [0.05, 0.1] and s["walls_from"] == "case file"
     check_accounting(s)

@@ -26,11 +26,12 @@ def main():
             with open(os.path.join(run, "summary.json"), "w") as fh:
                 json.dump({"fill": {"phi_bar": 0.3}, "small_species": "glass_2mm", "method": "ballistic"}, fh)
             with open(os.path.join(run, "monitor_1.csv"), "w") as fh:
-                fh.write("time,phi,count_glass_2mm,vs_glass_2mm,vt_glass_2mm,vn_glass_2mm,"
-                         "count_glass_3mm,vs_glass_3mm,vt_glass_3mm,vn_glass_3mm\n")
+                cols = "count_{0},vs_{0},vt_{0},vn_{0},vs_sd_{0},vt_sd_{0},vn_sd_{0}"
+                fh.write("time,phi," + cols.format("glass_2mm") + "," + cols.format("glass_3mm") + "\n")
                 for k in range(50):
                     t = 0.01 * k
-                    fh.write(f"{t},{0.3 + 0.1 * f * (k % 7) / 7},{k % 5},{t * 3},{0.01 * (k % 3)},0,3,{t * 3.1},0,0\n")
+                    fh.write(f"{t},{0.3 + 0.1 * f * (k % 7) / 7},{k % 5},{t * 3},{0.01 * (k % 3)},0,0.1,0.02,0.01,"
+                             f"3,{t * 3.1},0,0,0.1,0.03,0.01\n")
         plines += f"{p},{f},{f},2,{f},0.05,0.01,0.05,0.01,0.1,0.02,0.35,0.01,0.3,0.01,0.25,0.01,0.01,0,0.01,0,0.01,0\n"
     with open(os.path.join(out, "sweep.csv"), "w") as fh:
         fh.write(lines)

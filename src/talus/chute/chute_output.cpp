@@ -88,13 +88,15 @@ void write_chute_files(const std::filesystem::path& dir, const ChuteInput& c,
   }
   for (std::size_t m = 0; m < r.monitors.size(); ++m) {
     std::string out = "time,phi";
-    for (const auto& l : labels) out += fmt::format(",count_{0},vs_{0},vt_{0},vn_{0}", l);
+    for (const auto& l : labels)
+      out += fmt::format(",count_{0},vs_{0},vt_{0},vn_{0},vs_sd_{0},vt_sd_{0},vn_sd_{0}", l);
     out += "\n";
     for (const auto& s : r.monitors[m].samples()) {
       out += fmt::format("{:.6g},{:.6g}", s.time, s.phi);
       for (std::size_t k = 0; k < labels.size(); ++k)
-        out += fmt::format(",{},{:.6g},{:.6g},{:.6g}", s.count[k], s.mean_velocity[k].x,
-                           s.mean_velocity[k].y, s.mean_velocity[k].z);
+        out += fmt::format(",{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.count[k],
+                           s.mean_velocity[k].x, s.mean_velocity[k].y, s.mean_velocity[k].z,
+                           s.velocity_sd[k].x, s.velocity_sd[k].y, s.velocity_sd[k].z);
       out += "\n";
     }
     io::write_file_atomically(dir / fmt::format("monitor_{}.csv", m + 1), out);

@@ -1,8 +1,10 @@
 #pragma once
 // A section monitor ("a small section halfway down the chute", PHYSICS.md section 5): the
 // slab s0 +- w/2 across the whole cross-section. Every sampling interval after the release
-// it records, per species, the particle count and mean velocity along s, t and n, and the
-// small-particle volume fraction phi of the slab.
+// it records, per species, the particle count and the mean and standard deviation of the
+// velocity along s, t and n, and the small-particle volume fraction phi of the slab. By the
+// chute's symmetry the mean transverse velocity is zero but for noise; its spread is what
+// tells a calm flow from an agitated one.
 
 #include <cstdint>
 #include <vector>
@@ -15,8 +17,9 @@ namespace talus::chute {
 struct MonitorSample {
   double time = 0.0;                      // s since release
   std::vector<std::size_t> count;         // per species
-  std::vector<core::Vec3> mean_velocity;  // per species (s, t, n), zero when none
-  double phi = 0.0;
+  std::vector<core::Vec3> mean_velocity;  // per species (s, t, n); no data (NaN) when none
+  std::vector<core::Vec3> velocity_sd;    // per species, the standard deviation of each
+  double phi = 0.0;                       // no data (NaN) for an empty slab
 };
 
 class SectionMonitor : public engine::Observer {

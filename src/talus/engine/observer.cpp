@@ -11,6 +11,7 @@ void save_observers(core::ArchiveWriter& out, std::span<const Observer* const> o
   for (const Observer* o : observers) {
     core::ArchiveWriter state;
     o->trigger().save(state);
+    state.put(o->time_origin());
     o->save(state);
     out.put_string(o->name());
     out.put_string(state.data());
@@ -33,6 +34,7 @@ void restore_observers(core::ArchiveReader& in, std::span<Observer* const> obser
     if (restored[at]) throw core::ArchiveError("the output '" + name + "' saved twice");
     core::ArchiveReader r(state);
     (*it)->trigger().restore(r);
+    (*it)->set_time_origin(r.get<double>());
     (*it)->restore(r);
     if (!r.at_end()) throw core::ArchiveError("trailing data after the output '" + name + "'");
     restored[at] = 1;

@@ -34,8 +34,16 @@ class Observer {
   Trigger& trigger() { return trigger_; }
   const Trigger& trigger() const { return trigger_; }
 
+  // The simulation time the observer's files count time from: 0, or an event's (a chute's
+  // release, so that every file of a chute run counts from it, the settling before it
+  // negative). Checkpointed with the trigger.
+  void set_time_origin(double t) { origin_ = t; }
+  double time_origin() const { return origin_; }
+  double time_of(double sim_time) const { return sim_time - origin_; }
+
  private:
   Trigger trigger_;
+  double origin_ = 0.0;
 };
 
 // The observers' states for a checkpoint, each under its name with its trigger's.

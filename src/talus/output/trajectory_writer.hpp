@@ -1,6 +1,7 @@
 #pragma once
 // trajectory.csv: the history of chosen particles, for verification and plotting.
-// Header: time,id,x,y,z,vx,vy,vz,wx,wy,wz (SI units).
+// Header: time,id,x,y,z,vx,vy,vz,wx,wy,wz (SI units). The time is the simulation's: a chute
+// run's counts from the start of its settling (its release is summary.json's fill.settle_time).
 
 #include <cstdint>
 #include <filesystem>

@@ -112,8 +112,10 @@ void VtkWriter::restore(core::ArchiveReader& in) {
 void VtkWriter::write_index() const {
   std::string out =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  // Simulation times kept, shown from the time origin as it is at the end: a chute's release,
+  // which is known only once the fill has settled (the settling then at negative times).
   for (const auto& [t, name] : snapshots_)
-    out += fmt::format("    <DataSet timestep=\"{:.9g}\" file=\"{}\"/>\n", t, name);
+    out += fmt::format("    <DataSet timestep=\"{:.9g}\" file=\"{}\"/>\n", time_of(t), name);
   out += "  </Collection>\n</VTKFile>\n";
   io::write_file_atomically(dir_ / "particles.pvd", out);
 }

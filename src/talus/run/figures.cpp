@@ -32,6 +32,8 @@ std::string draw_figures(const std::string& script_name, const std::filesystem::
   if (WIFEXITED(status) && WEXITSTATUS(status) == 3)
     return "figures skipped: python3-matplotlib is not installed (apt-get install "
            "python3-matplotlib)";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 4)
+    return "figures skipped: the runs are not chute runs, and have no bins, S or monitors to draw";
   return fmt::format("figures failed: see the message of tools/{} above", script_name);
 }
 

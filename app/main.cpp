@@ -185,6 +185,10 @@ int main(int argc, char** argv) {
   } catch (const talus::core::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
+  } catch (const talus::core::Interrupted& e) {
+    fmt::print(stderr, "stopped by signal {} while {}: nothing was run\n",
+               talus::core::stop_signal().load(), e.what());
+    return talus::core::kExitInterrupted;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr,
                "error: out of memory {} {}: the case needs more memory than this machine has "

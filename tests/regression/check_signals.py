@@ -58,11 +58,31 @@ def plotter_dies_with_its_run(talus, work):
     print("signals: a run killed while drawing takes its plotter with it")
 
 
+def interrupted_while_placing(talus, work):
+    """SIGINT while `check` places a large fill (two million beads behind the gate of a 20 m
+    chute) stops it there: exit 4, saying what it was doing."""
+    big = os.path.join(work, "big-fill.toml")
+    with open(TINY) as f:
+        text = f.read()
+    assert "fraction = 0.4\n" in text
+    with open(big, "w") as f:
+        f.write(text.replace("fraction = 0.4\n", "count = 2000000\n"))
+    p = subprocess.Popen([talus, "check", big, "--set", "chute.length=20.0", "--set", "chute.gate=19.0"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 4, (p.returncode, err)
+    assert "stopped by signal 2 while placing the fill" in err, err
+    print("signals: SIGINT while a large fill is placed stops it (exit 4)")
+
+
 def main():
     talus, work = sys.argv[1:3]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     plotter_dies_with_its_run(talus, work)
+    interrupted_while_placing(talus, work)
 
     # A run stopped by SIGINT while it settles.
     out = os.path.join(work, "run")

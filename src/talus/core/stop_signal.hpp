@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <stdexcept>
 
 namespace talus::core {
 
@@ -26,5 +27,17 @@ inline void install_stop_handlers() {
 
 // Exit status of a run or sweep stopped by a signal (partial results written).
 inline constexpr int kExitInterrupted = 4;
+
+// A signal that came while the case was being read or set up, before any step: there is
+// nothing to keep, and the work stops where it is (a long dump, a large fill).
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws Interrupted, saying what was under way, once a stop was requested.
+inline void stop_if_requested(const char* doing) {
+  if (stop_requested()) throw Interrupted(doing);
+}
 
 }  // namespace talus::core

@@ -1,5 +1,7 @@
 #include "talus/insert/random_fill.hpp"
 
+#include "talus/core/stop_signal.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -87,6 +89,7 @@ std::vector<state::ParticleInit> random_fill(const std::vector<MixSpecies>& mix,
   std::vector<state::ParticleInit> out;
   out.reserve(order.size());
   for (std::size_t k : order) {
+    if ((out.size() & 0xfff) == 0) core::stop_if_requested("placing the fill");
     const double r = 0.5 * mix[k].diameter;
     bool placed = false;
     for (int attempt = 0; attempt < max_tries && !placed; ++attempt) {

@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "talus/core/error.hpp"
+#include "talus/core/stop_signal.hpp"
 #include "talus/io/input_file.hpp"
 
 namespace talus::io {
@@ -128,6 +129,7 @@ Dump read_lammps_dump(const std::string& path) {
   d.atoms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(n, 1 << 16)));
   std::unordered_set<std::int64_t> ids;
   for (std::int64_t k = 0; k < n; ++k) {
+    if ((k & 0xffff) == 0) core::stop_if_requested("reading the dump of [initial_state]");
     if (!in.next(line)) in.fail(fmt::format("the file ends after {} of {} atoms", k, n));
     read_row(in, line, cols, vals);
     DumpAtom a;

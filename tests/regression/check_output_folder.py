@@ -28,33 +28,9 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DROP = os.path.join(HERE, "..", "..", "examples", "drop.toml")
-# Five beads, no output files: the checkpoint is the biggest file of the run.
-QUIET = """
-[simulation]
-time_step = 1e-5
-end_time = 0.05
-gravity = [0.0, 0.0, -9.81]
-[[materials]]
-name = "glass"
-density = 2500.0
-youngs_modulus = 5e6
-poisson_ratio = 0.45
-[[contacts]]
-between = ["glass", "glass"]
-restitution = 0.9
-friction = 0.3
-[[particles]]
-material = "glass"
-diameter = 0.003
-position = [0.0, 0.0, 0.01]
-[[walls]]
-type = "plane"
-material = "glass"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-[checkpoint]
-every = 0.01
-"""
+# Two beads and no output files: the checkpoint is the biggest file the run writes.
+TWO = os.path.join(HERE, "..", "data", "two-beads.toml")
+QUIET = ["--set", "simulation.end_time=0.05", "--set", "checkpoint.every=0.01"]
 
 
 def run(talus, *args, expect=0, limit=None):
@@ -126,15 +102,12 @@ def go_on(talus, work):
 
 
 def full_disk(talus, work):
-    case = os.path.join(work, "quiet.toml")
-    with open(case, "w") as f:
-        f.write(QUIET)
     out = os.path.join(work, "full")
-    run(talus, case, "--out", out)
+    run(talus, TWO, "--out", out, *QUIET)
     ck = os.path.join(out, "checkpoint")
     before = digests(ck)
     size = min(os.path.getsize(os.path.join(ck, f)) for f in before)
-    r = run(talus, case, "--resume", out, "--set", "simulation.end_time=0.1", expect=3,
+    r = run(talus, TWO, "--resume", out, "--set", "simulation.end_time=0.1", expect=3,
             limit=size // 2)
     assert "File too large" in r.stderr and ".tck.part" in r.stderr, r.stderr
     assert "rejected" not in r.stderr and "usable" not in r.stderr, r.stderr

@@ -33,6 +33,7 @@ add_library(talus_lib STATIC
   talus/insert/random_fill.cpp
   # output
   talus/output/progress.cpp
+  talus/output/segregation_writer.cpp
   talus/output/trajectory_writer.cpp
   talus/output/vtk_writer.cpp
   # chute

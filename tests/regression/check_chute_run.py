@@ -124,6 +124,15 @@ def main():
     assert abs(times[-1] - s["flow_time"]) < 1e-9, (times[-1], s["flow_time"])
     exits = rows(os.path.join(b, "exit.csv"))
     assert 0 < min(float(e["time"]) for e in exits) <= max(float(e["time"]) for e in exits) <= times[-1]
+    # The series of segregation and energy, every 0.01 s from the release.
+    seg = rows(os.path.join(b, "segregation.csv"))
+    assert list(seg[0].keys()) == ["time", "com_glass_2mm", "com_glass_3mm", "separation", "lacey"], seg[0]
+    assert abs(float(seg[0]["time"])) < 1e-4 and abs(float(seg[1]["time"]) - 0.01) < 1e-4, seg[:2]
+    first = seg[0]
+    assert float(first["com_glass_2mm"]) > 0 and float(first["com_glass_3mm"]) > 0, first
+    assert abs(float(first["separation"]) - abs(float(first["com_glass_3mm"]) - float(first["com_glass_2mm"]))) < 1e-9
+    energy = rows(os.path.join(b, "energy.csv"))
+    assert len(energy) == len(seg) and float(energy[5]["translational"]) > 0, energy[:6]
     assert s["fill"]["count"] == 300 and "target_fraction" not in s["fill"], s["fill"]
     assert s["method"] == "ballistic" and s["walls"] == [0.05, 0.1] and s["walls_from"] == "case file"
     check_accounting(s)

@@ -30,7 +30,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 CHUTE = os.path.join(HERE, "..", "data", "resume-chute.toml")
 DROP = os.path.join(HERE, "..", "..", "examples", "drop.toml")
-CHUTE_FILES = ["bins.csv", "exit.csv", "discharge.csv", "monitor_1.csv", "chute.vtp"]
+CHUTE_FILES = ["bins.csv", "exit.csv", "discharge.csv", "monitor_1.csv", "chute.vtp",
+               "segregation.csv", "energy.csv"]
 # Summary lines that are timings or say where the run resumed from.
 VARIES = ("wall_time", "particle_steps_per_second", "peak_memory_kb", "resumed_from",
           "integrate", "neighbor", "pair_forces", "wall_forces", "updaters", "observers")

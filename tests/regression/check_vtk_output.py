@@ -55,6 +55,37 @@ def main():
     assert abs(z0 - expect) < 1e-9, (z0, expect)
     print(f"read {len(files)} snapshots of 5 particles with VTK {reader.GetClassName()}: ok")
 
+    # The same run in text: every array the same numbers (the binary ones to the last bit, the
+    # text ones to its 9 digits); `fixed` is 0 for all five.
+    ascii_out = out + "-ascii"
+    shutil.rmtree(ascii_out, ignore_errors=True)
+    subprocess.run([talus, "run", case, "--out", ascii_out, "--quiet",
+                    "--set", "simulation.end_time=0.01", "--set", "output.vtk.every=200",
+                    "--set", 'output.vtk.format="ascii"', "--set", 'output.trajectory.particles="all"'],
+                   check=True)
+    assert "format=\"binary\"" in open(os.path.join(out, files[-1])).read()
+    assert "format=\"ascii\"" in open(os.path.join(ascii_out, files[-1])).read()
+    arrays = {}
+    for folder in (out, ascii_out):
+        reader = vtkXMLPolyDataReader()
+        reader.SetFileName(os.path.join(folder, files[-1]))
+        reader.Update()
+        pd = reader.GetOutput().GetPointData()
+        arrays[folder] = {name: vtk_to_numpy(pd.GetArray(name)) for name in
+                          ("radius", "velocity", "angular_velocity", "species", "id", "fixed")}
+        arrays[folder]["position"] = vtk_to_numpy(reader.GetOutput().GetPoints().GetData())
+    for name, values in arrays[out].items():
+        other = arrays[ascii_out][name]
+        assert values.shape == other.shape, name
+        assert abs(values - other).max() <= 1e-8 * max(1.0, abs(values).max()), name
+    assert list(arrays[out]["fixed"]) == [0] * 5
+    # particles = "all": every particle at every written step, by id.
+    with open(os.path.join(ascii_out, "trajectory.csv")) as f:
+        lines = f.read().splitlines()[1:]
+    assert [int(l.split(",")[1]) for l in lines[:5]] == [0, 1, 2, 3, 4], lines[:5]
+    assert len(lines) % 5 == 0, len(lines)
+    print("binary and text VTK agree; the fixed flag; a trajectory of all particles: ok")
+
 
 if __name__ == "__main__":
     main()

@@ -87,8 +87,10 @@ TEST(CaseFile, TheIssueExampleIsValid) {
   EXPECT_EQ(c.particles[0].velocity.x, 0.5);
   EXPECT_EQ(c.species.size(), 2u);
   EXPECT_EQ(c.particles[1].species, 1);
-  ASSERT_EQ(c.outputs.size(), 1u);
+  // The trajectory it asks for, and the segregation series a case of two species gets.
+  ASSERT_EQ(c.outputs.size(), 2u);
   EXPECT_EQ(c.outputs[0].name, "trajectory");
+  EXPECT_EQ(c.outputs[1].name, "segregation");
   EXPECT_NEAR(c.table.params<contact::HertzMindlin>(0, 0).youngs_eff, 3134796.2382445, 1e-6);
   // Defaults are written into the resolved case.
   EXPECT_TRUE(c.resolved["simulation"]["neighbor_skin"].is_number());

@@ -198,3 +198,17 @@ TEST(Collection, EqualMassWallsSplitTheMass) {
   EXPECT_EQ(std::count(bins.begin(), bins.end(), 1), 30);
   EXPECT_EQ(std::count(bins.begin(), bins.end(), 2), 30);
 }
+
+TEST(Segregation, LaceyIndexAgainstHandValues) {
+  // Two cells of two beads of equal volume: one cell all of the species, the other none is a
+  // complete separation, M = 0; the species spread evenly, one bead in each, is s^2 = 0 and
+  // M = 1 / (1 - 1/n) = 2 for n = 2 beads a cell (a perfect mix scores above a random one).
+  EXPECT_EQ(measure::lacey_index({{2.0, 2.0, 2}, {0.0, 2.0, 2}}), 0.0);
+  EXPECT_DOUBLE_EQ(measure::lacey_index({{1.0, 2.0, 2}, {1.0, 2.0, 2}}), 2.0);
+  // One part in four: s0^2 = 3/16; cells at 1/2 and 0 of 2 beads each: s^2 = 1/16, n = 2,
+  // M = (3/16 - 1/16) / (3/16 - 3/32) = 4/3.
+  EXPECT_DOUBLE_EQ(measure::lacey_index({{1.0, 2.0, 2}, {0.0, 2.0, 2}}), 4.0 / 3.0);
+  // No data: none of the species, or a bead a cell.
+  EXPECT_TRUE(std::isnan(measure::lacey_index({{0.0, 2.0, 2}, {0.0, 2.0, 2}})));
+  EXPECT_TRUE(std::isnan(measure::lacey_index({{1.0, 1.0, 1}, {0.0, 1.0, 1}})));
+}

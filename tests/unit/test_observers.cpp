@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "talus/engine/observer.hpp"
 #include "talus/engine/runner.hpp"
 #include "talus/engine/trigger.hpp"
+#include "talus/output/segregation_writer.hpp"
 
 using namespace talus;
 
@@ -238,4 +240,29 @@ TEST(Observers, WallContactsSurviveARemovalByTheirNewSlots) {
     EXPECT_EQ(c.force, by_id[p.id[c.i]]);
   });
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{0, 2, 4}));
+}
+
+TEST(Observers, SegregationSeriesAgainstHandValues) {
+  // Two small beads at z = 1 and 3 cm, one large at 6 cm and a fixed one (left out): the mean
+  // heights 2 and 6 cm, a separation of 4 cm; kinetic energy 1/2 m v^2 + 1/5 m r^2 w^2.
+  auto s = test::make_sim(test::glass_table(0.9, 0.3), {}, 1e-6);
+  s.add_particle({0, 0, 0.001, {0.0, 0.0, 0.01}, {1.0, 0.0, 0.0}, {}});
+  s.add_particle({0, 0, 0.001, {0.1, 0.0, 0.03}, {}, {0.0, 10.0, 0.0}});
+  s.add_particle({1, 0, 0.0015, {0.2, 0.0, 0.06}, {0.0, 2.0, 0.0}, {}});
+  state::ParticleInit glued{1, 0, 0.0015, {0.3, 0.0, -0.05}, {}, {}};
+  glued.fixed = true;
+  s.add_particle(glued);
+  output::SegregationSpec spec;
+  spec.labels = {"glass_2mm", "glass_3mm"};
+  spec.cell = 0.009;
+  const output::SegregationWriter w(std::filesystem::temp_directory_path(), spec);
+  const output::SegregationRow r = w.sample(s);
+  EXPECT_DOUBLE_EQ(r.mean_height[0], 0.02);
+  EXPECT_DOUBLE_EQ(r.mean_height[1], 0.06);
+  EXPECT_DOUBLE_EQ(r.separation, 0.04);
+  const auto& p = s.particles();
+  EXPECT_DOUBLE_EQ(r.translational, 0.5 * p.mass[0] * 1.0 + 0.5 * p.mass[2] * 4.0);
+  EXPECT_DOUBLE_EQ(r.rotational, 0.2 * p.mass[1] * 0.001 * 0.001 * 100.0);
+  // Every bead in a cell of its own: no mix to measure.
+  EXPECT_TRUE(std::isnan(r.lacey));
 }

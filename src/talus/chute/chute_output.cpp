@@ -38,7 +38,7 @@ toml::table collection_table(const chute::Collection& col, const std::vector<std
 std::vector<std::string> species_labels(const ChuteInput& c) {
   std::vector<std::string> out;
   for (const state::Species& s : c.species)
-    out.push_back(fmt::format("{}_{:g}mm", c.table.materials()[s.material].name, 1e3 * s.diameter));
+    out.push_back(state::species_label(s, c.table.materials()[s.material].name));
   return out;
 }
 

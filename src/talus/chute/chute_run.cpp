@@ -270,7 +270,7 @@ void ChuteRun::start_flow(double release_time) {
     out_.monitors.emplace_back(cc_.monitors[k], c_.species.size(), cc_.small_species, k);
   for (auto& m : out_.monitors) m.set_release_time(release_time);
   // Every file of the run counts time from the release (the writers' too).
-  for (engine::Observer* o : opt_.observers) o->set_time_origin(release_time);
+  for (engine::Observer* o : opt_.observers) o->restart_at(release_time);
   if (cc_.inflow) inflow_ = std::make_unique<Inflow>(chute_, *cc_.inflow);
 }
 

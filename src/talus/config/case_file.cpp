@@ -509,6 +509,7 @@ Case parse_case(std::string_view text, const std::string& name,
   sim->finish();
 
   if (auto out = root.table("output")) read_outputs(*out, c);
+  add_default_outputs(c);
   if (auto ck = root.table("checkpoint")) read_checkpoint(*ck, c.checkpoint);
   root.finish();
 

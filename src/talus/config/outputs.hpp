@@ -21,6 +21,8 @@ struct Case;
 struct OutputPlace {
   std::filesystem::path dir;
   bool resuming = false;
+  // A bead's height above the base, for outputs that measure heights (a chute's; empty: z).
+  std::function<double(const core::Vec3&)> height;
 };
 
 struct Output {
@@ -31,5 +33,8 @@ struct Output {
 // The sub-tables of [output] into c.outputs, in the order of the list; a name that is not in
 // the list is refused, naming the closest one.
 void read_outputs(io::TableReader& output, Case& c);
+// The outputs every case of its kind gets when its file does not ask otherwise: segregation and
+// energy over time ([output.segregation]) for a case of two species or more.
+void add_default_outputs(Case& c);
 
 }  // namespace talus::config

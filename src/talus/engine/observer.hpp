@@ -38,6 +38,9 @@ class Observer {
   // release, so that every file of a chute run counts from it, the settling before it
   // negative). Checkpointed with the trigger.
   void set_time_origin(double t) { origin_ = t; }
+  // An event the run's files count from (a chute's release): by default the time origin; an
+  // observer whose series starts there does more (SegregationWriter).
+  virtual void restart_at(double t) { set_time_origin(t); }
   double time_origin() const { return origin_; }
   double time_of(double sim_time) const { return sim_time - origin_; }
 

@@ -27,4 +27,42 @@ inline double segregation_intensity(const std::vector<double>& phi, double phi_b
   return std::sqrt(s / static_cast<double>(phi.size()));
 }
 
+// One cell of a grid over the particles, for the Lacey index: the volume of one species in it,
+// the volume of all, and how many particles.
+struct MixCell {
+  double species_volume = 0.0;
+  double volume = 0.0;
+  std::size_t count = 0;
+};
+
+// Lacey's mixing index (Lacey 1954) of a species over the occupied cells:
+// M = (s0^2 - s^2) / (s0^2 - sr^2), with s^2 the variance of the species' volume fraction over
+// the cells (weighted by their particle counts), s0^2 = p (1 - p) that of a complete separation
+// (p the species' overall fraction) and sr^2 = s0^2 / n that of a random mix of the mean n
+// particles a cell holds: 0 separated, 1 randomly mixed. No data when p is 0 or 1, or when the
+// cells hold one particle each (no random mix can be told from a separation then).
+inline double lacey_index(const std::vector<MixCell>& cells) {
+  double species = 0.0, all = 0.0, particles = 0.0;
+  std::size_t occupied = 0;
+  for (const MixCell& c : cells) {
+    if (c.count == 0) continue;
+    species += c.species_volume;
+    all += c.volume;
+    particles += static_cast<double>(c.count);
+    ++occupied;
+  }
+  if (occupied == 0 || !(all > 0.0)) return kNoData;
+  const double p = species / all, s0 = p * (1.0 - p);
+  const double n = particles / static_cast<double>(occupied);
+  if (!(s0 > 0.0) || !(n > 1.0)) return kNoData;
+  double s2 = 0.0;
+  for (const MixCell& c : cells) {
+    if (c.count == 0) continue;
+    const double d = c.species_volume / c.volume - p;
+    s2 += static_cast<double>(c.count) * d * d;
+  }
+  s2 /= particles;
+  return (s0 - s2) / (s0 - s0 / n);
+}
+
 }  // namespace talus::measure

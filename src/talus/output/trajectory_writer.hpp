@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "talus/engine/observer.hpp"
@@ -15,7 +16,8 @@ namespace talus::output {
 
 class TrajectoryWriter : public engine::Observer {
  public:
-  TrajectoryWriter(const std::filesystem::path& file, std::vector<std::uint32_t> ids,
+  // The particles of `ids`, or every particle (nullopt), each frame in the order of their ids.
+  TrajectoryWriter(const std::filesystem::path& file, std::optional<std::vector<std::uint32_t>> ids,
                    std::int64_t every, bool resuming = false);
   std::string name() const override { return "trajectory"; }
   void observe(const engine::Simulation& sim) override;
@@ -25,8 +27,9 @@ class TrajectoryWriter : public engine::Observer {
 
  private:
   mutable io::AtomicFile file_;  // save() flushes it
-  std::vector<std::uint32_t> ids_;
-  state::SlotIndex slots_;  // scratch, per frame
+  std::optional<std::vector<std::uint32_t>> ids_;
+  state::SlotIndex slots_;          // scratch, per frame
+  std::vector<std::uint32_t> all_;  // scratch: every slot, in the order of the ids
 };
 
 }  // namespace talus::output

@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
 #include "talus/engine/simulation.hpp"
 #include "talus/io/atomic_file.hpp"
 
@@ -9,28 +14,68 @@ namespace talus::output {
 
 namespace {
 
-template <class F>
-void data_array(std::string& out, const char* type, const char* name, int components, std::size_t n,
+// Base64 (RFC 4648) of bytes, as VTK's XML format reads inline binary data.
+void base64(std::string& out, const unsigned char* data, std::size_t n) {
+  static constexpr char kDigits[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  for (std::size_t i = 0; i < n; i += 3) {
+    const std::uint32_t b0 = data[i], b1 = i + 1 < n ? data[i + 1] : 0u,
+                        b2 = i + 2 < n ? data[i + 2] : 0u;
+    const std::uint32_t w = (b0 << 16) | (b1 << 8) | b2;
+    out += kDigits[(w >> 18) & 63];
+    out += kDigits[(w >> 12) & 63];
+    out += i + 1 < n ? kDigits[(w >> 6) & 63] : '=';
+    out += i + 2 < n ? kDigits[w & 63] : '=';
+  }
+}
+
+template <class T>
+constexpr const char* vtk_type() {
+  if constexpr (std::is_same_v<T, double>) return "Float64";
+  if constexpr (std::is_same_v<T, std::int64_t>) return "Int64";
+  if constexpr (std::is_same_v<T, std::int32_t>) return "Int32";
+  return "UInt8";
+}
+
+// One DataArray of n tuples of `components` values of type T, value(i, c): in text, or as
+// VTK's inline binary (base64 of the byte count, a UInt64 as the header_type says, then the
+// little-endian values).
+template <class T, class F>
+void data_array(std::string& out, VtkFormat format, const char* name, int components, std::size_t n,
                 F&& value) {
   out += fmt::format(
       "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" "
-      "format=\"ascii\">\n",
-      type, name, components);
-  for (std::size_t i = 0; i < n; ++i) {
-    out += "          ";
-    value(out, i);
-    out += '\n';
+      "format=\"{}\">\n          ",
+      vtk_type<T>(), name, components, format == VtkFormat::kAscii ? "ascii" : "binary");
+  const auto k = static_cast<std::size_t>(components);
+  if (format == VtkFormat::kAscii) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t c = 0; c < k; ++c) {
+        const T v = value(i, static_cast<int>(c));
+        if constexpr (std::is_floating_point_v<T>)
+          out += fmt::format("{}{:.9g}", c ? " " : "", v);
+        else
+          out += fmt::format("{}{}", c ? " " : "", static_cast<std::int64_t>(v));
+      }
+      out += i + 1 < n ? "\n          " : "";
+    }
+  } else {
+    std::vector<unsigned char> bytes(8 + n * k * sizeof(T));
+    const std::uint64_t size = n * k * sizeof(T);
+    std::memcpy(bytes.data(), &size, 8);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < k; ++c) {
+        const T v = value(i, static_cast<int>(c));
+        std::memcpy(bytes.data() + 8 + (i * k + c) * sizeof(T), &v, sizeof(T));
+      }
+    base64(out, bytes.data(), bytes.size());
   }
-  out += "        </DataArray>\n";
-}
-
-void vec(std::string& out, const core::Vec3& v) {
-  out += fmt::format("{:.9g} {:.9g} {:.9g}", v.x, v.y, v.z);
+  out += "\n        </DataArray>\n";
 }
 
 }  // namespace
 
-std::string particles_vtp(const engine::Simulation& sim) {
+std::string particles_vtp(const engine::Simulation& sim, VtkFormat format) {
   const state::ParticleStore& p = sim.particles();
   const std::size_t n = p.size();
   std::string out;
@@ -44,31 +89,34 @@ std::string particles_vtp(const engine::Simulation& sim) {
       "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
       n, n);
   out += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  data_array(out, "Float64", "radius", 1, n,
-             [&](std::string& o, std::size_t i) { o += fmt::format("{:.9g}", p.radius[i]); });
-  data_array(out, "Float64", "velocity", 3, n,
-             [&](std::string& o, std::size_t i) { vec(o, sim.velocity(i)); });
-  data_array(out, "Float64", "angular_velocity", 3, n,
-             [&](std::string& o, std::size_t i) { vec(o, sim.angular_velocity(i)); });
-  data_array(out, "Int32", "species", 1, n,
-             [&](std::string& o, std::size_t i) { o += fmt::format("{}", p.species[i]); });
-  data_array(out, "Int64", "id", 1, n,
-             [&](std::string& o, std::size_t i) { o += fmt::format("{}", p.id[i]); });
+  data_array<double>(out, format, "radius", 1, n, [&](std::size_t i, int) { return p.radius[i]; });
+  data_array<double>(out, format, "velocity", 3, n,
+                     [&](std::size_t i, int c) { return sim.velocity(i)[c]; });
+  data_array<double>(out, format, "angular_velocity", 3, n,
+                     [&](std::size_t i, int c) { return sim.angular_velocity(i)[c]; });
+  data_array<std::int32_t>(out, format, "species", 1, n,
+                           [&](std::size_t i, int) { return p.species[i]; });
+  data_array<std::int64_t>(out, format, "id", 1, n, [&](std::size_t i, int) { return p.id[i]; });
+  // Glued beads (a rough base) apart from the moving ones, to hide or colour them.
+  data_array<std::uint8_t>(out, format, "fixed", 1, n, [&](std::size_t i, int) {
+    return static_cast<std::uint8_t>(p.is_fixed(i));
+  });
   out += "      </PointData>\n      <Points>\n";
-  data_array(out, "Float64", "position", 3, n,
-             [&](std::string& o, std::size_t i) { vec(o, p.x[i]); });
+  data_array<double>(out, format, "position", 3, n,
+                     [&](std::size_t i, int c) { return p.x[i][c]; });
   out += "      </Points>\n      <Verts>\n";
-  data_array(out, "Int64", "connectivity", 1, n,
-             [&](std::string& o, std::size_t i) { o += fmt::format("{}", i); });
-  data_array(out, "Int64", "offsets", 1, n,
-             [&](std::string& o, std::size_t i) { o += fmt::format("{}", i + 1); });
+  data_array<std::int64_t>(out, format, "connectivity", 1, n,
+                           [](std::size_t i, int) { return static_cast<std::int64_t>(i); });
+  data_array<std::int64_t>(out, format, "offsets", 1, n,
+                           [](std::size_t i, int) { return static_cast<std::int64_t>(i + 1); });
   out += "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
   return out;
 }
 
-VtkWriter::VtkWriter(std::filesystem::path dir, std::int64_t every)
+VtkWriter::VtkWriter(std::filesystem::path dir, std::int64_t every, VtkFormat format)
     : Observer(engine::Trigger::every_steps(static_cast<std::uint64_t>(every))),
-      dir_(std::move(dir)) {
+      dir_(std::move(dir)),
+      format_(format) {
   std::filesystem::create_directories(dir_ / "vtk");
 }
 
@@ -80,7 +128,7 @@ void VtkWriter::observe(const engine::Simulation& sim) {
 
 void VtkWriter::write_snapshot(const engine::Simulation& sim) {
   const std::string name = fmt::format("vtk/particles_{:09d}.vtp", sim.step_count());
-  io::write_file_atomically(dir_ / name, particles_vtp(sim));
+  io::write_file_atomically(dir_ / name, particles_vtp(sim, format_));
   snapshots_.emplace_back(sim.time(), name);
 }
 

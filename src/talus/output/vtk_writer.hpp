@@ -1,7 +1,8 @@
 #pragma once
 // VTK snapshots for ParaView: one PolyData file (.vtp) per snapshot, with radius, velocity,
-// angular velocity, species and id as point data, and a .pvd index that lists them with their
-// times (open particles.pvd in ParaView; a Glyph filter scaled by radius draws the spheres).
+// angular velocity, species, id and fixed (1 for a glued bead) as point data, and a .pvd index that
+// lists them with their times (open particles.pvd in ParaView; a Glyph filter scaled by radius
+// draws the spheres).
 
 #include <cstdint>
 #include <filesystem>
@@ -14,13 +15,17 @@
 
 namespace talus::output {
 
-// The .vtp text of one snapshot of the simulation's particles.
-std::string particles_vtp(const engine::Simulation& sim);
+// How the data arrays are written: VTK's inline binary (base64, the default: a third of the
+// text's size, and every bit of the doubles) or text, for reading by eye.
+enum class VtkFormat { kBinary, kAscii };
+
+// The .vtp file of one snapshot of the simulation's particles.
+std::string particles_vtp(const engine::Simulation& sim, VtkFormat format = VtkFormat::kBinary);
 
 class VtkWriter : public engine::Observer {
  public:
   // A snapshot every `every` steps (and of the final state), into dir/vtk/.
-  VtkWriter(std::filesystem::path dir, std::int64_t every);
+  VtkWriter(std::filesystem::path dir, std::int64_t every, VtkFormat format = VtkFormat::kBinary);
   std::string name() const override { return "vtk"; }
   void observe(const engine::Simulation& sim) override;
   void finish(const engine::Simulation& sim) override;
@@ -31,6 +36,7 @@ class VtkWriter : public engine::Observer {
   void write_snapshot(const engine::Simulation& sim);
   void write_index() const;
   std::filesystem::path dir_;
+  VtkFormat format_;
   std::vector<std::pair<double, std::string>> snapshots_;
 };
 

@@ -33,7 +33,14 @@ namespace {
 std::vector<std::unique_ptr<engine::Observer>> writers(const config::Case& c,
                                                        const RunOptions& options, bool resuming) {
   std::vector<std::unique_ptr<engine::Observer>> w;
-  for (const config::Output& o : c.outputs) w.push_back(o.make({options.out_dir, resuming}));
+  config::OutputPlace at{options.out_dir, resuming, {}};
+  if (c.chute) {
+    // Heights above the chute's base: the frame's n less the base profile's elevation.
+    at.height = [base = c.chute->chute.base](const core::Vec3& x) {
+      return x.z - base->elevation(x.x);
+    };
+  }
+  for (const config::Output& o : c.outputs) w.push_back(o.make(at));
   return w;
 }
 

@@ -42,7 +42,7 @@ class DriftBound {
 // follows the flow: a set of pairs found at the reference positions, each nearer than some gap
 // or not, holds while every particle is within half the gap of where u took it (for any u:
 // |d_i - d_j| <= |d_i - u| + |d_j - u|), and a flowing pile moves far as a whole. The
-// displacements are measured only when a bound, the sum over the steps of the largest
+// displacements are computed only when a bound, the sum over the steps of the largest
 // distance from the step's common displacement, comes near the limit; u is then the better of
 // the drifts' and the centre of the displacements' bounding box, and the bound starts again
 // from the spread found.

@@ -27,6 +27,7 @@ talus_test(unit_tests
   unit/test_lammps_dump.cpp
   unit/test_checkpoint.cpp
   unit/test_observers.cpp
+  unit/test_periodic_chute.cpp
 )
 talus_test(physics_tests
   physics/test_normal_impact.cpp
@@ -60,6 +61,9 @@ add_test(NAME cli.output_folder_and_disk_faults
 add_test(NAME cli.tiny_chute_end_to_end
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_chute_run.py ${TALUS_BIN}
           ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-chute.toml ${CMAKE_CURRENT_BINARY_DIR}/tiny_chute)
+add_test(NAME cli.periodic_chute
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_periodic_chute.py ${TALUS_BIN}
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-periodic.toml ${CMAKE_CURRENT_BINARY_DIR}/periodic_chute)
 add_test(NAME cli.sweep_resume_and_failure
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep.py ${TALUS_BIN} ${CMAKE_CURRENT_BINARY_DIR}/sweep)
 add_test(NAME cli.plot_synthetic_sweep
@@ -87,6 +91,7 @@ add_test(NAME style.clang_format
   COMMAND make -s -C ${PROJECT_SOURCE_DIR} format-check)
 # ctest runs tests side by side: one OpenMP thread each keeps the cores from being oversubscribed.
 set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes cli.tiny_chute_end_to_end
+  cli.periodic_chute
   cli.output_folder_and_disk_faults
   cli.sweep_resume_and_failure cli.plot_synthetic_sweep cli.signals_stop_cleanly
   cli.checkpoint_resume cli.bad_inputs_refused PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

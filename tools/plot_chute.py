@@ -3,7 +3,10 @@
 bins.png (phi of the small particles and mass per bin, both bin methods, and where the
 ballistic bin walls stand), monitors.png (per monitor: the mean streamwise velocity and the
 spread of the transverse velocity per species, and phi, against time) and
-discharge.png (mass out of the exit against time). Exits 3 when matplotlib is missing."""
+discharge.png (mass out of the exit against time) and, with two or more species,
+segregation.png (each species' mean height, their separation, the Lacey index and the kinetic
+energy against time). A periodic chute has no exit: no bins or discharge. Exits 3 when
+matplotlib is missing."""
 
 import csv
 import glob
@@ -124,15 +127,55 @@ def discharge_figure(out):
     plt.close(fig)
 
 
+def segregation_figure(out):
+    path = os.path.join(out, "segregation.csv")
+    if not os.path.exists(path):
+        return
+    data = read_csv(path)
+    if not data:
+        return
+    t = [float(d["time"]) for d in data]
+    fig, (ax_h, ax_l, ax_e) = plt.subplots(1, 3, figsize=(14, 4))
+    for key in data[0]:
+        if key.startswith("com_"):
+            ax_h.plot(t, [1e3 * float(d[key]) for d in data], label=key[4:].replace("_", " "))
+    ax_h.plot(t, [1e3 * float(d["separation"]) for d in data], "k--",
+              label="separation (largest minus smallest)")
+    ax_h.set_ylabel("mean height above the base / mm")
+    ax_h.set_title("Centre of mass per species")
+    ax_l.plot(t, [float(d["lacey"]) for d in data], color="C3")
+    ax_l.set_ylim(-0.05, 1.05)
+    ax_l.set_ylabel("Lacey index M (1 mixed, 0 segregated)")
+    ax_l.set_title("Mixing")
+    energy = os.path.join(out, "energy.csv")
+    if os.path.exists(energy):
+        e = read_csv(energy)
+        te = [float(d["time"]) for d in e]
+        ax_e.plot(te, [1e3 * float(d["translational"]) for d in e], label="translational")
+        ax_e.plot(te, [1e3 * float(d["rotational"]) for d in e], label="rotational")
+        ax_e.legend(fontsize=9)
+    ax_e.set_ylabel("kinetic energy of the moving beads / mJ")
+    ax_e.set_title("Energy")
+    for ax in (ax_h, ax_l, ax_e):
+        ax.set_xlabel("time since release / s")
+        ax.grid(alpha=0.3)
+    ax_h.legend(fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "segregation.png"), dpi=110)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: plot_chute.py OUTPUT_FOLDER")
     out = sys.argv[1]
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
-    bins_figure(out, summary)
+    if not summary.get("periodic", False):
+        bins_figure(out, summary)
+        discharge_figure(out)
     monitors_figure(out, summary)
-    discharge_figure(out)
+    segregation_figure(out)
 
 
 if __name__ == "__main__":

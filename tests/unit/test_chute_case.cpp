@@ -173,11 +173,10 @@ TEST(ChuteCase, BedVolumeOfALevelSurface) {
   EXPECT_NEAR(chute::bed_volume(chute, 0.4), expect, 2e-3 * expect);
 }
 
-TEST(ChuteCase, PeriodicBoundariesAreRefusedNamingBothKeys) {
-  // The periodic chute does not exist yet: the combination must fail at once, not as a
-  // misleading overlap error in the run.
+TEST(ChuteCase, SimulationPeriodicIsRefusedNamingChutePeriodic) {
+  // A chute is made periodic by its own key: the engine's box would not match its walls.
   expect_error(replace(kPaper, "[simulation]\n",
                        "[simulation]\nperiodic = { axes = [\"x\"], lo = [0.0, 0.0, 0.0], "
                        "hi = [1.3, 0.1, 0.1] }\n"),
-               {"simulation.periodic", "[chute]", "not built yet"});
+               {"simulation.periodic", "[chute]", "chute.periodic = true"});
 }

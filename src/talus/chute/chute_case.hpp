@@ -26,11 +26,12 @@ struct RoughnessSpec {
 };
 
 struct FillSpec {
-  enum class Mode { kFraction, kMass, kCount };
+  enum class Mode { kFraction, kMass, kCount, kDepth };
   Mode mode = Mode::kFraction;
-  double target = 0.0;  // fill fraction, kg, or particles
+  double target = 0.0;  // fill fraction, kg, particles, or settled depth (m, periodic chutes)
   std::vector<insert::MixSpecies> mix;
   std::uint64_t seed = 1;
+  bool settle = true;            // false: a periodic fill flows from its placed state
   double settle_time = 0.0;      // s; > 0: settle exactly this long
   double rest_speed = 0.005;     // m/s: settled when the RMS speed falls below this
   double max_settle_time = 1.0;  // s

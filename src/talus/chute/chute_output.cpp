@@ -45,6 +45,14 @@ std::vector<std::string> species_labels(const ChuteInput& c) {
 void write_chute_files(const std::filesystem::path& dir, const ChuteInput& c,
                        const ChuteResult& r) {
   const auto labels = species_labels(c);
+  // A periodic chute has no exit: no bins, exit records or discharge.
+  if (!c.chute.chute.periodic) write_exit_files(dir, labels, r);
+  write_monitor_files(dir, labels, r);
+  io::write_file_atomically(dir / "chute.vtp", chute_vtp(geometry::Chute(c.chute.chute)));
+}
+
+void write_exit_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
+                      const ChuteResult& r) {
   {
     std::string out = "method,bin,mass";
     for (const auto& l : labels) out += ",count_" + l;
@@ -86,6 +94,10 @@ void write_chute_files(const std::filesystem::path& dir, const ChuteInput& c,
     }
     io::write_file_atomically(dir / "discharge.csv", out);
   }
+}
+
+void write_monitor_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
+                         const ChuteResult& r) {
   for (std::size_t m = 0; m < r.monitors.size(); ++m) {
     std::string out = "time,phi";
     for (const auto& l : labels)
@@ -101,19 +113,21 @@ void write_chute_files(const std::filesystem::path& dir, const ChuteInput& c,
     }
     io::write_file_atomically(dir / fmt::format("monitor_{}.csv", m + 1), out);
   }
-  io::write_file_atomically(dir / "chute.vtp", chute_vtp(geometry::Chute(c.chute.chute)));
 }
 
 toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
   const auto labels = species_labels(c);
   const chute::Collection& chosen =
       c.chute.collection.method == chute::CollectionSpec::Method::kLayers ? r.layers : r.ballistic;
+  const bool periodic = c.chute.chute.periodic;
   toml::table fill{{"achieved_fraction", r.fill.achieved_fraction},
+                   {"achieved_depth", r.fill.achieved_depth},
                    {"mass", r.fill.mass},
                    {"count", static_cast<std::int64_t>(r.fill.count)},
                    {"phi_bar", r.fill.phi_bar}};
   if (c.chute.fill) {
     if (r.fill.target_fraction) fill.insert("target_fraction", *r.fill.target_fraction);
+    if (r.fill.target_depth) fill.insert("target_depth", *r.fill.target_depth);
     fill.insert("attempts", r.fill.attempts);
     fill.insert("settle_time", r.fill.settle_time);
     fill.insert("settled", r.fill.settled);
@@ -122,7 +136,8 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
     fill.insert_or_assign("count", static_cast<std::int64_t>(r.particles.inserted));
   }
   const auto& a = r.particles;
-  toml::table t = collection_table(chosen, labels);
+  toml::table t = periodic ? toml::table{} : collection_table(chosen, labels);
+  t.insert("periodic", periodic);
   t.insert("fill", fill);
   t.insert("particles",
            toml::table{
@@ -135,8 +150,10 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
                {"escaped_behind_upper_end", static_cast<std::int64_t>(a.escaped_behind_upper_end)},
                {"roughness_spheres", static_cast<std::int64_t>(a.roughness_spheres)},
                {"balanced", a.balanced()}});
-  t.insert("collection_methods", toml::table{{"layers", collection_table(r.layers, labels)},
-                                             {"ballistic", collection_table(r.ballistic, labels)}});
+  if (!periodic)
+    t.insert("collection_methods",
+             toml::table{{"layers", collection_table(r.layers, labels)},
+                         {"ballistic", collection_table(r.ballistic, labels)}});
   t.insert("flow_time", r.flow_time);
   t.insert("emptied", r.emptied);
   toml::array species;
@@ -201,7 +218,20 @@ std::string or_dash(double x, const char* format) {
 std::string chute_report(const toml::table& s) {
   std::string out;
   const auto& fill = *s["fill"].as_table();
-  if (fill.contains("target_fraction"))
+  const bool periodic = s["periodic"].value_or(false);
+  const std::string settled =
+      fill["settled"].value_or(false) || fill["settle_time"].value_or(0.0) > 0.0
+          ? fmt::format("settled for {:.3f} s", fill["settle_time"].value_or(0.0))
+          : std::string("as placed, loose");
+  if (periodic)
+    out += fmt::format(
+        "periodic chute; fill: bed surface {:.2f} mm above the base{} ({})\n",
+        1e3 * fill["achieved_depth"].value_or(0.0),
+        fill.contains("target_depth")
+            ? fmt::format(", aimed at {:.2f} mm settled", 1e3 * fill["target_depth"].value_or(0.0))
+            : std::string(),
+        settled);
+  else if (fill.contains("target_fraction"))
     out += fmt::format(
         "fill: target f = {:.3f}, achieved f = {:.3f} ({} attempt(s), settled for {:.3f} s)\n",
         fill["target_fraction"].value_or(0.0), fill["achieved_fraction"].value_or(0.0),
@@ -211,6 +241,7 @@ std::string chute_report(const toml::table& s) {
                      fill["phi_bar"].value_or(0.0));
   const std::string chosen = s["method"].value_or(std::string());
   for (const char* method : {"ballistic", "layers"}) {
+    if (periodic) break;  // no exit, no bins
     const auto& col = *s["collection_methods"][method].as_table();
     out += fmt::format("\n{} bins{}:\n", method, method == chosen ? " (the case's method)" : "");
     out += fmt::format("{:>4} {:>10} {:>8} {:>8}\n", "bin", "mass/g", "count", "phi");
@@ -227,10 +258,15 @@ std::string chute_report(const toml::table& s) {
                        std::isnan(S) ? "— (nothing collected)" : fmt::format("{:.4f}", S));
   }
   const auto& p = *s["particles"].as_table();
-  out += fmt::format("\nparticles: {} inserted = {} collected + {} in the chute + {} escaped{}\n",
-                     p["inserted"].value_or(0), p["collected"].value_or(0),
-                     p["in_chute"].value_or(0), p["escaped"].value_or(0),
-                     p["balanced"].value_or(false) ? "" : "  (DOES NOT BALANCE)");
+  const char* balance = p["balanced"].value_or(false) ? "" : "  (DOES NOT BALANCE)";
+  if (periodic)
+    out += fmt::format("\nparticles: {} inserted = {} in the chute + {} escaped{}\n",
+                       p["inserted"].value_or(0), p["in_chute"].value_or(0),
+                       p["escaped"].value_or(0), balance);
+  else
+    out += fmt::format("\nparticles: {} inserted = {} collected + {} in the chute + {} escaped{}\n",
+                       p["inserted"].value_or(0), p["collected"].value_or(0),
+                       p["in_chute"].value_or(0), p["escaped"].value_or(0), balance);
   out += fmt::format("flow time {:.3f} s{}; largest overlap {:.3g} of a diameter\n",
                      s["flow_time"].value_or(0.0),
                      s["emptied"].value_or(false) ? " (chute empty)" : " (end time reached)",

@@ -1,6 +1,7 @@
 #pragma once
-// The files of a chute run: bins.csv, exit.csv, discharge.csv, one monitor_K.csv per monitor,
-// chute.vtp (the geometry, for ParaView beside the particles) and the summary's chute part.
+// The files of a chute run: bins.csv, exit.csv, discharge.csv (none for a periodic chute, which
+// has no exit), one monitor_K.csv per monitor, chute.vtp (the geometry, for ParaView beside the
+// particles) and the summary's chute part.
 
 #include <filesystem>
 #include <string>
@@ -16,8 +17,13 @@ namespace talus::chute {
 std::vector<std::string> species_labels(const ChuteInput& c);
 
 void write_chute_files(const std::filesystem::path& dir, const ChuteInput& c, const ChuteResult& r);
+void write_exit_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
+                      const ChuteResult& r);
+void write_monitor_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
+                         const ChuteResult& r);
 
-// The chute's summary: segregation_intensity, bins, fill, particles, and both bin methods.
+// The chute's summary: segregation_intensity, bins, fill, particles, and both bin methods (a
+// periodic chute's: fill and particles).
 toml::table chute_summary(const ChuteInput& c, const ChuteResult& r);
 
 // Triangulated chute wall for display (the simulation uses the exact surface).

@@ -26,6 +26,10 @@ namespace {
 // and since the bed volume grows as h^2.5, 0.55 aims at the target.
 constexpr double kLooseFraction = 0.25;
 constexpr double kSettledFraction = 0.55;
+// The solid fraction of a periodic bed at rest on a rough base, for the material a settled
+// depth needs: random close packing (0.64) lowered by the loose layers at the base and the
+// surface (Silbert et al. 2001 measure 0.58 to 0.6 in the bulk of dense inclined flows).
+constexpr double kPeriodicPacking = 0.58;
 
 double rms_speed(const engine::Simulation& s) {
   const auto& p = s.particles();
@@ -59,6 +63,49 @@ double solid_volume(const std::vector<insert::MixSpecies>& mix, const std::vecto
   return v;
 }
 
+// The height above the section's lowest point below which a region holds `area` (m^2 of
+// bulk per metre of chute): the section itself and, above its rim, the column over the rim.
+double height_holding(const geometry::CrossSection& c, double area) {
+  const double rim = c.half_width(c.depth());
+  const auto holds = [&](double h) {
+    return c.area_below(std::min(h, c.depth())) + std::max(0.0, h - c.depth()) * 2.0 * rim;
+  };
+  double lo = 0.0, hi = 1e-3;
+  while (holds(hi) < area) hi *= 2.0;
+  for (int k = 0; k < 60; ++k) (holds(0.5 * (lo + hi)) < area ? lo : hi) = 0.5 * (lo + hi);
+  return hi;
+}
+
+// Places a periodic chute's fill loosely over the whole period, from the base up to the
+// height that holds it at a loose packing, raised while it does not fit. Each sphere keeps a
+// roughness sphere's radius and its own from the seams, so that no two overlap through them.
+void place_periodic_fill(engine::Simulation& s, const geometry::Chute& chute, const FillSpec& fill,
+                         const std::vector<std::size_t>& counts, double rough_radius,
+                         core::Rng& rng) {
+  const auto& c = *chute.spec().section;
+  const double length = chute.spec().length, rim = c.half_width(c.depth());
+  double height = height_holding(c, solid_volume(fill.mix, counts) / (kLooseFraction * length));
+  insert::Region region;
+  region.contains = [&](const core::Vec3& x, double r) {
+    const double seam = r + rough_radius, n = x.z - chute.spec().base->elevation(x.x);
+    if (x.x < seam || x.x > length - seam) return false;
+    if (c.is_flat() && std::fabs(x.y) > rim - seam) return false;
+    return n <= c.depth() - r ? c.contains(x.y, n, r) : std::fabs(x.y) <= rim - r;
+  };
+  for (int attempt = 0;; ++attempt) {
+    region.lo = {0.0, -rim, 0.0};
+    region.hi = {length, rim, height};
+    try {
+      for (const auto& p : insert::random_fill(fill.mix, counts, region, s.particles(), rng))
+        s.add_particle(p);
+      return;
+    } catch (const insert::FillError&) {
+      if (attempt == 5) throw;
+      height *= 1.25;
+    }
+  }
+}
+
 // Places the fill loosely against the gate, over as much of the reservoir as it needs: a
 // stretch holding it at a loose packing, widened towards the upper end while it does not fit.
 void place_fill(engine::Simulation& s, const geometry::Chute& chute, const FillSpec& fill,
@@ -87,11 +134,12 @@ void place_fill(engine::Simulation& s, const geometry::Chute& chute, const FillS
   }
 }
 
-// The counts of a fill attempt aiming at a solid `volume` (the fraction mode's; the others
-// name their counts or mass).
+// The counts of a fill attempt aiming at a solid `volume` (the fraction and depth modes'; the
+// others name their counts or mass).
 std::vector<std::size_t> fill_counts(const FillSpec& fill, double volume) {
   switch (fill.mode) {
     case FillSpec::Mode::kFraction:
+    case FillSpec::Mode::kDepth:
       return insert::counts_for_volume(fill.mix, volume);
     case FillSpec::Mode::kMass:
       return insert::counts_for_mass(fill.mix, fill.target);
@@ -114,15 +162,45 @@ void place_or_refuse(engine::Simulation& s, const ChuteInput& c, const geometry:
                     "has {:.3g} GB available",
                     c.file, n, need / 1e9, have / 1e9));
   try {
-    place_fill(s, chute, *c.chute.fill, counts, rng);
+    if (chute.spec().periodic) {
+      place_periodic_fill(s, chute, *c.chute.fill, counts,
+                          c.chute.roughness ? 0.5 * c.chute.roughness->diameter : 0.0, rng);
+    } else {
+      place_fill(s, chute, *c.chute.fill, counts, rng);
+    }
   } catch (const insert::FillError& e) {
-    throw core::InputError("fill", 0,
-                           fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}",
-                                       c.file, chute.spec().gate, e.what()));
+    throw core::InputError(
+        "fill", 0,
+        chute.spec().periodic
+            ? fmt::format("{}: [fill] does not fit in the periodic chute: {}", c.file, e.what())
+            : fmt::format("{}: [fill] does not fit behind the gate at s = {} m: {}", c.file,
+                          chute.spec().gate, e.what()));
   }
 }
 
 }  // namespace
+
+double periodic_fill_volume(const ChuteCase& cc) {
+  const geometry::ChuteSpec& spec = cc.chute;
+  const FillSpec& fill = *cc.fill;
+  const double depth =
+      fill.mode == FillSpec::Mode::kFraction ? fill.target * spec.section->depth() : fill.target;
+  // Less the roughness spheres' halves above the base: coverage times (2/3) r of solid per
+  // unit of wall area.
+  const double rough = cc.roughness ? cc.roughness->coverage * cc.roughness->diameter / 3.0 *
+                                          spec.section->perimeter()
+                                    : 0.0;
+  return std::max(0.0, (kPeriodicPacking * spec.section->area_below(depth) - rough) * spec.length);
+}
+
+// The fill's solid volume aimed at first: a gated fill's from the bed behind the gate, a
+// periodic one's from its depth; 0 where the fill names its mass or count.
+double first_fill_volume(const ChuteCase& cc, const geometry::Chute& chute) {
+  const FillSpec& fill = *cc.fill;
+  if (fill.mode != FillSpec::Mode::kFraction && fill.mode != FillSpec::Mode::kDepth) return 0.0;
+  if (cc.chute.periodic) return periodic_fill_volume(cc);
+  return kSettledFraction * bed_volume(chute, fill.target);
+}
 
 double bed_volume(const geometry::Chute& chute, double fraction) {
   const auto& c = *chute.spec().section;
@@ -159,6 +237,7 @@ class ChuteRun {
 
   void start_attempt();
   bool settle();  // settles the current fill; true when it must be filled again
+  void measure_fill();
   void finish_fill();
   void start_flow(double release_time);
   void flow();
@@ -201,6 +280,7 @@ class ChuteRun {
 void ChuteRun::start_attempt() {
   counts_ = fill_counts(*cc_.fill, volume_);
   sim_.emplace(empty_chute(c_, chute_, roughness_));
+  if (chute_.spec().periodic) sim_->set_gravity(chute_.normal_gravity());
   place_or_refuse(*sim_, c_, chute_, counts_, rng_);
   exit_ = std::make_unique<ExitRemoval>(chute_);
   next_check_ = 0.05;
@@ -229,9 +309,9 @@ bool ChuteRun::settle() {
   if (progress) progress->finish(*sim_);
   out_.fill.settle_time = sim_->time();
   out_.fill.settled = fill.settle_time > 0.0 || rms_speed(*sim_) < fill.rest_speed;
-  out_.fill.achieved_fraction = fill_fraction_at_gate(sim_->particles(), chute_);
+  measure_fill();
   out_.fill.attempts = attempt_;
-  if (out_.settle.interrupted) return false;
+  if (out_.settle.interrupted || chute_.spec().periodic) return false;
   // Refill only from a bed judged at rest: a fixed settling time may end before the bed
   // has collapsed, and its depth then says nothing about the material needed.
   const bool at_rest = fill.settle_time <= 0.0 && out_.fill.settled;
@@ -244,6 +324,19 @@ bool ChuteRun::settle() {
                             std::max(1e-12, bed_volume(chute_, out_.fill.achieved_fraction)),
                         0.5, 2.0);
   return true;
+}
+
+// The depth the fill reached: at the gate, or over the whole period.
+void ChuteRun::measure_fill() {
+  const auto& section = *chute_.spec().section;
+  if (chute_.spec().periodic) {
+    out_.fill.achieved_depth = bed_surface_height(sim_->particles(), chute_);
+    out_.fill.achieved_fraction =
+        section.is_flat() ? 0.0 : out_.fill.achieved_depth / section.depth();
+  } else {
+    out_.fill.achieved_fraction = fill_fraction_at_gate(sim_->particles(), chute_);
+    out_.fill.achieved_depth = out_.fill.achieved_fraction * section.depth();
+  }
 }
 
 // What was filled in: counts, mass and mixture (also for a run stopped while settling).
@@ -264,6 +357,7 @@ void ChuteRun::finish_fill() {
 void ChuteRun::start_flow(double release_time) {
   stage_ = Stage::kFlow;
   out_.release_time = release_time;
+  sim_->set_gravity(chute_.gravity());
   exit_->set_release_time(release_time);
   out_.monitors.clear();
   for (std::size_t k = 0; k < cc_.monitors.size(); ++k)
@@ -288,7 +382,7 @@ void ChuteRun::flow() {
   }
   engine::Loop l = loop(updaters, observers, true);
   const engine::RunResult before = out_.flow;  // what a resumed run had done already
-  if (cc_.collection.stop_when_empty)
+  if (cc_.collection.stop_when_empty && !chute_.spec().periodic)
     l.done = [&](const engine::Simulation& s) { return empty(s); };
   out_.flow = engine::run_until(*sim_, out_.release_time + c_.end_time, l);
   out_.flow += before;
@@ -298,10 +392,9 @@ ChuteResult ChuteRun::run() {
   if (opt_.resume_state) {
     restore(*opt_.resume_state);
   } else if (cc_.fill) {
-    if (cc_.fill->mode == FillSpec::Mode::kFraction) {
-      volume_ = kSettledFraction * bed_volume(chute_, cc_.fill->target);
-      out_.fill.target_fraction = cc_.fill->target;
-    }
+    volume_ = first_fill_volume(cc_, chute_);
+    if (cc_.fill->mode == FillSpec::Mode::kFraction) out_.fill.target_fraction = cc_.fill->target;
+    if (cc_.fill->mode == FillSpec::Mode::kDepth) out_.fill.target_depth = cc_.fill->target;
     attempt_ = 1;
     start_attempt();
   } else {
@@ -314,13 +407,18 @@ ChuteResult ChuteRun::run() {
       return save(a, so_far);
     });
   if (stage_ == Stage::kSettle) {
-    while (settle()) {
+    // A periodic fill flows from its placed state unless the case asks it to settle first.
+    while (cc_.fill->settle && settle()) {
       ++attempt_;
       start_attempt();
     }
+    if (!cc_.fill->settle) {
+      measure_fill();
+      out_.fill.attempts = attempt_;
+    }
     finish_fill();
     if (!out_.settle.interrupted) {
-      sim_->deactivate_wall(geometry::Chute::kGateWall);
+      if (!chute_.spec().periodic) sim_->deactivate_wall(geometry::Chute::kGateWall);
       start_flow(sim_->time());
     }
   }
@@ -374,6 +472,7 @@ ChuteResult ChuteRun::result() {
   out.ballistic = collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kBallistic,
                           n_species, cc_.small_species, phi_bar);
   out.max_overlap_ratio = sim.max_overlap_ratio();
+  out.contacts_at_end = sim.contact_count();
   out.phase_times = sim.phase_times();
   out.neighbor_builds = sim.neighbor_builds();
   return out;
@@ -428,6 +527,8 @@ void ChuteRun::restore(std::string_view state) {
   a.get(out_.settle);
   a.get(out_.flow);
   sim_->restore(a);
+  if (stage_ == Stage::kSettle && chute_.spec().periodic)
+    sim_->set_gravity(chute_.normal_gravity());
   exit_ = std::make_unique<ExitRemoval>(chute_);
   if (stage_ == Stage::kFlow) {
     if (cc_.fill) finish_fill();
@@ -446,10 +547,7 @@ void ChuteRun::restore(std::string_view state) {
 engine::Simulation first_fill(const ChuteInput& c, std::vector<std::size_t>& counts) {
   const FillSpec& fill = *c.chute.fill;
   const geometry::Chute chute(c.chute.chute);
-  const double volume = fill.mode == FillSpec::Mode::kFraction
-                            ? kSettledFraction * bed_volume(chute, fill.target)
-                            : 0.0;
-  counts = fill_counts(fill, volume);
+  counts = fill_counts(fill, first_fill_volume(c.chute, chute));
   std::size_t roughness = 0;
   engine::Simulation s = empty_chute(c, chute, roughness);
   core::Rng rng(fill.seed);

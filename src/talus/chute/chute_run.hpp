@@ -19,8 +19,10 @@ namespace talus::chute {
 
 struct FillReport {
   std::optional<double> target_fraction;
-  double achieved_fraction = 0.0;
-  double mass = 0.0;  // kg
+  std::optional<double> target_depth;  // m, a periodic fill's
+  double achieved_fraction = 0.0;      // 0 for a flat section, which has no depth
+  double achieved_depth = 0.0;  // m: at the gate, or the bed's mean surface in a periodic chute
+  double mass = 0.0;            // kg
   std::size_t count = 0;
   int attempts = 0;
   double settle_time = 0.0;  // s of settling before the release
@@ -56,6 +58,7 @@ struct ChuteResult {
   chute::Collection ballistic;
   Accounting particles;
   double max_overlap_ratio = 0.0;
+  std::size_t contacts_at_end = 0;
   engine::PhaseTimes phase_times;
   std::size_t neighbor_builds = 0;
 };
@@ -80,5 +83,8 @@ engine::Simulation first_fill(const ChuteInput& c, std::vector<std::size_t>& cou
 // The volume of a bed filled to fraction f at the gate with a level (horizontal) free
 // surface, held by the gate on the inclined base (m^3, bulk, not solid).
 double bed_volume(const geometry::Chute& chute, double fraction);
+// The solid volume a periodic fill of depth (or fraction) mode aims at: a bed of that depth
+// at a packing of 0.58 over the period, less the roughness spheres above the base (m^3).
+double periodic_fill_volume(const ChuteCase& cc);
 
 }  // namespace talus::chute

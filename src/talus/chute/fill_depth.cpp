@@ -28,4 +28,32 @@ double fill_depth_at_gate(const state::ParticleStore& p, const geometry::Chute& 
   return sum / static_cast<double>(top.size());
 }
 
+double bed_surface_height(const state::ParticleStore& p, const geometry::Chute& chute) {
+  double d_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fixed(i)) d_max = std::max(d_max, 2.0 * p.radius[i]);
+  }
+  if (d_max == 0.0) return 0.0;
+  // Into the period (beads drift past it between two wraps of the neighbour search).
+  const double length = chute.spec().length;
+  const double width =
+      chute.spec().section->is_flat() ? 2.0 * chute.spec().section->half_width(0.0) : 0.0;
+  const auto wrap = [](double x, double lo, double period) {
+    return period > 0.0 ? x - period * std::floor((x - lo) / period) : x;
+  };
+  std::map<std::pair<long, long>, double> top;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fixed(i)) continue;
+    const double s = wrap(p.x[i].x, 0.0, length), t = wrap(p.x[i].y, -0.5 * width, width);
+    const std::pair<long, long> cell{std::lround(std::floor(s / d_max)),
+                                     std::lround(std::floor(t / d_max))};
+    const double h = p.x[i].z + p.radius[i] - chute.spec().base->elevation(p.x[i].x);
+    auto [it, fresh] = top.emplace(cell, h);
+    if (!fresh) it->second = std::max(it->second, h);
+  }
+  double sum = 0.0;
+  for (const auto& [cell, h] : top) sum += h;
+  return sum / static_cast<double>(top.size());
+}
+
 }  // namespace talus::chute

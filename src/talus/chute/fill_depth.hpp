@@ -12,6 +12,10 @@ namespace talus::chute {
 
 double fill_depth_at_gate(const state::ParticleStore& p, const geometry::Chute& chute);
 
+// A periodic chute's bed depth: the mean, over cells one large diameter square in (s, t) that
+// hold grains, of the highest grain top above the section's lowest point.
+double bed_surface_height(const state::ParticleStore& p, const geometry::Chute& chute);
+
 inline double fill_fraction_at_gate(const state::ParticleStore& p, const geometry::Chute& chute) {
   return fill_depth_at_gate(p, chute) / chute.spec().section->depth();
 }

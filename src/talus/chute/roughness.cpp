@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "talus/core/constants.hpp"
@@ -10,11 +11,18 @@
 
 namespace talus::chute {
 
+namespace {
+// The separation d along a periodic axis of period L, taken to the nearest image.
+double nearest_image(double d, double period) { return d - period * std::round(d / period); }
+}  // namespace
+
 std::vector<state::ParticleInit> roughness_spheres(const geometry::Chute& chute,
                                                    const chute::RoughnessSpec& spec) {
   const auto& c = *chute.spec().section;
   const double length = chute.spec().length, perimeter = c.perimeter();
   const double r = 0.5 * spec.diameter;
+  // A periodic chute's roughness repeats along s, and across t on a flat base.
+  const bool wrap_s = chute.spec().periodic, wrap_u = wrap_s && c.is_flat();
   auto place = [&](double s, double u) {
     const geometry::Point2 q = c.at_arc_length(u);
     state::ParticleInit p;
@@ -34,8 +42,20 @@ std::vector<state::ParticleInit> roughness_spheres(const geometry::Chute& chute,
           fmt::format("roughness coverage {} needs spheres closer than a diameter "
                       "(regular grids reach at most {:.3f})",
                       spec.coverage, core::kPi / 4.0));
-    for (double s = 0.5 * a; s < length; s += a)
-      for (double u = 0.5 * a; u < perimeter; u += a) out.push_back(place(s, u));
+    if (!wrap_s) {
+      for (double s = 0.5 * a; s < length; s += a)
+        for (double u = 0.5 * a; u < perimeter; u += a) out.push_back(place(s, u));
+      return out;
+    }
+    // Periodic: a whole number of spacings per period (the nearest to a, and at least a
+    // diameter), so that the grid runs on across the seam.
+    const auto cells = [&](double period) {
+      return std::max(1.0, std::min(std::round(period / a), std::floor(period / spec.diameter)));
+    };
+    const double ns = cells(length), as = length / ns;
+    const double nu = wrap_u ? cells(perimeter) : 0.0, au = wrap_u ? perimeter / nu : a;
+    for (double k = 0; k < ns; ++k)
+      for (double u = 0.5 * au; u < perimeter; u += au) out.push_back(place((k + 0.5) * as, u));
     return out;
   }
   if (spec.coverage > 0.5)
@@ -58,10 +78,17 @@ std::vector<state::ParticleInit> roughness_spheres(const geometry::Chute& chute,
       const int cs = std::min(ns - 1, static_cast<int>(s / cell)),
                 cu = std::min(nu - 1, static_cast<int>(u / cell));
       ok = true;
-      for (int i = std::max(0, cs - 1); i <= std::min(ns - 1, cs + 1) && ok; ++i)
-        for (int j = std::max(0, cu - 1); j <= std::min(nu - 1, cu + 1) && ok; ++j)
-          for (const auto& [s2, u2] : grid[static_cast<std::size_t>(i) * nu + j])
-            if (std::hypot(s - s2, u - u2) < spec.diameter) ok = false;
+      for (int di = -1; di <= 1 && ok; ++di)
+        for (int dj = -1; dj <= 1 && ok; ++dj) {
+          const int i = wrap_s ? (cs + di + ns) % ns : cs + di;
+          const int j = wrap_u ? (cu + dj + nu) % nu : cu + dj;
+          if (i < 0 || i >= ns || j < 0 || j >= nu) continue;
+          for (const auto& [s2, u2] : grid[static_cast<std::size_t>(i) * nu + j]) {
+            const double ds = wrap_s ? nearest_image(s - s2, length) : s - s2;
+            const double du = wrap_u ? nearest_image(u - u2, perimeter) : u - u2;
+            if (std::hypot(ds, du) < spec.diameter) ok = false;
+          }
+        }
       if (ok) {
         grid[static_cast<std::size_t>(cs) * nu + cu].push_back({s, u});
         out.push_back(place(s, u));

@@ -484,8 +484,9 @@ Case parse_case(std::string_view text, const std::string& name,
   const bool chute = root.has("chute");
   if (chute && sim->has("periodic"))
     sim->fail("periodic",
-              "simulation.periodic with [chute]: a chute case has walls at its ends, and a "
-              "periodic chute is not built yet; leave simulation.periodic out");
+              "simulation.periodic with [chute]: a chute is made periodic along s by "
+              "chute.periodic = true (and across t by a flat cross-section); leave "
+              "simulation.periodic out");
   read_times_and_gravity(*sim, chute, c);
   const std::vector<state::Material> materials = read_materials(root);
   c.table = contact::PairTable(materials);

@@ -46,10 +46,13 @@ std::shared_ptr<const geometry::CrossSection> read_section(io::TableReader& r) {
     const double a = half_angle(r);
     s = std::make_shared<geometry::CrossSection>(
         geometry::CrossSection::trapezoid(b, a, positive(r, "height")));
+  } else if (shape == "flat") {
+    s = std::make_shared<geometry::CrossSection>(
+        geometry::CrossSection::flat(positive(r, "width")));
   } else {
-    r.fail("shape",
-           fmt::format("unknown cross-section '{}'; allowed: semicircle, rectangle, v, trapezoid",
-                       shape));
+    r.fail("shape", fmt::format("unknown cross-section '{}'; allowed: semicircle, rectangle, v, "
+                                "trapezoid, flat (periodic chutes)",
+                                shape));
   }
   r.finish();
   return s;
@@ -138,12 +141,22 @@ geometry::ChuteSpec read_chute_spec(io::TableReader& ch,
     spec.base = std::make_shared<geometry::BaseProfile>(geometry::BaseProfile::straight());
   }
   spec.material = material_index(ch, "material", materials);
-  spec.gate = ch.number_or("gate", 0.0);
+  spec.periodic = ch.boolean_or("periodic", false);
+  if (spec.periodic && ch.has("gate"))
+    ch.fail("gate",
+            "a periodic chute has no gate (and no ends): the flow starts at t = 0 from "
+            "the placed fill; leave gate out");
+  spec.gate = spec.periodic ? 0.0 : ch.number_or("gate", 0.0);
   if (spec.gate != 0.0 && !(spec.gate > 0.0 && spec.gate < spec.length))
     ch.fail("gate",
             fmt::format("must lie inside the chute, in (0, {}) m, got {}", spec.length, spec.gate));
   spec.gravity = ch.number_or("gravity", 9.81);
   if (!(spec.gravity >= 0.0)) ch.fail("gravity", "must be >= 0 m/s^2");
+  if (spec.section->is_flat() && !spec.periodic)
+    section->fail(
+        "shape", "a flat cross-section is the base of a periodic chute: set chute.periodic = true");
+  if (spec.periodic && !spec.base->is_straight())
+    ch.fail("base", "a periodic chute's base must be straight (the period repeats it)");
   return spec;
 }
 
@@ -170,12 +183,23 @@ chute::RoughnessSpec read_roughness(io::TableReader& rough, const geometry::Chut
   return r;
 }
 
-chute::FillSpec read_fill(io::TableReader& fill, Case& c,
+chute::FillSpec read_fill(io::TableReader& fill, const geometry::ChuteSpec& spec, Case& c,
                           const std::vector<state::Material>& materials) {
+  const bool periodic = spec.periodic;
+  const geometry::CrossSection& section = *spec.section;
   chute::FillSpec f;
-  const int given = fill.has("fraction") + fill.has("mass") + fill.has("count");
-  if (given != 1) fill.fail("fraction", "give exactly one of fraction, mass (kg) or count");
-  if (fill.has("fraction")) {
+  const int given =
+      fill.has("fraction") + fill.has("mass") + fill.has("count") + (periodic && fill.has("depth"));
+  if (given != 1)
+    fill.fail("fraction", periodic ? "give exactly one of fraction, depth (m), mass (kg) or count"
+                                   : "give exactly one of fraction, mass (kg) or count");
+  if (fill.has("fraction") && periodic && section.is_flat())
+    fill.fail("fraction",
+              "a flat section has no depth to fill a fraction of: give depth (m), mass or count");
+  if (fill.has("depth")) {
+    f.mode = chute::FillSpec::Mode::kDepth;
+    f.target = positive(fill, "depth");
+  } else if (fill.has("fraction")) {
     f.mode = chute::FillSpec::Mode::kFraction;
     f.target = fill.number("fraction");
     if (!(f.target > 0.0 && f.target <= 1.0))
@@ -191,8 +215,13 @@ chute::FillSpec read_fill(io::TableReader& fill, Case& c,
   }
   f.mix = read_mix(fill, "volume_fraction", c, materials);
   f.seed = static_cast<std::uint64_t>(fill.integer_or("seed", 1));
-  f.tolerance = fill.number_or("tolerance", f.tolerance);
+  if (periodic && fill.has("tolerance"))
+    fill.fail("tolerance", "a periodic fill is placed once, not refilled to a tolerance");
+  if (!periodic) f.tolerance = fill.number_or("tolerance", f.tolerance);
   if (!(f.tolerance > 0.0)) fill.fail("tolerance", "must be > 0");
+  // Behind a gate the fill always settles; a periodic one flows from the placed state unless
+  // [fill.settle] asks for settling first.
+  f.settle = !periodic || fill.has("settle");
   if (auto settle = fill.table("settle")) {
     // A fixed settling time, when given, replaces the rest criterion.
     if (settle->has("time")) f.settle_time = positive(*settle, "time");
@@ -266,6 +295,34 @@ chute::MonitorSpec read_monitor(io::TableReader& m, const geometry::ChuteSpec& s
   return ms;
 }
 
+// A periodic chute's box: s in [0, L), and t in [-W/2, W/2) for a flat section, each at
+// least three cut-offs long (the neighbour search's cells need that, at the default skin of a
+// fifth of the largest diameter).
+void set_periodic_box(io::TableReader& ch, const geometry::ChuteSpec& spec, Case& c) {
+  double d_max = 0.0;
+  for (const state::Species& sp : c.species) d_max = std::max(d_max, sp.diameter);
+  const double least = 3.0 * 1.2 * d_max;
+  neighbor::PeriodicBox& box = c.settings.box;
+  box.periodic[0] = true;
+  box.lo.x = 0.0;
+  box.hi.x = spec.length;
+  if (spec.length < least)
+    ch.fail("length", fmt::format("a periodic chute's period must be at least {:.4g} m (three "
+                                  "cut-offs of the largest bead, {:.4g} m, and its skin)",
+                                  least, d_max));
+  if (spec.section->is_flat()) {
+    const double w = 2.0 * spec.section->half_width(0.0);
+    box.periodic[1] = true;
+    box.lo.y = -0.5 * w;
+    box.hi.y = 0.5 * w;
+    if (w < least)
+      ch.table("cross_section")
+          ->fail("width", fmt::format("a flat periodic section must be at least {:.4g} m wide "
+                                      "(three cut-offs of the largest bead and its skin)",
+                                      least));
+  }
+}
+
 }  // namespace
 
 void read_chute_case(io::TableReader& root, Case& c,
@@ -279,15 +336,21 @@ void read_chute_case(io::TableReader& root, Case& c,
 
   auto fill = root.table("fill");
   auto inflow = root.table("inflow");
+  if (spec.periodic) {
+    if (inflow) root.fail("inflow", "a periodic chute is filled once ([fill]), not fed");
+    if (!fill) root.fail("chute", "a periodic chute needs [fill]: depth, fraction, mass or count");
+    if (root.has("collection"))
+      root.fail("collection", "a periodic chute has no exit to collect at: leave [collection] out");
+  }
   if (fill && inflow)
     root.fail("inflow", "a chute is filled behind the gate ([fill]) or fed ([inflow]), not both");
   if (!fill && !inflow)
     root.fail("chute", "a chute case needs [fill] (behind the gate) or [inflow]");
   const std::vector<insert::MixSpecies>* mix = nullptr;
   if (fill) {
-    if (spec.gate == 0.0)
+    if (spec.gate == 0.0 && !spec.periodic)
       ch.fail("gate", "[fill] fills the reservoir behind the gate: set chute.gate");
-    cc.fill = read_fill(*fill, c, materials);
+    cc.fill = read_fill(*fill, spec, c, materials);
     mix = &cc.fill->mix;
   } else {
     cc.inflow = read_inflow(*inflow, spec, c, materials);
@@ -307,6 +370,7 @@ void read_chute_case(io::TableReader& root, Case& c,
   const geometry::Chute chute(spec);
   c.settings.gravity = chute.gravity();
   c.walls = chute.walls();
+  if (spec.periodic) set_periodic_box(ch, spec, c);
   c.chute = cc;
 }
 

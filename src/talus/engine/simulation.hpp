@@ -86,6 +86,11 @@ class Simulation {
 
   // Removes a wall from the next step on (a gate opening).
   void deactivate_wall(std::size_t w);
+  // Gravity from the next step on (a periodic fill settles under gravity normal to its base,
+  // then flows under the tilted one). The forces of the step just taken keep the old one: the
+  // half kick they are due is the old step's. Not checkpointed: whoever sets it sets it again
+  // after a restore.
+  void set_gravity(const Vec3& g) { settings_.gravity = g; }
 
   // Advances one time step.
   void step();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "talus/core/constants.hpp"
 
@@ -21,10 +22,16 @@ core::Vec3 Chute::gravity() const {
 }
 
 std::vector<Wall> Chute::walls() const {
-  std::vector<Wall> w(2);
-  w[0].shape = ChuteSurface{spec_.section, spec_.base, spec_.length};
+  std::vector<Wall> w(spec_.periodic ? 1 : 2);
+  if (spec_.section->is_flat()) {
+    w[0].shape = Plane{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
+    w[0].name = "base";
+  } else {
+    w[0].shape = ChuteSurface{spec_.section, spec_.base, spec_.length, spec_.periodic};
+    w[0].name = "chute";
+  }
   w[0].material = spec_.material;
-  w[0].name = "chute";
+  if (spec_.periodic) return w;
   w[1].shape = Plane{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}};
   w[1].material = spec_.material;
   w[1].name = "upper_end";
@@ -45,11 +52,15 @@ double Chute::base_height(double s, double t) const {
 double Chute::height_above_base(const core::Vec3& x) const { return x.z - base_height(x.x, x.y); }
 
 Place Chute::classify(const core::Vec3& x, double radius) const {
-  if (x.x > spec_.length) return Place::kPastExit;
-  if (x.x < -radius) return Place::kBehindUpperEnd;
+  // A periodic chute has no ends (its beads drift past s = 0 and L between two wraps); a flat
+  // one no sides either.
+  if (!spec_.periodic) {
+    if (x.x > spec_.length) return Place::kPastExit;
+    if (x.x < -radius) return Place::kBehindUpperEnd;
+  }
   const CrossSection& c = *spec_.section;
   const double n = x.z - spec_.base->elevation(x.x);
-  if (std::fabs(x.y) > rim_half_width_ + radius)
+  if (!c.is_flat() && std::fabs(x.y) > rim_half_width_ + radius)
     return n >= c.depth() ? Place::kOverRim : Place::kThroughWall;
   if (n < c.wall_height(x.y) - radius) return Place::kThroughWall;
   return Place::kInside;
@@ -57,6 +68,8 @@ Place Chute::classify(const core::Vec3& x, double radius) const {
 
 double Chute::inside_margin(const core::Vec3& x, double radius) const {
   if (!spec_.base->is_straight() || classify(x, radius) != Place::kInside) return 0.0;
+  const double n = x.z - spec_.base->elevation(x.x);
+  if (spec_.section->is_flat()) return n + radius;
   if (std::fabs(x.y) > rim_half_width_) return 0.0;
   // Inside is the intersection of -r <= s <= L, |t| <= rim half width + r and
   // n >= wall height(t) - r; the distance to its outside is the least distance to the outside
@@ -64,9 +77,9 @@ double Chute::inside_margin(const core::Vec3& x, double radius) const {
   // below the wall (rim to rim, and level beyond the rims) moved down by r: the distance to
   // it is the distance from (t, n + r) to the wall, as long as |t| is within the rims (else
   // the level part beyond a rim may be nearer than the wall).
-  const double to_ends = std::min(x.x + radius, spec_.length - x.x);
+  const double to_ends = spec_.periodic ? std::numeric_limits<double>::infinity()
+                                        : std::min(x.x + radius, spec_.length - x.x);
   const double to_side = rim_half_width_ + radius - std::fabs(x.y);
-  const double n = x.z - spec_.base->elevation(x.x);
   const double to_wall = spec_.section->nearest(x.y, n + radius).distance;
   return std::max(0.0, std::min({to_ends, to_side, to_wall}));
 }

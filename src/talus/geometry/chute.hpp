@@ -23,6 +23,9 @@ struct ChuteSpec {
   double gate = 0.0;  // s of the gate, m; 0 for no gate
   std::uint16_t material = 0;
   double gravity = 9.81;  // m/s^2
+  // Periodic along s with period `length` (and across t for a flat section): no upper end, no
+  // gate, no exit; the base must be straight.
+  bool periodic = false;
 };
 
 // Where a particle is relative to the chute.
@@ -34,7 +37,10 @@ class Chute {
 
   const ChuteSpec& spec() const { return spec_; }
   core::Vec3 gravity() const;
-  // The chute wall, the closed upper end and (when gate > 0) the gate, in that order.
+  // Gravity normal to the base, of the same size: a periodic fill settles under it.
+  core::Vec3 normal_gravity() const { return {0.0, 0.0, -spec_.gravity}; }
+  // The chute wall, the closed upper end and (when gate > 0) the gate, in that order; a
+  // periodic chute has its wall alone (a plane for a flat section).
   std::vector<Wall> walls() const;
   static constexpr std::size_t kGateWall = 2;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "talus/core/vector_clones.hpp"
 #include "talus/geometry/wall_shapes.hpp"
@@ -9,7 +10,7 @@
 namespace talus::geometry {
 
 SurfacePoint ChuteSurface::nearest(const core::Vec3& x) const {
-  const double s = std::clamp(x.x, 0.0, length);
+  const double s = periodic ? x.x : std::clamp(x.x, 0.0, length);
   if (s == x.x && base->is_straight() && section->circle_radius() > 0.0) {
     // Between the ends, on a straight base, a semicircle's distance is its 2D one.
     const CrossSection::Radial r = CrossSection::radial(section->circle_radius(), x.y, x.z);
@@ -50,7 +51,8 @@ void ChuteSurface::nearest_points(std::span<const core::Vec3> x, SurfacePoint* o
   constexpr std::size_t kChunk = 64;
   double distance[kChunk], nt[kChunk], nn[kChunk];
   char off[kChunk];
-  const double end = length;
+  const double start = periodic ? -std::numeric_limits<double>::infinity() : 0.0;
+  const double end = periodic ? std::numeric_limits<double>::infinity() : length;
   for (std::size_t q0 = 0; q0 < x.size(); q0 += kChunk) {
     const std::size_t m = std::min(kChunk, x.size() - q0);
     const core::Vec3* const at = x.data() + q0;
@@ -59,7 +61,7 @@ void ChuteSurface::nearest_points(std::span<const core::Vec3> x, SurfacePoint* o
       distance[k] = r.distance;
       nt[k] = r.normal.t;
       nn[k] = r.normal.n;
-      off[k] = (!r.valid + !(r.distance > 0.0) + !(at[k].x >= 0.0) + !(at[k].x <= end)) != 0;
+      off[k] = (!r.valid + !(r.distance > 0.0) + !(at[k].x >= start) + !(at[k].x <= end)) != 0;
     }
     for (std::size_t k = 0; k < m; ++k)
       out[q0 + k] = off[k] ? nearest(at[k]) : SurfacePoint{distance[k], {0.0, nt[k], nn[k]}, 0};

@@ -7,7 +7,8 @@
 // 2D nearest point at the sphere's s is corrected onto the surface's true normal
 // (tangents (1, 0, b') and the section tangent): exact for a planar sloped base, and
 // within O(d^2 / R_c) for an arc of radius R_c at distance d.
-// Beyond the exit (s > L) the nearest point is on the lip.
+// Beyond the exit (s > L) the nearest point is on the lip. A periodic chute's surface has no
+// ends: it runs on along s, where beads drift past the period between two wraps.
 
 #include <memory>
 #include <span>
@@ -24,6 +25,7 @@ struct ChuteSurface {
   std::shared_ptr<const CrossSection> section;
   std::shared_ptr<const BaseProfile> base;
   double length = 0.0;
+  bool periodic = false;
 
   SurfacePoint nearest(const core::Vec3& x) const;
   // nearest(x[q]) into out[q] for every q, the same bits, with the straight semicircle

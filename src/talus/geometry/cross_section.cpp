@@ -58,6 +58,14 @@ CrossSection CrossSection::trapezoid(double base_width, double half_angle_deg, d
   return c;
 }
 
+CrossSection CrossSection::flat(double width) {
+  CrossSection c("flat");
+  c.poly_ = {{-0.5 * width, 0.0}, {0.5 * width, 0.0}};
+  c.depth_ = std::numeric_limits<double>::infinity();
+  c.flat_ = true;
+  return c;
+}
+
 double CrossSection::half_width(double h) const {
   h = std::clamp(h, 0.0, depth_);
   if (radius_ > 0.0)
@@ -91,6 +99,8 @@ double CrossSection::area_below(double h) const {
 }
 
 double CrossSection::polyline_wall_height(double t) const {
+  // Periodic across t: the plane is under every t, also beyond the period a bead drifts to.
+  if (flat_) return 0.0;
   // The lowest wall point at this t among the polyline's segments.
   double best = depth_;
   for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {
@@ -110,6 +120,7 @@ bool CrossSection::contains(double t, double n, double r) const {
 }
 
 SectionPoint CrossSection::polyline_nearest(double t, double n) const {
+  if (flat_) return {{t, 0.0}, {1.0, 0.0}, std::fabs(n)};
   SectionPoint best;
   best.distance = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {

@@ -2,6 +2,8 @@
 // The chute's cross-section: the wall's shape in the (t, n) plane (PHYSICS.md section 3),
 // with its lowest point at (0, 0) and its rim at height depth(). A semicircle is kept exact
 // (an arc, no facets); the other shapes are polylines from the left rim to the right rim.
+// A flat section is the plane n = 0 of a periodic chute, periodic across t with period
+// `width`: no side walls and no rim (its depth is infinite).
 
 #include <cmath>
 #include <string>
@@ -27,6 +29,9 @@ class CrossSection {
   static CrossSection rectangle(double width, double height);
   static CrossSection vee(double half_angle_deg, double height);
   static CrossSection trapezoid(double base_width, double half_angle_deg, double height);
+  static CrossSection flat(double width);
+
+  bool is_flat() const { return flat_; }
 
   const std::string& shape() const { return shape_; }
   double depth() const { return depth_; }  // from the lowest point to the rim, m
@@ -102,6 +107,7 @@ class CrossSection {
   double radius_ = 0.0;       // semicircle only
   std::vector<Point2> poly_;  // polyline shapes: vertices from left rim to right rim
   double depth_ = 0.0;
+  bool flat_ = false;
 };
 
 }  // namespace talus::geometry

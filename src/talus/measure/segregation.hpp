@@ -66,3 +66,42 @@ inline double lacey_index(const std::vector<MixCell>& cells) {
 }
 
 }  // namespace talus::measure
+
+namespace talus::measure {
+
+// Whether a series has levelled off: over the last `share` of its time span, the least-squares
+// line through it changes by less than `tolerance` of its mean level there. A fit, not a band
+// around the mean: a few hundred beads' kinetic energy fluctuates by more than 2 % from sample
+// to sample while its level holds. `change` is that relative change (signed; no data with
+// fewer than three samples in the window or a zero level).
+struct Level {
+  double change = kNoData;
+  bool steady = false;
+};
+inline Level level_over_end(const std::vector<double>& time, const std::vector<double>& value,
+                            double share = 0.2, double tolerance = 0.02) {
+  Level out;
+  if (time.size() < 3 || time.size() != value.size()) return out;
+  const double from = time.back() - share * (time.back() - time.front());
+  double n = 0.0, st = 0.0, sv = 0.0;
+  for (std::size_t k = 0; k < time.size(); ++k) {
+    if (time[k] < from) continue;
+    n += 1.0;
+    st += time[k];
+    sv += value[k];
+  }
+  if (n < 3.0) return out;
+  const double tm = st / n, vm = sv / n;
+  double stt = 0.0, stv = 0.0;
+  for (std::size_t k = 0; k < time.size(); ++k) {
+    if (time[k] < from) continue;
+    stt += (time[k] - tm) * (time[k] - tm);
+    stv += (time[k] - tm) * (value[k] - vm);
+  }
+  if (!(stt > 0.0) || vm == 0.0) return out;
+  out.change = stv / stt * (time.back() - from) / std::fabs(vm);
+  out.steady = std::fabs(out.change) < tolerance;
+  return out;
+}
+
+}  // namespace talus::measure

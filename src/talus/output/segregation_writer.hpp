@@ -47,6 +47,7 @@ class SegregationWriter : public engine::Observer {
   void restore(core::ArchiveReader& in) override;
 
   const std::vector<SegregationRow>& rows() const { return rows_; }
+  const std::vector<std::string>& labels() const { return spec_.labels; }
   // The row of the simulation's state now (what observe records).
   SegregationRow sample(const engine::Simulation& sim) const;
 

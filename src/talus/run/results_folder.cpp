@@ -19,10 +19,11 @@ namespace {
 
 // What the writers of run/, chute/ and output/ and the figure script (tools/plot_chute.py)
 // write into a run's folder.
-constexpr std::array<std::string_view, 15> kNames = {
-    "summary.json", "summary.toml", "trajectory.csv", "particles.pvd",   "vtk",
-    "checkpoint",   "bins.csv",     "exit.csv",       "discharge.csv",   "chute.vtp",
-    "bins.png",     "monitors.png", "discharge.png",  "segregation.csv", "energy.csv"};
+constexpr std::array<std::string_view, 16> kNames = {
+    "summary.json",  "summary.toml",    "trajectory.csv", "particles.pvd",
+    "vtk",           "checkpoint",      "bins.csv",       "exit.csv",
+    "discharge.csv", "chute.vtp",       "bins.png",       "monitors.png",
+    "discharge.png", "segregation.csv", "energy.csv",     "segregation.png"};
 
 bool is_monitor_file(std::string_view n) {
   // monitor_<k>.csv

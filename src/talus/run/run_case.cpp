@@ -92,6 +92,7 @@ CaseResult chute_case_result(const config::Case& c, int threads, const chute::Ch
   f.threads = threads;
   f.final_particles = r.particles.in_chute;
   f.max_overlap_ratio = r.max_overlap_ratio;
+  f.contacts_at_end = r.contacts_at_end;
   f.neighbor_builds = r.neighbor_builds;
   f.phase_times = r.phase_times;
   CaseResult out;
@@ -113,11 +114,15 @@ CaseResult chute_case_result(const config::Case& c, int threads, const chute::Ch
 
 CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int threads,
                           Checkpointer& checkpoint) {
+  toml::table measured;  // what the writers measured, while they are still there
   auto start = [&](const std::string* state) {
     auto owned = writers(c, options, state != nullptr);
     std::vector<engine::Observer*> view;
     for (auto& o : owned) view.push_back(o.get());
-    return chute::run_chute(c.chute_input(), {view, options.progress, &checkpoint, state});
+    chute::ChuteResult r =
+        chute::run_chute(c.chute_input(), {view, options.progress, &checkpoint, state});
+    add_writer_summaries(measured, view);
+    return r;
   };
   std::string resumed_from;
   const chute::ChuteResult r = options.resume
@@ -129,6 +134,7 @@ CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int 
                                                    })
                                    : start(nullptr);
   CaseResult out = chute_case_result(c, threads, r);
+  for (auto&& [k, v] : measured) out.summary.insert_or_assign(k, v);
   out.resumed_from = resumed_from;
   if (!resumed_from.empty()) out.summary.insert_or_assign("resumed_from", resumed_from);
   chute::write_chute_files(options.out_dir, c.chute_input(), r);
@@ -240,6 +246,7 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
   f.neighbor_builds = sim.neighbor_builds();
   f.phase_times = sim.phase_times();
   r.summary = run::make_summary(c, f);
+  add_writer_summaries(r.summary, p->view);
   r.interrupted = r.run.interrupted;
   if (!r.resumed_from.empty()) r.summary.insert_or_assign("resumed_from", r.resumed_from);
   r.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "talus/core/version.hpp"
+#include "talus/measure/segregation.hpp"
+#include "talus/output/segregation_writer.hpp"
 
 namespace talus::run {
 
@@ -16,6 +18,32 @@ std::int64_t peak_memory_kb() {
   return use.ru_maxrss;  // kilobytes on Linux
 }
 }  // namespace
+
+void add_writer_summaries(toml::table& summary, std::span<engine::Observer* const> writers) {
+  for (const engine::Observer* o : writers) {
+    const auto* w = dynamic_cast<const output::SegregationWriter*>(o);
+    if (!w || w->rows().empty()) continue;
+    const output::SegregationRow& last = w->rows().back();
+    toml::table com;
+    for (std::size_t k = 0; k < last.mean_height.size(); ++k)
+      com.insert(w->labels()[k], last.mean_height[k]);
+    summary.insert_or_assign("segregation", toml::table{{"time", last.time},
+                                                        {"mean_height", com},
+                                                        {"separation", last.separation},
+                                                        {"lacey", last.lacey}});
+    std::vector<double> t, e;
+    for (const output::SegregationRow& r : w->rows()) {
+      t.push_back(r.time);
+      e.push_back(r.translational + r.rotational);
+    }
+    const measure::Level level = measure::level_over_end(t, e);
+    summary.insert_or_assign("energy", toml::table{{"time", last.time},
+                                                   {"translational", last.translational},
+                                                   {"rotational", last.rotational},
+                                                   {"steady", level.steady},
+                                                   {"change_over_last_fifth", level.change}});
+  }
+}
 
 toml::table make_summary(const config::Case& c, const RunFacts& f) {
   toml::table phases;

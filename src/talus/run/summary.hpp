@@ -1,11 +1,13 @@
 #pragma once
 // summary.json: the resolved case and what the run measured about itself.
 
+#include <span>
 #include <string>
 
 #include <toml++/toml.h>
 
 #include "talus/config/case_file.hpp"
+#include "talus/engine/observer.hpp"
 #include "talus/engine/phase_timer.hpp"
 #include "talus/engine/runner.hpp"
 
@@ -24,6 +26,11 @@ struct RunFacts {
 };
 
 toml::table make_summary(const config::Case& c, const RunFacts& facts);
+// What the writers measured, into the summary: with a segregation series, `segregation` (the
+// last sample's time, mean height per species, separation and Lacey index) and `energy` (the
+// last sample's kinetic energies, and whether their sum held its level over the last 20 % of
+// the series: `steady`, with the relative change of its fitted line there).
+void add_writer_summaries(toml::table& summary, std::span<engine::Observer* const> writers);
 std::string to_json(const toml::table& t);
 
 }  // namespace talus::run

@@ -45,6 +45,7 @@ add_library(talus_lib STATIC
   talus/chute/inflow.cpp
   talus/chute/roughness.cpp
   talus/chute/section_monitor.cpp
+  talus/chute/flow_regime.cpp
   # config
   talus/config/case_file.cpp
   talus/config/chute_case.cpp

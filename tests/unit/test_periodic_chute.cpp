@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "talus/chute/chute_run.hpp"
+#include "talus/chute/flow_regime.hpp"
 #include "talus/chute/roughness.hpp"
 #include "talus/config/case_file.hpp"
 #include "talus/core/constants.hpp"
@@ -193,4 +194,38 @@ TEST(PeriodicChute, AFillSettlesUnderGravityNormalToTheBase) {
     EXPECT_LT(std::fabs(first.mean_velocity[k].x), 0.01) << k;
     EXPECT_GT(later.mean_velocity[k].x, first.mean_velocity[k].x + 0.02) << k;  // then it flows
   }
+}
+
+TEST(FlowRegime, ALatticeBedGivesItsExactDepthPackingAndFroudeNumber) {
+  // Four layers of a simple cubic lattice of 3 mm beads over the whole period, all moving at
+  // u along s: the depth is the top layer's grain tops (4 d), the packing pi/6, the speed u,
+  // Fr = u / sqrt(g cos(theta) 4 d), and I the Bagnold estimate of flow_regime.hpp.
+  const config::Case c = config::parse_case(kFlat, "p.toml");
+  const geometry::Chute chute(c.chute->chute);
+  engine::Simulation sim(c.table, c.walls, c.settings);
+  const double d = 0.003, u = 0.37;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 4; ++k) {
+        state::ParticleInit p;
+        p.species = 0;
+        p.radius = 0.5 * d;
+        p.position = {(i + 0.5) * d, -0.0075 + (j + 0.5) * d, (k + 0.5) * d};
+        p.velocity = {u, 0.0, 0.0};
+        sim.add_particle(p);
+      }
+  chute::SectionMonitor m(chute, chute::regime_slab(chute, "bed"), c.species.size(), 0,
+                          "regime-bed");
+  m.set_release_time(0.0);
+  m.observe(sim);
+  const chute::FlowRegime r = chute::flow_regime(m, chute, "bed");
+  EXPECT_EQ(r.samples, 1u);
+  EXPECT_NEAR(r.depth, 4 * d, 1e-12);
+  EXPECT_NEAR(r.packing, core::kPi / 6.0, 1e-12);
+  EXPECT_NEAR(r.speed, u, 1e-12);
+  const double gn = 9.81 * std::cos(24.0 * core::kPi / 180.0);
+  EXPECT_NEAR(r.froude, u / std::sqrt(gn * 4 * d), 1e-12);
+  EXPECT_NEAR(r.inertial, 5.0 * u / (3.0 * 4 * d) * d / std::sqrt(core::kPi / 6.0 * gn * 2 * d),
+              1e-12);
+  EXPECT_TRUE(r.dense());
 }

@@ -99,12 +99,13 @@ void write_exit_files(const std::filesystem::path& dir, const std::vector<std::s
 void write_monitor_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
                          const ChuteResult& r) {
   for (std::size_t m = 0; m < r.monitors.size(); ++m) {
-    std::string out = "time,phi";
+    std::string out = "time,phi,depth,packing,speed";
     for (const auto& l : labels)
       out += fmt::format(",count_{0},vs_{0},vt_{0},vn_{0},vs_sd_{0},vt_sd_{0},vn_sd_{0}", l);
     out += "\n";
     for (const auto& s : r.monitors[m].samples()) {
-      out += fmt::format("{:.6g},{:.6g}", s.time, s.phi);
+      out += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.time, s.phi, s.depth, s.packing,
+                         s.speed);
       for (std::size_t k = 0; k < labels.size(); ++k)
         out += fmt::format(",{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.count[k],
                            s.mean_velocity[k].x, s.mean_velocity[k].y, s.mean_velocity[k].z,
@@ -164,6 +165,17 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
                                   {"diameter", c.species[k].diameter}});
   t.insert("species", species);
   t.insert("small_species", labels[c.chute.small_species]);
+  toml::table regime;
+  for (const FlowRegime& g : r.regimes)
+    regime.insert(g.where, toml::table{{"position", g.position},
+                                       {"samples", static_cast<std::int64_t>(g.samples)},
+                                       {"depth", g.depth},
+                                       {"packing", g.packing},
+                                       {"speed", g.speed},
+                                       {"froude", g.froude},
+                                       {"inertial_number", g.inertial},
+                                       {"dense", g.dense()}});
+  t.insert("regime", regime);
   return t;
 }
 
@@ -213,6 +225,31 @@ std::string or_dash(double x, const char* format) {
   return std::isnan(x) ? std::string("—") : fmt::format(fmt::runtime(format), x);
 }
 
+// The regime table: where, depth, packing, speed, Fr, I, and what that makes the flow.
+std::string regime_report(const toml::table& s) {
+  const toml::table* regime = s["regime"].as_table();
+  if (!regime || regime->empty()) return "";
+  std::string out =
+      fmt::format("\nflow regime:\n{:>9} {:>8} {:>9} {:>8} {:>8} {:>8} {:>9}  {}\n", "where", "s/m",
+                  "depth/mm", "packing", "u/(m/s)", "Froude", "inertial", "flow");
+  for (const char* where : {"bed", "midpoint", "exit"}) {  // down the chute, not by name
+    if (!regime->contains(where)) continue;
+    const toml::table& g = *(*regime)[where].as_table();
+    const double fr = g["froude"].value_or(measure::kNoData);
+    const std::string verdict =
+        std::isnan(fr) ? "no flow seen"
+                       : fmt::format("{}, {}", g["dense"].value_or(false) ? "dense" : "dilute",
+                                     fr > 1.0 ? "supercritical" : "subcritical");
+    out += fmt::format(
+        "{:>9} {:>8.3f} {:>9} {:>8} {:>8} {:>8} {:>9}  {}\n", where, g["position"].value_or(0.0),
+        or_dash(1e3 * g["depth"].value_or(measure::kNoData), "{:.2f}"),
+        or_dash(g["packing"].value_or(measure::kNoData), "{:.3f}"),
+        or_dash(g["speed"].value_or(measure::kNoData), "{:.3f}"), or_dash(fr, "{:.2f}"),
+        or_dash(g["inertial_number"].value_or(measure::kNoData), "{:.3f}"), verdict);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string chute_report(const toml::table& s) {
@@ -257,6 +294,7 @@ std::string chute_report(const toml::table& s) {
     out += fmt::format("segregation intensity S = {}\n",
                        std::isnan(S) ? "— (nothing collected)" : fmt::format("{:.4f}", S));
   }
+  out += regime_report(s);
   const auto& p = *s["particles"].as_table();
   const char* balance = p["balanced"].value_or(false) ? "" : "  (DOES NOT BALANCE)";
   if (periodic)

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "talus/chute/fill_depth.hpp"
+#include "talus/chute/flow_regime.hpp"
 #include "talus/chute/inflow.hpp"
 #include "talus/chute/roughness.hpp"
 #include "talus/core/constants.hpp"
@@ -250,12 +251,19 @@ class ChuteRun {
   std::vector<engine::Observer*> checkpointed_observers() {
     std::vector<engine::Observer*> v(opt_.observers.begin(), opt_.observers.end());
     for (auto& m : out_.monitors) v.push_back(&m);
+    for (auto& m : regime_) v.push_back(&m);
     return v;
   }
   engine::Loop loop(std::span<engine::Updater* const> updaters,
                     std::span<engine::Observer* const> observers, bool finish) {
     engine::Loop l{updaters, observers, {}, finish, opt_.checkpoint};
     return l;
+  }
+
+  // Where the regime is read: the whole period, or the midpoint and the exit.
+  std::vector<std::string> regime_places() const {
+    if (chute_.spec().periodic) return {"bed"};
+    return {"midpoint", "exit"};
   }
 
   const ChuteInput& c_;
@@ -267,6 +275,7 @@ class ChuteRun {
   std::optional<engine::Simulation> sim_;
   std::unique_ptr<ExitRemoval> exit_;
   std::unique_ptr<Inflow> inflow_;
+  std::vector<SectionMonitor> regime_;  // the slabs the regime is read in
   std::size_t roughness_ = 0;
   // The fill: attempt number, solid volume aimed at, particle counts, the settling test's
   // next time, and the placement's random stream.
@@ -361,8 +370,14 @@ void ChuteRun::start_flow(double release_time) {
   exit_->set_release_time(release_time);
   out_.monitors.clear();
   for (std::size_t k = 0; k < cc_.monitors.size(); ++k)
-    out_.monitors.emplace_back(cc_.monitors[k], c_.species.size(), cc_.small_species, k);
+    out_.monitors.emplace_back(chute_, cc_.monitors[k], c_.species.size(), cc_.small_species,
+                               fmt::format("monitor-{}", k));
+  regime_.clear();
+  for (const std::string& where : regime_places())
+    regime_.emplace_back(chute_, regime_slab(chute_, where), c_.species.size(), cc_.small_species,
+                         "regime-" + where);
   for (auto& m : out_.monitors) m.set_release_time(release_time);
+  for (auto& m : regime_) m.set_release_time(release_time);
   // Every file of the run counts time from the release (the writers' too).
   for (engine::Observer* o : opt_.observers) o->restart_at(release_time);
   if (cc_.inflow) inflow_ = std::make_unique<Inflow>(chute_, *cc_.inflow);
@@ -374,6 +389,7 @@ void ChuteRun::flow() {
   updaters.push_back(exit_.get());
   std::vector<engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
   for (auto& m : out_.monitors) observers.push_back(&m);
+  for (auto& m : regime_) observers.push_back(&m);
   std::unique_ptr<output::ProgressLine> progress;
   if (opt_.progress) {
     progress = std::make_unique<output::ProgressLine>("flow", out_.release_time,
@@ -471,6 +487,13 @@ ChuteResult ChuteRun::result() {
                        n_species, cc_.small_species, phi_bar);
   out.ballistic = collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kBallistic,
                           n_species, cc_.small_species, phi_bar);
+  // A periodic bed's regime is that of its last fifth (it has had time to develop); a finite
+  // chute's, that of the flow passing.
+  const std::vector<std::string> places = regime_places();
+  out.regimes.clear();
+  for (std::size_t k = 0; k < regime_.size(); ++k)
+    out.regimes.push_back(flow_regime(regime_[k], chute_, places[k],
+                                      chute_.spec().periodic ? 0.8 * out.flow_time : 0.0));
   out.max_overlap_ratio = sim.max_overlap_ratio();
   out.contacts_at_end = sim.contact_count();
   out.phase_times = sim.phase_times();
@@ -499,6 +522,7 @@ std::uint64_t ChuteRun::save(core::ArchiveWriter& a, const engine::RunResult& so
   if (inflow_) inflow_->save(a);
   std::vector<const engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
   for (const auto& m : out_.monitors) observers.push_back(&m);
+  for (const auto& m : regime_) observers.push_back(&m);
   engine::save_observers(a, observers);
   return settle.steps + flow.steps;
 }

@@ -10,6 +10,7 @@
 #include "talus/chute/chute_case.hpp"
 #include "talus/chute/collection.hpp"
 #include "talus/chute/exit_removal.hpp"
+#include "talus/chute/flow_regime.hpp"
 #include "talus/chute/section_monitor.hpp"
 #include "talus/engine/runner.hpp"
 #include "talus/engine/simulation.hpp"
@@ -54,6 +55,7 @@ struct ChuteResult {
   std::vector<chute::ExitRecord> records;
   std::vector<chute::Escape> escapes;
   std::vector<chute::SectionMonitor> monitors;
+  std::vector<chute::FlowRegime> regimes;  // at the midpoint and the exit, or of the bed
   chute::Collection layers;
   chute::Collection ballistic;
   Accounting particles;

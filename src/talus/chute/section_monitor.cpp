@@ -16,11 +16,15 @@ void SectionMonitor::observe(const engine::Simulation& sim) {
   m.count.assign(species_, 0);
   m.mean_velocity.assign(species_, {});
   std::vector<core::Vec3> square(species_);
-  double small = 0.0, all = 0.0;
+  double small = 0.0, all = 0.0, mass = 0.0, momentum = 0.0, diameters = 0.0;
+  tops_.clear();
   const double lo = spec_.position - 0.5 * spec_.thickness,
                hi = spec_.position + 0.5 * spec_.thickness;
+  const double period = chute_.spec().periodic ? chute_.spec().length : 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.is_fixed(i) || p.x[i].x < lo || p.x[i].x >= hi) continue;
+    if (p.is_fixed(i)) continue;
+    const double s = period > 0.0 ? p.x[i].x - period * std::floor(p.x[i].x / period) : p.x[i].x;
+    if (s < lo || s >= hi) continue;
     ++m.count[p.species[i]];
     const core::Vec3 u = sim.velocity(i);
     m.mean_velocity[p.species[i]] += u;
@@ -28,7 +32,12 @@ void SectionMonitor::observe(const engine::Simulation& sim) {
     const double v = core::sphere_volume(p.radius[i]);
     all += v;
     if (p.species[i] == small_) small += v;
+    mass += p.mass[i];
+    momentum += p.mass[i] * u.x;
+    diameters += 2.0 * p.radius[i];
+    tops_.push_back(p.x[i].z + p.radius[i] - chute_.spec().base->elevation(s));
   }
+  regime(m, all, mass, momentum, diameters);
   m.velocity_sd.assign(species_, {});
   for (std::size_t k = 0; k < species_; ++k) {
     const double n = static_cast<double>(m.count[k]);
@@ -46,6 +55,22 @@ void SectionMonitor::observe(const engine::Simulation& sim) {
   samples_.push_back(std::move(m));
 }
 
+// Depth, packing, speed and mean diameter of a sample from the slab's sums and grain tops.
+void SectionMonitor::regime(MonitorSample& m, double volume, double mass, double momentum,
+                            double diameters) {
+  if (tops_.empty()) {
+    m.depth = m.packing = m.speed = m.diameter = measure::kNoData;
+    return;
+  }
+  const std::size_t k = (tops_.size() - 1) * 9 / 10;
+  std::nth_element(tops_.begin(), tops_.begin() + static_cast<std::ptrdiff_t>(k), tops_.end());
+  m.depth = tops_[k];
+  const double bulk = spec_.thickness * chute_.spec().section->area_below(m.depth);
+  m.packing = bulk > 0.0 ? volume / bulk : measure::kNoData;
+  m.speed = momentum / mass;
+  m.diameter = diameters / static_cast<double>(tops_.size());
+}
+
 void SectionMonitor::save(core::ArchiveWriter& out) const {
   out.section("monitor");
   out.put(release_);
@@ -56,6 +81,10 @@ void SectionMonitor::save(core::ArchiveWriter& out) const {
     out.put_vector(m.mean_velocity);
     out.put_vector(m.velocity_sd);
     out.put(m.phi);
+    out.put(m.depth);
+    out.put(m.packing);
+    out.put(m.speed);
+    out.put(m.diameter);
   }
 }
 
@@ -72,6 +101,10 @@ void SectionMonitor::restore(core::ArchiveReader& in) {
     in.get_vector(m.mean_velocity);
     in.get_vector(m.velocity_sd);
     in.get(m.phi);
+    in.get(m.depth);
+    in.get(m.packing);
+    in.get(m.speed);
+    in.get(m.diameter);
     if (m.count.size() != species_ || m.mean_velocity.size() != species_ ||
         m.velocity_sd.size() != species_)
       throw core::ArchiveError("monitor saved for a different number of species");

@@ -4,13 +4,19 @@
 // it records, per species, the particle count and the mean and standard deviation of the
 // velocity along s, t and n, and the small-particle volume fraction phi of the slab. By the
 // chute's symmetry the mean transverse velocity is zero but for noise; its spread is what
-// tells a calm flow from an agitated one.
+// tells a calm flow from an agitated one. With them, the flow's regime in the slab: its depth
+// (the 90th percentile of the grain tops above the section's lowest point, as the layer bins
+// read it), its packing (the solid volume over the slab's volume of the section below that
+// depth) and its mean speed along s (by mass). On a periodic chute the slab may span the whole
+// period: positions are taken into it first.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "talus/chute/chute_case.hpp"
 #include "talus/engine/observer.hpp"
+#include "talus/geometry/chute.hpp"
 
 namespace talus::chute {
 
@@ -20,19 +26,24 @@ struct MonitorSample {
   std::vector<core::Vec3> mean_velocity;  // per species (s, t, n); no data (NaN) when none
   std::vector<core::Vec3> velocity_sd;    // per species, the standard deviation of each
   double phi = 0.0;                       // no data (NaN) for an empty slab
+  double depth = 0.0;                     // m; these three no data for an empty slab
+  double packing = 0.0;
+  double speed = 0.0;     // m/s, along s
+  double diameter = 0.0;  // m, the mean of the slab's beads
 };
 
 class SectionMonitor : public engine::Observer {
  public:
   // Monitor `index` of the case (its name is monitor-<index>).
-  SectionMonitor(chute::MonitorSpec spec, std::size_t species_count, std::size_t small_species,
-                 std::size_t index = 0)
+  SectionMonitor(const geometry::Chute& chute, chute::MonitorSpec spec, std::size_t species_count,
+                 std::size_t small_species, std::string name)
       : Observer(engine::Trigger::interval(spec.interval)),
+        chute_(chute),
         spec_(spec),
         species_(species_count),
         small_(small_species),
-        index_(index) {}
-  std::string name() const override { return "monitor-" + std::to_string(index_); }
+        name_(std::move(name)) {}
+  std::string name() const override { return name_; }
   // Samples from the release on, at the first step at or after each multiple of the interval.
   void set_release_time(double t) {
     release_ = t;
@@ -46,12 +57,15 @@ class SectionMonitor : public engine::Observer {
   const std::vector<MonitorSample>& samples() const { return samples_; }
 
  private:
+  geometry::Chute chute_;
   chute::MonitorSpec spec_;
   std::size_t species_;
   std::size_t small_;
-  std::size_t index_;
+  std::string name_;
   double release_ = 0.0;
   std::vector<MonitorSample> samples_;
+  std::vector<double> tops_;  // of the slab's grains, m above the section's lowest point
+  void regime(MonitorSample& m, double volume, double mass, double momentum, double diameters);
 };
 
 }  // namespace talus::chute

@@ -34,6 +34,7 @@ add_library(talus_lib STATIC
   # output
   talus/output/progress.cpp
   talus/output/segregation_writer.cpp
+  talus/output/fields_writer.cpp
   talus/output/trajectory_writer.cpp
   talus/output/vtk_writer.cpp
   # chute

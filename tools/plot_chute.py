@@ -5,8 +5,9 @@ ballistic bin walls stand), monitors.png (per monitor: the mean streamwise veloc
 spread of the transverse velocity per species, and phi, against time) and
 discharge.png (mass out of the exit against time) and, with two or more species,
 segregation.png (each species' mean height, their separation, the Lacey index and the kinetic
-energy against time). A periodic chute has no exit: no bins or discharge. Exits 3 when
-matplotlib is missing."""
+energy against time), and fields_<name>.png for each fields_<name>.csv ([[fields]], drawn by
+plot_fields.py). A periodic chute has no exit: no bins or discharge. Exits 3 when matplotlib
+is missing."""
 
 import csv
 import glob
@@ -176,6 +177,10 @@ def main():
         discharge_figure(out)
     monitors_figure(out, summary)
     segregation_figure(out)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import plot_fields
+    for path in sorted(glob.glob(os.path.join(out, "fields_*.csv"))):
+        plot_fields.draw(path, path[:-4] + ".png")
 
 
 if __name__ == "__main__":

@@ -98,19 +98,22 @@ def cross_section(d, png, title):
     plt.close(fig)
 
 
-def main():
-    if len(sys.argv) not in (2, 3):
-        sys.exit("usage: plot_fields.py FIELDS_CSV [PNG]")
-    path = sys.argv[1]
-    png = sys.argv[2] if len(sys.argv) == 3 else path[:-4] + ".png"
+def draw(path, png):
     d = read(path)
     if not d:
-        sys.exit(f"plot_fields.py: {path} has no rows")
+        raise ValueError(f"plot_fields.py: {path} has no rows")
     title = f"Coarse-grained fields, {path.rsplit('/', 1)[-1]}"
     if "t" in d:
         cross_section(d, png, title)
     else:
         profile(d, png, title)
+
+
+def main():
+    if len(sys.argv) not in (2, 3):
+        sys.exit("usage: plot_fields.py FIELDS_CSV [PNG]")
+    path = sys.argv[1]
+    draw(path, sys.argv[2] if len(sys.argv) == 3 else path[:-4] + ".png")
 
 
 if __name__ == "__main__":

@@ -18,6 +18,9 @@ with open(os.path.join(HERE, "..", "data", "tiny-chute.toml")) as f:
 # Two glass beads in free space: the smallest valid plain case.
 with open(os.path.join(HERE, "..", "data", "two-beads.toml")) as f:
     PLAIN = f.read()
+with open(os.path.join(HERE, "..", "data", "tiny-periodic.toml")) as f:
+    PERIODIC = f.read()
+FIELDS = '\n[[fields]]\nname = "depth"\nspacing = 0.0005\nkernel = { width = 0.001 }\n'
 
 
 def sub(text, old, new):
@@ -32,6 +35,22 @@ def garbage():
 
 # (what, case text or bytes, command, the parts the message must hold)
 CASES = [
+    ("periodic chute with a gate", sub(PERIODIC, "periodic = true", "periodic = true\ngate = 0.01"),
+     "check", ["chute.gate", "a periodic chute has no gate"]),
+    ("periodic chute with bins", PERIODIC + "\n[collection]\npartitions = 3\n", "check",
+     ["collection", "no exit to collect at"]),
+    ("flat section, not periodic", sub(PERIODIC, "periodic = true\n", ""), "check",
+     ["chute.cross_section.shape", "chute.periodic = true"]),
+    ("fraction of a flat section", sub(PERIODIC, "depth = 0.02", "fraction = 0.4"), "check",
+     ["fill.fraction", "no depth"]),
+    ("period shorter than 3 cut-offs", sub(PERIODIC, "length = 0.03", "length = 0.005"), "check",
+     ["chute.length", "at least"]),
+    ("fields coarser than their kernel", PERIODIC + sub(FIELDS, "spacing = 0.0005", "spacing = 0.002"),
+     "check", ["fields[0].spacing", "at most the kernel width"]),
+    ("fields of an unknown kernel", PERIODIC + sub(FIELDS, "{ width", '{ shape = "box", width'), "check",
+     ["fields[0].kernel.shape", "gaussian"]),
+    ("fields over a wrong axis", PERIODIC + FIELDS + 'axes = ["s"]\n', "check", ["fields[0].axes"]),
+    ("fields of a plain case", PLAIN + FIELDS, "check", ["fields[0].name", "[chute]"]),
     ("unknown key", sub(PLAIN, "end_time", "end_tme"), "check",
      ["bad.toml:3", "unknown key 'simulation.end_tme'", "did you mean 'end_time'"]),
     ("unknown table", PLAIN + "\n[solver]\nx = 1\n", "check", ["unknown key 'solver'"]),

@@ -98,7 +98,12 @@ TEST(LammpsDump, InitialStateMapsTypesToMaterials) {
   EXPECT_FALSE(c.particles[1].fixed);
   EXPECT_EQ(c.particles[1].velocity.x, 0.5);
   EXPECT_EQ(c.particles[1].radius, 0.001);
-  EXPECT_EQ(c.species.size(), 2u);  // glass 3 mm (types 2 and 3) and glass 2 mm
+  // Glass 3 mm glued (type 3), glass 2 mm and glass 3 mm moving: a glued bead is a species of
+  // its own, apart from the moving ones of its size.
+  ASSERT_EQ(c.species.size(), 3u);
+  EXPECT_TRUE(c.species[c.particles[0].species].fixed);
+  EXPECT_FALSE(c.species[c.particles[1].species].fixed);
+  EXPECT_EQ(state::species_label(c.species[c.particles[0].species], "glass"), "glass_3mm_fixed");
   // The dump's "pp pp ff" box becomes the periodic box.
   EXPECT_TRUE(c.settings.box.periodic[0] && c.settings.box.periodic[1] &&
               !c.settings.box.periodic[2]);

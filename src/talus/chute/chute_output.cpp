@@ -11,12 +11,14 @@ namespace talus::chute {
 
 namespace {
 
-toml::table collection_table(const chute::Collection& col, const std::vector<std::string>& labels) {
+// Count columns and tables leave the glued beads out: they never leave the chute.
+toml::table collection_table(const chute::Collection& col, const std::vector<std::string>& labels,
+                             const std::vector<char>& moving) {
   toml::array bins;
   for (std::size_t b = 0; b < col.bins.size(); ++b) {
     toml::table counts;
     for (std::size_t k = 0; k < labels.size(); ++k)
-      counts.insert(labels[k], static_cast<std::int64_t>(col.bins[b].counts[k]));
+      if (moving[k]) counts.insert(labels[k], static_cast<std::int64_t>(col.bins[b].counts[k]));
     bins.push_back(toml::table{{"index", static_cast<std::int64_t>(b + 1)},
                                {"mass", col.bins[b].mass},
                                {"counts", counts},
@@ -35,6 +37,12 @@ toml::table collection_table(const chute::Collection& col, const std::vector<std
 
 }  // namespace
 
+std::vector<char> moving_species(const ChuteInput& c) {
+  std::vector<char> out;
+  for (const state::Species& s : c.species) out.push_back(!s.fixed);
+  return out;
+}
+
 std::vector<std::string> species_labels(const ChuteInput& c) {
   std::vector<std::string> out;
   for (const state::Species& s : c.species)
@@ -45,23 +53,25 @@ std::vector<std::string> species_labels(const ChuteInput& c) {
 void write_chute_files(const std::filesystem::path& dir, const ChuteInput& c,
                        const ChuteResult& r) {
   const auto labels = species_labels(c);
+  const auto moving = moving_species(c);
   // A periodic chute has no exit: no bins, exit records or discharge.
-  if (!c.chute.chute.periodic) write_exit_files(dir, labels, r);
-  write_monitor_files(dir, labels, r);
+  if (!c.chute.chute.periodic) write_exit_files(dir, labels, moving, r);
+  write_monitor_files(dir, labels, moving, r);
   io::write_file_atomically(dir / "chute.vtp", chute_vtp(geometry::Chute(c.chute.chute)));
 }
 
 void write_exit_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
-                      const ChuteResult& r) {
+                      const std::vector<char>& moving, const ChuteResult& r) {
   {
     std::string out = "method,bin,mass";
-    for (const auto& l : labels) out += ",count_" + l;
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      if (moving[k]) out += ",count_" + labels[k];
     out += ",phi\n";
     for (const chute::Collection* col : {&r.layers, &r.ballistic}) {
       for (std::size_t b = 0; b < col->bins.size(); ++b) {
         out += fmt::format("{},{},{:.9g}", col->method, b + 1, col->bins[b].mass);
         for (std::size_t k = 0; k < labels.size(); ++k)
-          out += fmt::format(",{}", col->bins[b].counts[k]);
+          if (moving[k]) out += fmt::format(",{}", col->bins[b].counts[k]);
         out += fmt::format(",{:.6g}\n", col->bins[b].phi);
       }
     }
@@ -97,19 +107,22 @@ void write_exit_files(const std::filesystem::path& dir, const std::vector<std::s
 }
 
 void write_monitor_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
-                         const ChuteResult& r) {
+                         const std::vector<char>& moving, const ChuteResult& r) {
   for (std::size_t m = 0; m < r.monitors.size(); ++m) {
     std::string out = "time,phi,depth,packing,speed";
-    for (const auto& l : labels)
-      out += fmt::format(",count_{0},vs_{0},vt_{0},vn_{0},vs_sd_{0},vt_sd_{0},vn_sd_{0}", l);
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      if (moving[k])
+        out +=
+            fmt::format(",count_{0},vs_{0},vt_{0},vn_{0},vs_sd_{0},vt_sd_{0},vn_sd_{0}", labels[k]);
     out += "\n";
     for (const auto& s : r.monitors[m].samples()) {
       out += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.time, s.phi, s.depth, s.packing,
                          s.speed);
       for (std::size_t k = 0; k < labels.size(); ++k)
-        out += fmt::format(",{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.count[k],
-                           s.mean_velocity[k].x, s.mean_velocity[k].y, s.mean_velocity[k].z,
-                           s.velocity_sd[k].x, s.velocity_sd[k].y, s.velocity_sd[k].z);
+        if (moving[k])
+          out += fmt::format(",{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.count[k],
+                             s.mean_velocity[k].x, s.mean_velocity[k].y, s.mean_velocity[k].z,
+                             s.velocity_sd[k].x, s.velocity_sd[k].y, s.velocity_sd[k].z);
       out += "\n";
     }
     io::write_file_atomically(dir / fmt::format("monitor_{}.csv", m + 1), out);
@@ -137,7 +150,8 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
     fill.insert_or_assign("count", static_cast<std::int64_t>(r.particles.inserted));
   }
   const auto& a = r.particles;
-  toml::table t = periodic ? toml::table{} : collection_table(chosen, labels);
+  const auto moving = moving_species(c);
+  toml::table t = periodic ? toml::table{} : collection_table(chosen, labels, moving);
   t.insert("periodic", periodic);
   t.insert("fill", fill);
   t.insert("particles",
@@ -153,8 +167,8 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
                {"balanced", a.balanced()}});
   if (!periodic)
     t.insert("collection_methods",
-             toml::table{{"layers", collection_table(r.layers, labels)},
-                         {"ballistic", collection_table(r.ballistic, labels)}});
+             toml::table{{"layers", collection_table(r.layers, labels, moving)},
+                         {"ballistic", collection_table(r.ballistic, labels, moving)}});
   t.insert("flow_time", r.flow_time);
   t.insert("emptied", r.emptied);
   toml::array species;
@@ -162,7 +176,8 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
     species.push_back(toml::table{{"index", static_cast<std::int64_t>(k)},
                                   {"label", labels[k]},
                                   {"material", c.table.materials()[c.species[k].material].name},
-                                  {"diameter", c.species[k].diameter}});
+                                  {"diameter", c.species[k].diameter},
+                                  {"fixed", c.species[k].fixed}});
   t.insert("species", species);
   t.insert("small_species", labels[c.chute.small_species]);
   toml::table regime;

@@ -15,12 +15,14 @@ namespace talus::chute {
 
 // Short names of the species for column headers, such as "glass_2mm".
 std::vector<std::string> species_labels(const ChuteInput& c);
+// Per species, whether its beads move (glued ones get no count or velocity columns).
+std::vector<char> moving_species(const ChuteInput& c);
 
 void write_chute_files(const std::filesystem::path& dir, const ChuteInput& c, const ChuteResult& r);
 void write_exit_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
-                      const ChuteResult& r);
+                      const std::vector<char>& moving, const ChuteResult& r);
 void write_monitor_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
-                         const ChuteResult& r);
+                         const std::vector<char>& moving, const ChuteResult& r);
 
 // The chute's summary: segregation_intensity, bins, fill, particles, and both bin methods (a
 // periodic chute's: fill and particles).

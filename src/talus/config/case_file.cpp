@@ -41,12 +41,13 @@ std::uint16_t material_index(io::TableReader& r, std::string_view key,
 }
 
 std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t material,
-                            double diameter) {
+                            double diameter, bool fixed) {
   for (std::size_t s = 0; s < species.size(); ++s) {
-    if (species[s].material == material && species[s].diameter == diameter)
+    if (species[s].material == material && species[s].diameter == diameter &&
+        species[s].fixed == fixed)
       return static_cast<std::uint16_t>(s);
   }
-  species.push_back({material, diameter});
+  species.push_back({material, diameter, fixed});
   return static_cast<std::uint16_t>(species.size() - 1);
 }
 
@@ -143,7 +144,7 @@ void read_initial_state(io::TableReader& r, Case& c, const std::vector<state::Ma
     p.position = a.x;
     p.velocity = a.v;
     p.angular_velocity = a.w;
-    p.species = species_index(c.species, p.material, 2.0 * a.radius);
+    p.species = species_index(c.species, p.material, 2.0 * a.radius, p.fixed);
     d_max = std::max(d_max, 2.0 * a.radius);
     c.particles.push_back(p);
   }
@@ -510,6 +511,7 @@ Case parse_case(std::string_view text, const std::string& name,
   sim->finish();
 
   if (auto out = root.table("output")) read_outputs(*out, c);
+  read_fields(root, c);
   add_default_outputs(c);
   if (auto ck = root.table("checkpoint")) read_checkpoint(*ck, c.checkpoint);
   root.finish();
@@ -536,6 +538,7 @@ TimingReport analyse_timing(const Case& c) {
     const state::Material& m = mats[sp.material];
     const double radius = 0.5 * sp.diameter;
     s.material = m.name;
+    s.label = state::species_label(sp, m.name);
     s.diameter = sp.diameter;
     s.count = static_cast<std::size_t>(
         std::count_if(c.particles.begin(), c.particles.end(),

@@ -49,6 +49,7 @@ Case parse_case(std::string_view text, const std::string& name,
 // Time-step quantities of each species (a material and diameter present in the case).
 struct SpeciesTiming {
   std::string material;
+  std::string label;  // as in the output columns ("glass_3mm_fixed")
   double diameter = 0.0;
   std::size_t count = 0;
   double rayleigh_time = 0.0;  // T_R, s

@@ -13,8 +13,8 @@ namespace talus::config {
 // The index of the material named by `key`; an error lists the defined names.
 std::uint16_t material_index(io::TableReader& r, std::string_view key,
                              const std::vector<state::Material>& materials);
-// The species of this material and diameter, added when new.
+// The species of this material and diameter, moving or glued (fixed), added when new.
 std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t material,
-                            double diameter);
+                            double diameter, bool fixed = false);
 
 }  // namespace talus::config

@@ -178,7 +178,7 @@ chute::RoughnessSpec read_roughness(io::TableReader& rough, const geometry::Chut
   if (!r.regular && r.coverage > 0.5)
     rough.fail("coverage",
                "random placement jams near 0.547: at most 0.5 (or pattern = \"regular\")");
-  r.species = species_index(c.species, r.material, r.diameter);
+  r.species = species_index(c.species, r.material, r.diameter, true);
   rough.finish();
   return r;
 }

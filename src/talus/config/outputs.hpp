@@ -33,6 +33,8 @@ struct Output {
 // The sub-tables of [output] into c.outputs, in the order of the list; a name that is not in
 // the list is refused, naming the closest one.
 void read_outputs(io::TableReader& output, Case& c);
+// The [[fields]] entries into c.outputs: coarse-grained fields of a chute case.
+void read_fields(io::TableReader& root, Case& c);
 // The outputs every case of its kind gets when its file does not ask otherwise: segregation and
 // energy over time ([output.segregation]) for a case of two species or more.
 void add_default_outputs(Case& c);

@@ -88,12 +88,14 @@ void SegregationWriter::observe(const engine::Simulation& sim) { rows_.push_back
 
 void SegregationWriter::finish(const engine::Simulation&) {
   std::string seg = "time";
-  for (const std::string& l : spec_.labels) seg += ",com_" + l;
+  for (std::size_t k = 0; k < spec_.labels.size(); ++k)
+    if (spec_.moving[k]) seg += ",com_" + spec_.labels[k];
   seg += ",separation,lacey\n";
   std::string energy = "time,translational,rotational\n";
   for (const SegregationRow& r : rows_) {
     seg += fmt::format("{:.9g}", r.time);
-    for (double h : r.mean_height) seg += fmt::format(",{:.9g}", h);
+    for (std::size_t k = 0; k < r.mean_height.size(); ++k)
+      if (spec_.moving[k]) seg += fmt::format(",{:.9g}", r.mean_height[k]);
     seg += fmt::format(",{:.9g},{:.6g}\n", r.separation, r.lacey);
     energy += fmt::format("{:.9g},{:.9g},{:.9g}\n", r.time, r.translational, r.rotational);
   }

@@ -22,6 +22,7 @@ struct SegregationSpec {
   double cell = 0.0;                // m, the edge of Lacey's cells
   std::uint16_t focus = 0;          // the species Lacey's index is of (the smallest)
   std::vector<std::string> labels;  // per species, for the columns
+  std::vector<char> moving;         // per species: not glued (glued ones get no column)
   // A bead's height above the base; empty: its z.
   std::function<double(const core::Vec3&)> height;
 };
@@ -48,6 +49,7 @@ class SegregationWriter : public engine::Observer {
 
   const std::vector<SegregationRow>& rows() const { return rows_; }
   const std::vector<std::string>& labels() const { return spec_.labels; }
+  const std::vector<char>& moving() const { return spec_.moving; }
   // The row of the simulation's state now (what observe records).
   SegregationRow sample(const engine::Simulation& sim) const;
 

@@ -20,20 +20,21 @@ namespace {
 
 // The species table, with each species' count: the case's particles, or the fill as placed.
 std::string species_table(const config::Case& c, const config::TimingReport& t,
-                          const std::map<std::pair<std::string, double>, std::size_t>* placed) {
+                          const std::map<std::size_t, std::size_t>* placed) {
   const double dt = c.settings.time_step;
   std::string out =
-      fmt::format("\n{:<12} {:>10} {:>8} {:>12} {:>9} {:>14} {:>14}\n", "material", "diameter/m",
+      fmt::format("\n{:<18} {:>10} {:>8} {:>12} {:>9} {:>14} {:>14}\n", "species", "diameter/m",
                   "count", "T_Rayleigh/s", "dt/T_R", "t_contact/s", "steps/contact");
-  for (const config::SpeciesTiming& s : t.species) {
+  for (std::size_t k = 0; k < t.species.size(); ++k) {
+    const config::SpeciesTiming& s = t.species[k];
     std::size_t count = s.count;
     if (placed) {
-      const auto it = placed->find({s.material, s.diameter});
+      const auto it = placed->find(k);
       count += it == placed->end() ? 0 : it->second;
     }
-    out += fmt::format("{:<12} {:>10.4g} {:>8} {:>12.4g} {:>9.3f} {:>14.4g} {:>14.1f}\n",
-                       s.material, s.diameter, count, s.rayleigh_time, dt / s.rayleigh_time,
-                       s.contact_time, s.contact_time / dt);
+    out += fmt::format("{:<18} {:>10.4g} {:>8} {:>12.4g} {:>9.3f} {:>14.4g} {:>14.1f}\n", s.label,
+                       s.diameter, count, s.rayleigh_time, dt / s.rayleigh_time, s.contact_time,
+                       s.contact_time / dt);
   }
   const std::string_view model = contact::kModelNames[c.table.model()];
   if (model == contact::HertzMindlin::kName)
@@ -100,16 +101,21 @@ struct ChuteLines {
   std::string text;
   double particles = 0.0;  // at the start of the flow
   std::optional<engine::Simulation> fill;
-  std::map<std::pair<std::string, double>, std::size_t> placed;  // by material and diameter
+  std::map<std::size_t, std::size_t> placed;  // by species
 };
 
 ChuteLines chute_lines(const config::Case& c) {
   const auto& cc = *c.chute;
   ChuteLines r;
-  r.text = fmt::format("\nchute: {} m at {} degrees, {} cross-section {} m deep, {} base{}\n",
-                       cc.chute.length, cc.chute.inclination_deg, cc.chute.section->shape(),
-                       cc.chute.section->depth(), cc.chute.base->kind(),
-                       cc.chute.gate > 0 ? fmt::format(", gate at s = {} m", cc.chute.gate) : "");
+  const auto& section = *cc.chute.section;
+  r.text = fmt::format(
+      "\nchute: {} {} m at {} degrees, {} cross-section {}, {} base{}\n",
+      cc.chute.periodic ? "periodic, period" : "length", cc.chute.length, cc.chute.inclination_deg,
+      section.shape(),
+      section.is_flat() ? fmt::format("{} m wide (periodic across)", 2.0 * section.half_width(0.0))
+                        : fmt::format("{} m deep", section.depth()),
+      cc.chute.base->kind(),
+      cc.chute.gate > 0 ? fmt::format(", gate at s = {} m", cc.chute.gate) : "");
   if (cc.fill) {
     std::vector<std::size_t> counts;
     r.fill.emplace(chute::first_fill(c.chute_input(), counts));
@@ -118,16 +124,24 @@ ChuteLines chute_lines(const config::Case& c) {
       const auto& m = cc.fill->mix[k];
       r.particles += static_cast<double>(counts[k]);
       mass += static_cast<double>(counts[k]) * core::sphere_mass(0.5 * m.diameter, m.density);
-      r.placed[{c.table.materials()[m.material].name, m.diameter}] += counts[k];
+      r.placed[m.species] += counts[k];
     }
+    if (cc.roughness)
+      r.placed[cc.roughness->species] +=
+          r.fill->particles().size() - r.fill->particles().mobile_count();
+    std::string aim;
+    if (cc.chute.periodic && cc.fill->mode == chute::FillSpec::Mode::kDepth)
+      aim = fmt::format(" (for a settled depth of {} m at a packing of 0.58)", cc.fill->target);
+    else if (cc.chute.periodic && cc.fill->mode == chute::FillSpec::Mode::kFraction)
+      aim = fmt::format(" (for a settled depth of f = {} of the section at a packing of 0.58)",
+                        cc.fill->target);
+    else if (cc.fill->mode == chute::FillSpec::Mode::kFraction)
+      aim = fmt::format(" (for f = {} at the gate, assuming a settled packing of 0.55)",
+                        cc.fill->target);
     r.text += fmt::format(
-        "fill: {:.0f} particles ({:.3g} kg) placed behind the gate, as the run's first attempt "
+        "fill: {:.0f} particles ({:.3g} kg) placed {}, as the run's first attempt "
         "places them{}\n",
-        r.particles, mass,
-        cc.fill->mode == chute::FillSpec::Mode::kFraction
-            ? fmt::format(" (for f = {} at the gate, assuming a settled packing of 0.55)",
-                          cc.fill->target)
-            : "");
+        r.particles, mass, cc.chute.periodic ? "over the period" : "behind the gate", aim);
   }
   if (cc.inflow) {
     double per_kg = 0.0;  // particles per kg of the fed mixture: sum of w_k / m_k

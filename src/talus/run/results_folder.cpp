@@ -25,13 +25,23 @@ constexpr std::array<std::string_view, 16> kNames = {
     "discharge.csv", "chute.vtp",       "bins.png",       "monitors.png",
     "discharge.png", "segregation.csv", "energy.csv",     "segregation.png"};
 
-bool is_monitor_file(std::string_view n) {
-  // monitor_<k>.csv
-  constexpr std::string_view head = "monitor_", tail = ".csv";
+// Whether n is head + middle + tail, the middle of characters `allowed` accepts.
+bool has_form(std::string_view n, std::string_view head, std::string_view tail,
+              int (*allowed)(int)) {
   if (n.size() <= head.size() + tail.size() || !n.starts_with(head) || !n.ends_with(tail))
     return false;
   const std::string_view k = n.substr(head.size(), n.size() - head.size() - tail.size());
-  return std::all_of(k.begin(), k.end(), [](char c) { return std::isdigit(c) != 0; });
+  return std::all_of(k.begin(), k.end(),
+                     [&](char c) { return allowed(static_cast<unsigned char>(c)) != 0; });
+}
+
+int is_name_char(int c) { return std::isalnum(c) || c == '_' || c == '-'; }
+
+// monitor_<k>.csv, and fields_<name>.csv and .png ([[fields]] names).
+bool is_per_output_file(std::string_view n) {
+  return has_form(n, "monitor_", ".csv", [](int c) { return std::isdigit(c); }) ||
+         has_form(n, "fields_", ".csv", is_name_char) ||
+         has_form(n, "fields_", ".png", is_name_char);
 }
 
 // The key of a --set option, KEY=VALUE, without the spaces around it.
@@ -47,7 +57,7 @@ std::string_view key_of(std::string_view set) {
 bool is_talus_entry(const std::string& name) {
   std::string_view n = name;
   if (n.ends_with(".part")) n.remove_suffix(5);
-  return std::find(kNames.begin(), kNames.end(), n) != kNames.end() || is_monitor_file(n);
+  return std::find(kNames.begin(), kNames.end(), n) != kNames.end() || is_per_output_file(n);
 }
 
 std::vector<std::filesystem::path> talus_entries(const std::filesystem::path& dir) {

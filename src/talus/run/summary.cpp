@@ -26,7 +26,7 @@ void add_writer_summaries(toml::table& summary, std::span<engine::Observer* cons
     const output::SegregationRow& last = w->rows().back();
     toml::table com;
     for (std::size_t k = 0; k < last.mean_height.size(); ++k)
-      com.insert(w->labels()[k], last.mean_height[k]);
+      if (w->moving()[k]) com.insert(w->labels()[k], last.mean_height[k]);
     summary.insert_or_assign("segregation", toml::table{{"time", last.time},
                                                         {"mean_height", com},
                                                         {"separation", last.separation},

@@ -82,6 +82,13 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_readme_demo.py ${TALUS_BIN}
             ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_demo)
   set_tests_properties(docs.readme_demo_output PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # Dense incline flow against the literature: seconds of flow (tens of seconds of run).
+  foreach(check bagnold sieving)
+    add_test(NAME physics.incline_${check}
+      COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_incline.py ${TALUS_BIN}
+              ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/incline_${check} ${check})
+    set_tests_properties(physics.incline_${check} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  endforeach()
 endif()
 add_test(NAME cli.checkpoint_resume
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_resume.py ${TALUS_BIN}

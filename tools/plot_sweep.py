@@ -115,6 +115,7 @@ def main():
     phi_bar = summary.get("fill", {}).get("phi_bar")
     small = summary.get("small_species", "")
     method = summary.get("method", "")
+    periodic = summary.get("periodic", False)
 
     def axis(ax):
         ax.set_xlabel(key_label(factor))
@@ -135,7 +136,8 @@ def main():
         ax.axhline(phi_bar, color="k", ls="--", lw=1, label=f"mixture ({phi_bar:.2f})")
     axis(ax)
     ax.set_ylabel("volume fraction of small particles, phi")
-    ax.set_title(f"Small particles per bin ({method} bins; bin 1 = bottom)")
+    ax.set_title("Small particles per third of the depth (steady; 1 = bottom)" if periodic
+                 else f"Small particles per bin ({method} bins; bin 1 = bottom)")
     ax.legend(fontsize=9)
     save(fig, out, "phi_per_bin")
 
@@ -143,7 +145,9 @@ def main():
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     lone = False
     for name, pts in series.items():
-        for col, lab in (("S_ballistic", "ballistic bins"), ("S_layers", "layer bins")):
+        kinds = ((("S", "thirds of the depth, steady"), ("S_after_1m", "thirds, after a 1 m run"))
+                 if periodic else (("S_ballistic", "ballistic bins"), ("S_layers", "layer bins")))
+        for col, lab in kinds:
             lone |= errorbars(ax, [x_of(p) for p in pts], [float(p[col]) for p in pts],
                               [float(p[f"{col}_sem"]) for p in pts], marker="o", capsize=3,
                               label=lab + (f" ({name})" if name else ""))
@@ -154,6 +158,24 @@ def main():
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=9)
     save(fig, out, "segregation_intensity")
+
+    # The separation of the species' mean heights, where the runs measured it.
+    measured = [as_float(p.get("separation", "")) for p in points]
+    if any(v is not None and not math.isnan(v) for v in measured):
+        fig, ax = plt.subplots(figsize=(6.5, 4.5))
+        lone = False
+        for name, pts in series.items():
+            lone |= errorbars(ax, [x_of(p) for p in pts], [1e3 * float(p["separation"]) for p in pts],
+                              [1e3 * float(p["separation_sem"]) for p in pts], marker="o", capsize=3,
+                              label=name or None)
+        note_lone(fig, lone)
+        axis(ax)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_ylabel("separation: mean height, largest less smallest / mm")
+        ax.set_title("Separation at the end (mean +- standard error)")
+        if series and next(iter(series)):
+            ax.legend(fontsize=9)
+        save(fig, out, "separation")
 
     # Bin masses: unequal masses can mislead (the paper's warning).
     fig, ax = plt.subplots(figsize=(6.5, 4.5))

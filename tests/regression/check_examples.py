@@ -43,7 +43,8 @@ def main():
         if "chute" in spec:
             p = summary["particles"]
             assert p["balanced"], (case, p)
-            for name in ["bins.csv", "exit.csv", "discharge.csv", "chute.vtp"]:
+            periodic = spec["chute"].get("periodic", False)  # no exit: no bins
+            for name in ["chute.vtp"] if periodic else ["bins.csv", "exit.csv", "discharge.csv", "chute.vtp"]:
                 assert os.path.getsize(os.path.join(dest, name)) > 0, (case, name)
         assert summary["particle_steps_per_second"] > 0, case
         print(f"{case}: {steps} steps ok")

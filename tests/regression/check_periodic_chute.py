@@ -3,8 +3,8 @@
 
 - tests/data/tiny-periodic.toml with settling first runs to its end: no bins, exit or
   discharge files; the summary says periodic, balances its particles (all still in the chute)
-  and gives the bed depth, the last segregation sample and the energy's level; the figures
-  include segregation.png.
+  and gives the bed depth, the last segregation sample, the energy's level, the bed's regime
+  and its thirds; the figures include segregation.png.
 - Resumed from a checkpoint taken while the bed settles (under gravity normal to the base), it
   gives the same files, bit for bit, as the run never stopped: the gravity of each stage comes
   back with the stage.
@@ -63,6 +63,11 @@ def main():
     assert set(seg["mean_height"]) == {"glass_2mm", "glass_3mm"}, seg
     assert abs(seg["time"] - 0.1) < 1e-9 and 0.0 < seg["lacey"] < 1.2, seg
     assert isinstance(s["energy"]["steady"], bool) and s["energy"]["translational"] > 0.0
+    bed = s["regime"]["bed"]
+    assert bed["samples"] >= 1 and 0.4 < bed["packing"] < 0.7 and bed["dense"], bed
+    steady = s["layers"]["steady"]
+    assert len(steady["phi"]) == 3 and steady["samples"] >= 1, steady
+    assert 0.0 <= steady["segregation_intensity"] < 0.3, steady
 
     # Resume from a checkpoint taken while settling: the others are removed, as if the run
     # had been killed there.

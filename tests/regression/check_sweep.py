@@ -76,7 +76,7 @@ def main():
     assert [t["run"] for t in table] == ["p000_r0", "p001_r0", "p002_r0"], table
     assert all(t["status"] == "done" for t in table), table
     expected = ["run", "point", "replicate", "seed", "fill.fraction", "status", "error", "achieved_fill", "S",
-                "S_ballistic", "S_layers", "phi_1", "phi_2", "phi_3", "mass_1", "mass_2", "mass_3", "inserted",
+                "S_ballistic", "S_layers", "separation", "S_after_1m", "phi_1", "phi_2", "phi_3", "mass_1", "mass_2", "mass_3", "inserted",
                 "in_chute", "collected", "escaped", "wall_time"]
     assert list(table[0].keys()) == expected, list(table[0].keys())
     for t in table:

@@ -35,6 +35,20 @@ toml::table collection_table(const chute::Collection& col, const std::vector<std
   return t;
 }
 
+toml::table layer_table(const LayerSplit& l) {
+  toml::array phi, volume;
+  for (int k = 0; k < 3; ++k) {
+    phi.push_back(l.phi[k]);
+    volume.push_back(l.volume[k]);
+  }
+  return toml::table{{"samples", static_cast<std::int64_t>(l.samples)},
+                     {"time", l.samples ? l.time : measure::kNoData},
+                     {"travelled", l.samples ? l.travelled : measure::kNoData},
+                     {"phi", phi},
+                     {"volume", volume},
+                     {"segregation_intensity", l.segregation_intensity}};
+}
+
 }  // namespace
 
 std::vector<char> moving_species(const ChuteInput& c) {
@@ -109,15 +123,16 @@ void write_exit_files(const std::filesystem::path& dir, const std::vector<std::s
 void write_monitor_files(const std::filesystem::path& dir, const std::vector<std::string>& labels,
                          const std::vector<char>& moving, const ChuteResult& r) {
   for (std::size_t m = 0; m < r.monitors.size(); ++m) {
-    std::string out = "time,phi,depth,packing,speed";
+    std::string out = "time,phi,depth,packing,speed,phi_layer_1,phi_layer_2,phi_layer_3";
     for (std::size_t k = 0; k < labels.size(); ++k)
       if (moving[k])
         out +=
             fmt::format(",count_{0},vs_{0},vt_{0},vn_{0},vs_sd_{0},vt_sd_{0},vn_sd_{0}", labels[k]);
     out += "\n";
     for (const auto& s : r.monitors[m].samples()) {
-      out += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.time, s.phi, s.depth, s.packing,
-                         s.speed);
+      out +=
+          fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.time, s.phi,
+                      s.depth, s.packing, s.speed, s.layer_phi[0], s.layer_phi[1], s.layer_phi[2]);
       for (std::size_t k = 0; k < labels.size(); ++k)
         if (moving[k])
           out += fmt::format(",{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", s.count[k],
@@ -191,6 +206,9 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
                                        {"inertial_number", g.inertial},
                                        {"dense", g.dense()}});
   t.insert("regime", regime);
+  if (periodic)
+    t.insert("layers", toml::table{{"after_1m", layer_table(r.layers_after_1m)},
+                                   {"steady", layer_table(r.layers_steady)}});
   return t;
 }
 
@@ -265,6 +283,30 @@ std::string regime_report(const toml::table& s) {
   return out;
 }
 
+// A periodic bed's three layers, as the paper's bins would see them.
+std::string layers_report(const toml::table& s) {
+  std::string out = fmt::format(
+      "\nthe flow in thirds of its depth (1 = bottom):\n{:>36} {:>8} {:>8} {:>8} {:>8}\n", "",
+      "phi_1", "phi_2", "phi_3", "S");
+  for (const auto& [key, name] :
+       {std::pair{"after_1m", "after a 1 m run"}, std::pair{"steady", "last fifth of the run"}}) {
+    const toml::table* l = s["layers"][key].as_table();
+    if (!l) continue;
+    const toml::array* phi = (*l)["phi"].as_array();
+    std::string when = (*l)["samples"].value_or(0) > 0
+                           ? fmt::format("{} (t = {:.2f} s)", name, (*l)["time"].value_or(0.0))
+                           : fmt::format("{} (not reached)", name);
+    out += fmt::format("{:>36}", when);
+    for (std::size_t k = 0; k < 3; ++k)
+      out += fmt::format(
+          " {:>8}",
+          or_dash(phi ? (*phi)[k].value_or(measure::kNoData) : measure::kNoData, "{:.4f}"));
+    out += fmt::format(" {:>8}\n",
+                       or_dash((*l)["segregation_intensity"].value_or(measure::kNoData), "{:.4f}"));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string chute_report(const toml::table& s) {
@@ -310,6 +352,7 @@ std::string chute_report(const toml::table& s) {
                        std::isnan(S) ? "— (nothing collected)" : fmt::format("{:.4f}", S));
   }
   out += regime_report(s);
+  if (periodic) out += layers_report(s);
   const auto& p = *s["particles"].as_table();
   const char* balance = p["balanced"].value_or(false) ? "" : "  (DOES NOT BALANCE)";
   if (periodic)

@@ -48,11 +48,19 @@ engine::Simulation empty_chute(const ChuteInput& c, const geometry::Chute& chute
                                std::size_t& roughness) {
   engine::Simulation s(c.table, chute.walls(), c.settings);
   roughness = 0;
-  if (c.chute.roughness) {
+  if (!c.chute.roughness) return s;
+  try {
     for (const auto& p : roughness_spheres(chute, *c.chute.roughness)) {
       s.add_particle(p);
       ++roughness;
     }
+  } catch (const insert::FillError& e) {
+    throw core::InputError(
+        "chute.roughness.coverage", 0,
+        fmt::format("{}: chute.roughness.coverage: {}: random placement jams below 0.547, and "
+                    "sooner on a small wall; lower the coverage or use pattern = \"regular\" "
+                    "(up to {:.3f})",
+                    c.file, e.what(), core::kPi / 4.0));
   }
   return s;
 }
@@ -494,6 +502,10 @@ ChuteResult ChuteRun::result() {
   for (std::size_t k = 0; k < regime_.size(); ++k)
     out.regimes.push_back(flow_regime(regime_[k], chute_, places[k],
                                       chute_.spec().periodic ? 0.8 * out.flow_time : 0.0));
+  if (chute_.spec().periodic && !regime_.empty()) {
+    out.layers_after_1m = layers_after(regime_[0], 1.0, out.fill.phi_bar);
+    out.layers_steady = layers_over(regime_[0], 0.8 * out.flow_time, out.fill.phi_bar);
+  }
   out.max_overlap_ratio = sim.max_overlap_ratio();
   out.contacts_at_end = sim.contact_count();
   out.phase_times = sim.phase_times();

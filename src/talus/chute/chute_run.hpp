@@ -56,6 +56,9 @@ struct ChuteResult {
   std::vector<chute::Escape> escapes;
   std::vector<chute::SectionMonitor> monitors;
   std::vector<chute::FlowRegime> regimes;  // at the midpoint and the exit, or of the bed
+  // A periodic bed's three layers: once the flow has run 1 m (the paper's chute, near
+  // enough), and over the last fifth of the run.
+  chute::LayerSplit layers_after_1m, layers_steady;
   chute::Collection layers;
   chute::Collection ballistic;
   Accounting particles;

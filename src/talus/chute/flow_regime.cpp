@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "talus/core/constants.hpp"
 #include "talus/measure/segregation.hpp"
@@ -45,6 +46,76 @@ FlowRegime flow_regime(const SectionMonitor& m, const geometry::Chute& chute, st
   const double shear = 5.0 * r.speed / (3.0 * r.depth);
   r.inertial = shear * (diameter / weight) / std::sqrt(r.packing * g_n * r.depth / 2.0);
   return r;
+}
+
+namespace {
+
+// The distance the mean speed has carried the flow by each sample (trapezoids from the first).
+std::vector<double> travelled(const SectionMonitor& m) {
+  std::vector<double> out;
+  double x = 0.0;
+  const auto& s = m.samples();
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    if (k > 0 && !std::isnan(s[k].speed) && !std::isnan(s[k - 1].speed))
+      x += 0.5 * (s[k].speed + s[k - 1].speed) * (s[k].time - s[k - 1].time);
+    out.push_back(x);
+  }
+  return out;
+}
+
+LayerSplit finished(LayerSplit r, double phi_bar) {
+  if (r.samples == 0) {
+    r.phi.fill(measure::kNoData);
+    r.segregation_intensity = measure::kNoData;
+    return r;
+  }
+  std::vector<double> phi;
+  for (double p : r.phi)
+    if (!std::isnan(p)) phi.push_back(p);
+  r.segregation_intensity = measure::segregation_intensity(phi, phi_bar);
+  return r;
+}
+
+}  // namespace
+
+LayerSplit layers_after(const SectionMonitor& m, double distance, double phi_bar) {
+  const std::vector<double> x = travelled(m);
+  LayerSplit r;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (x[k] < distance) continue;
+    const MonitorSample& s = m.samples()[k];
+    r.samples = 1;
+    r.time = s.time;
+    r.travelled = x[k];
+    r.phi = s.layer_phi;
+    r.volume = s.layer_volume;
+    break;
+  }
+  return finished(r, phi_bar);
+}
+
+LayerSplit layers_over(const SectionMonitor& m, double from, double phi_bar) {
+  const std::vector<double> x = travelled(m);
+  LayerSplit r;
+  std::array<double, 3> phi{}, count{};
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const MonitorSample& s = m.samples()[k];
+    if (s.time < from) continue;
+    ++r.samples;
+    r.time = s.time;
+    r.travelled = x[k];
+    for (int l = 0; l < 3; ++l) {
+      r.volume[l] += s.layer_volume[l];
+      if (std::isnan(s.layer_phi[l])) continue;
+      phi[l] += s.layer_phi[l];
+      ++count[l];
+    }
+  }
+  for (int l = 0; l < 3; ++l) {
+    r.phi[l] = count[l] > 0.0 ? phi[l] / count[l] : measure::kNoData;
+    if (r.samples) r.volume[l] /= static_cast<double>(r.samples);
+  }
+  return finished(r, phi_bar);
 }
 
 MonitorSpec regime_slab(const geometry::Chute& chute, const std::string& where) {

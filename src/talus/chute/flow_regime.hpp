@@ -12,6 +12,7 @@
 // I = (5 u / 3 h) d / sqrt(phi g cos(theta) h / 2). The fields (coarse-grained profiles) give
 // the local one.
 
+#include <array>
 #include <cstddef>
 #include <string>
 
@@ -35,6 +36,24 @@ struct FlowRegime {
 
 FlowRegime flow_regime(const SectionMonitor& m, const geometry::Chute& chute, std::string where,
                        double from = 0.0);
+
+// The flow's depth split in thirds, as the paper's bins would see it (1 the bottom): phi per
+// third and the segregation intensity S against phi_bar (PHYSICS.md section 5), read in a
+// monitor's slab.
+struct LayerSplit {
+  std::size_t samples = 0;  // averaged over; 0: none (the rest no data)
+  double time = 0.0;        // s since the release, of the sample or of the last one averaged
+  double travelled = 0.0;   // m the flow's mean speed had carried it by then
+  std::array<double, 3> phi{};
+  std::array<double, 3> volume{};  // m^3 of solids
+  double segregation_intensity = 0.0;
+};
+
+// At the first sample by which the slab's mean speed has carried the flow `distance` metres
+// (what a bead sees running down a chute that long); no samples when it never got so far.
+LayerSplit layers_after(const SectionMonitor& m, double distance, double phi_bar);
+// The mean over the samples from `from` on (a steady state).
+LayerSplit layers_over(const SectionMonitor& m, double from, double phi_bar);
 
 // The slab a regime is read in, interval 0.01 s: 20 mm at the midpoint and just before the
 // exit of a finite chute, the whole period of a periodic one.

@@ -18,6 +18,7 @@ void SectionMonitor::observe(const engine::Simulation& sim) {
   std::vector<core::Vec3> square(species_);
   double small = 0.0, all = 0.0, mass = 0.0, momentum = 0.0, diameters = 0.0;
   tops_.clear();
+  grains_.clear();
   const double lo = spec_.position - 0.5 * spec_.thickness,
                hi = spec_.position + 0.5 * spec_.thickness;
   const double period = chute_.spec().periodic ? chute_.spec().length : 0.0;
@@ -35,7 +36,9 @@ void SectionMonitor::observe(const engine::Simulation& sim) {
     mass += p.mass[i];
     momentum += p.mass[i] * u.x;
     diameters += 2.0 * p.radius[i];
-    tops_.push_back(p.x[i].z + p.radius[i] - chute_.spec().base->elevation(s));
+    const double n = p.x[i].z - chute_.spec().base->elevation(s);
+    tops_.push_back(n + p.radius[i]);
+    grains_.push_back({n, v, p.species[i] == small_});
   }
   regime(m, all, mass, momentum, diameters);
   m.velocity_sd.assign(species_, {});
@@ -60,6 +63,7 @@ void SectionMonitor::regime(MonitorSample& m, double volume, double mass, double
                             double diameters) {
   if (tops_.empty()) {
     m.depth = m.packing = m.speed = m.diameter = measure::kNoData;
+    m.layer_phi.fill(measure::kNoData);
     return;
   }
   const std::size_t k = (tops_.size() - 1) * 9 / 10;
@@ -69,6 +73,15 @@ void SectionMonitor::regime(MonitorSample& m, double volume, double mass, double
   m.packing = bulk > 0.0 ? volume / bulk : measure::kNoData;
   m.speed = momentum / mass;
   m.diameter = diameters / static_cast<double>(tops_.size());
+  std::array<double, 3> small{};
+  for (const Grain& g : grains_) {
+    const auto l = static_cast<std::size_t>(
+        std::clamp(static_cast<int>(std::floor(3.0 * g.height / m.depth)), 0, 2));
+    m.layer_volume[l] += g.volume;
+    if (g.small) small[l] += g.volume;
+  }
+  for (std::size_t l = 0; l < 3; ++l)
+    m.layer_phi[l] = measure::small_fraction(small[l], m.layer_volume[l]);
 }
 
 void SectionMonitor::save(core::ArchiveWriter& out) const {
@@ -85,6 +98,8 @@ void SectionMonitor::save(core::ArchiveWriter& out) const {
     out.put(m.packing);
     out.put(m.speed);
     out.put(m.diameter);
+    out.put(m.layer_phi);
+    out.put(m.layer_volume);
   }
 }
 
@@ -105,6 +120,8 @@ void SectionMonitor::restore(core::ArchiveReader& in) {
     in.get(m.packing);
     in.get(m.speed);
     in.get(m.diameter);
+    in.get(m.layer_phi);
+    in.get(m.layer_volume);
     if (m.count.size() != species_ || m.mean_velocity.size() != species_ ||
         m.velocity_sd.size() != species_)
       throw core::ArchiveError("monitor saved for a different number of species");

@@ -7,9 +7,10 @@
 // tells a calm flow from an agitated one. With them, the flow's regime in the slab: its depth
 // (the 90th percentile of the grain tops above the section's lowest point, as the layer bins
 // read it), its packing (the solid volume over the slab's volume of the section below that
-// depth) and its mean speed along s (by mass). On a periodic chute the slab may span the whole
-// period: positions are taken into it first.
+// depth), its mean speed along s (by mass), and phi in each third of that depth. On a periodic
+// chute the slab may span the whole period: positions are taken into it first.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,6 +31,10 @@ struct MonitorSample {
   double packing = 0.0;
   double speed = 0.0;     // m/s, along s
   double diameter = 0.0;  // m, the mean of the slab's beads
+  // The flow split in thirds of its depth by the height of each bead's centre (1 the bottom,
+  // as the paper's bins): the small species' share phi and the solid volume of each third.
+  std::array<double, 3> layer_phi{};
+  std::array<double, 3> layer_volume{};
 };
 
 class SectionMonitor : public engine::Observer {
@@ -65,6 +70,11 @@ class SectionMonitor : public engine::Observer {
   double release_ = 0.0;
   std::vector<MonitorSample> samples_;
   std::vector<double> tops_;  // of the slab's grains, m above the section's lowest point
+  struct Grain {
+    double height, volume;
+    bool small;
+  };
+  std::vector<Grain> grains_;  // the slab's, for the split in layers
   void regime(MonitorSample& m, double volume, double mass, double momentum, double diameters);
 };
 

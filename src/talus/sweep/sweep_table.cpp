@@ -16,6 +16,7 @@ namespace {
 struct RunRow {
   bool ok = false;
   double fill = 0.0, s = 0.0, s_ballistic = 0.0, s_layers = 0.0, wall = 0.0;
+  double separation = 0.0, s_after_1m = 0.0;  // m; a periodic bed's S once it has run 1 m
   std::vector<double> phi, mass;
   std::int64_t inserted = 0, in_chute = 0, collected = 0, escaped = 0;
 };
@@ -35,6 +36,17 @@ RunRow read_row(const std::filesystem::path& dir) {
   r.s_ballistic = t["collection_methods"]["ballistic"]["segregation_intensity"].value_or(none);
   r.s_layers = t["collection_methods"]["layers"]["segregation_intensity"].value_or(none);
   r.wall = t["wall_time"].value_or(0.0);
+  r.separation = t["segregation"]["separation"].value_or(none);
+  r.s_after_1m = t["layers"]["after_1m"]["segregation_intensity"].value_or(none);
+  if (t["periodic"].value_or(false)) {
+    // No exit, no bins: the bed's thirds at its steady state stand in for them.
+    r.s = t["layers"]["steady"]["segregation_intensity"].value_or(none);
+    if (const toml::array* phi = t["layers"]["steady"]["phi"].as_array())
+      for (const auto& p : *phi) {
+        r.phi.push_back(p.value_or(none));
+        r.mass.push_back(none);
+      }
+  }
   if (const toml::array* bins = t["bins"].as_array()) {
     for (const auto& b : *bins) {
       r.phi.push_back(b.as_table()->at_path("phi").value_or(none));
@@ -112,7 +124,7 @@ std::string runs_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
                      const SweepResult& result, const std::vector<RunRow>& rows, std::size_t bins) {
   std::string head = "run,point,replicate,seed";
   for (const Axis& a : spec.axes) head += "," + csv_field(a.key);
-  head += ",status,error,achieved_fill,S,S_ballistic,S_layers";
+  head += ",status,error,achieved_fill,S,S_ballistic,S_layers,separation,S_after_1m";
   for (std::size_t b = 1; b <= bins; ++b) head += fmt::format(",phi_{}", b);
   for (std::size_t b = 1; b <= bins; ++b) head += fmt::format(",mass_{}", b);
   head += ",inserted,in_chute,collected,escaped,wall_time\n";
@@ -127,7 +139,7 @@ std::string runs_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
     csv += fmt::format(",{},{}", status_name(o.status, row.ok), csv_field(o.error));
     if (row.ok) {
       csv += "," + num(row.fill) + "," + num(row.s) + "," + num(row.s_ballistic) + "," +
-             num(row.s_layers);
+             num(row.s_layers) + "," + num(row.separation) + "," + num(row.s_after_1m);
       for (std::size_t b = 0; b < bins; ++b)
         csv += "," + (b < row.phi.size() ? num(row.phi[b]) : "");
       for (std::size_t b = 0; b < bins; ++b)
@@ -135,7 +147,7 @@ std::string runs_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
       csv += fmt::format(",{},{},{},{},{}\n", row.inserted, row.in_chute, row.collected,
                          row.escaped, num(row.wall));
     } else {
-      csv += std::string(4 + 2 * bins + 5, ',') + "\n";
+      csv += std::string(6 + 2 * bins + 5, ',') + "\n";
     }
   }
   return csv;
@@ -143,7 +155,7 @@ std::string runs_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
 
 // The finished replicates' results at one point.
 struct PointRuns {
-  std::vector<double> fill, s, sb, sl;
+  std::vector<double> fill, s, sb, sl, separation, s_1m;
   std::vector<std::vector<double>> phi, mass;  // per bin
   const RunSpec* first = nullptr;              // the point's first run, for its axes' values
 };
@@ -161,6 +173,8 @@ PointRuns point_runs(std::size_t p, const std::vector<RunSpec>& runs,
     r.s.push_back(rows[k].s);
     r.sb.push_back(rows[k].s_ballistic);
     r.sl.push_back(rows[k].s_layers);
+    r.separation.push_back(rows[k].separation);
+    r.s_1m.push_back(rows[k].s_after_1m);
     for (std::size_t b = 0; b < rows[k].phi.size(); ++b) {
       r.phi[b].push_back(rows[k].phi[b]);
       r.mass[b].push_back(rows[k].mass[b]);
@@ -178,15 +192,17 @@ std::pair<std::string, std::string> point_tables(const SweepSpec& spec,
   std::string pts = "point";
   for (const Axis& a : spec.axes) pts += "," + csv_field(a.key);
   for (const Axis& a : spec.axes) pts += "," + csv_field(a.key + " (value)");
-  pts += ",runs,achieved_fill,S,S_sem,S_ballistic,S_ballistic_sem,S_layers,S_layers_sem";
+  pts +=
+      ",runs,achieved_fill,S,S_sem,S_ballistic,S_ballistic_sem,S_layers,S_layers_sem,"
+      "separation,separation_sem,S_after_1m,S_after_1m_sem";
   for (std::size_t b = 1; b <= bins; ++b) pts += fmt::format(",phi_{0},phi_{0}_sem", b);
   for (std::size_t b = 1; b <= bins; ++b) pts += fmt::format(",mass_{0},mass_{0}_sem", b);
   pts += "\n";
   std::string md_table = "| point |";
   for (const Axis& a : spec.axes) md_table += " " + a.key + " |";
-  md_table += " runs | achieved fill | S (mean +- s.e.) |\n|---|";
+  md_table += " runs | achieved fill | S (mean +- s.e.) | separation / mm | S after 1 m |\n|---|";
   for (std::size_t a = 0; a < spec.axes.size(); ++a) md_table += "---|";
-  md_table += "---|---|---|\n";
+  md_table += "---|---|---|---|---|\n";
   for (std::size_t p = 0; p < point_count(spec); ++p) {
     const PointRuns r = point_runs(p, runs, rows, bins);
     pts += fmt::format("{}", p);
@@ -195,8 +211,10 @@ std::pair<std::string, std::string> point_tables(const SweepSpec& spec,
     for (std::size_t a = 0; a < spec.axes.size(); ++a)
       pts += "," + csv_field(spec.axes[a].values[r.first->value_index[a]]);
     const Stat S = stat(r.s), SB = stat(r.sb), SL = stat(r.sl);
-    pts += fmt::format(",{},{},{},{},{},{},{},{}", r.s.size(), num(stat(r.fill).mean), num(S.mean),
-                       num(S.sem), num(SB.mean), num(SB.sem), num(SL.mean), num(SL.sem));
+    const Stat SEP = stat(r.separation), S1 = stat(r.s_1m);
+    pts += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{}", r.s.size(), num(stat(r.fill).mean),
+                       num(S.mean), num(S.sem), num(SB.mean), num(SB.sem), num(SL.mean),
+                       num(SL.sem), num(SEP.mean), num(SEP.sem), num(S1.mean), num(S1.sem));
     for (std::size_t b = 0; b < bins; ++b)
       pts += "," + num(stat(r.phi[b]).mean) + "," + num(stat(r.phi[b]).sem);
     for (std::size_t b = 0; b < bins; ++b)
@@ -205,8 +223,10 @@ std::pair<std::string, std::string> point_tables(const SweepSpec& spec,
     md_table += fmt::format("| {} |", p);
     for (std::size_t a = 0; a < spec.axes.size(); ++a)
       md_table += " " + spec.axes[a].labels[r.first->value_index[a]] + " |";
-    md_table += fmt::format(" {} | {} | {} |\n", r.s.size(), mean_pm(stat(r.fill), "{:.3f}"),
-                            mean_pm(S, "{:.4f}"));
+    md_table +=
+        fmt::format(" {} | {} | {} | {} | {} |\n", r.s.size(), mean_pm(stat(r.fill), "{:.3f}"),
+                    mean_pm(S, "{:.4f}"), mean_pm({1e3 * SEP.mean, 1e3 * SEP.sem}, "{:.2f}"),
+                    mean_pm(S1, "{:.4f}"));
   }
   return {pts, md_table};
 }
@@ -227,8 +247,8 @@ std::string report(const SweepSpec& spec, const std::vector<RunSpec>& runs,
       result.jobs);
   md += "## Figures\n\n";
   for (const char* f :
-       {"phi_per_bin", "segregation_intensity", "bin_masses", "monitor_streamwise_velocity",
-        "monitor_transverse_velocity", "monitor_phi"})
+       {"phi_per_bin", "segregation_intensity", "separation", "bin_masses",
+        "monitor_streamwise_velocity", "monitor_transverse_velocity", "monitor_phi"})
     md += fmt::format("- `{0}.png`, `{0}.svg`\n", f);
   md += "\n## Points\n\n" + md_table +
         "\nEvery run: `sweep.csv`; per point: `sweep_points.csv`; each run's own files: `runs/`.\n";

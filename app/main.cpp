@@ -66,6 +66,8 @@ CLI::App* add_run(CLI::App& app, Options& o) {
       "chute, chute.periodic = true, has no exit: no bins, exit or discharge). A case of two\n"
       "species or more writes segregation.csv and energy.csv ([output.segregation]), and its\n"
       "summary the last separation, Lacey index and energy, and whether the energy is steady.\n"
+      "Each [[fields]] entry of a chute case writes fields_<name>.csv and .png: coarse-grained\n"
+      "depth profiles or cross-section maps (packing, velocity, stress, inertial number).\n"
       "A fresh run into a folder that holds an earlier run's results is refused unless\n"
       "--overwrite is given; two runs into one folder at once are refused (exit 2).\n"
       "Checkpoints of the whole state go to OUT/checkpoint/ every [checkpoint] every_wall\n"

@@ -1,12 +1,32 @@
 #pragma once
 // Shared set-up for tests: the paper's Table 2 glass and small simulations built in code.
 
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "talus/contact/pair_table.hpp"
 #include "talus/engine/simulation.hpp"
 
 namespace talus::test {
+
+// A file's whole text ("" when it cannot be read).
+inline std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// s with the first `from` replaced by `to`; a test failure when s lacks it.
+inline std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
+}
 
 inline state::Material glass() { return {"glass", 2500.0, 5e6, 0.45}; }
 

@@ -39,26 +39,35 @@ def species(cols):
     return [k[len("packing_"):] for k in cols if k.startswith("packing_")]
 
 
+def masked(d, floor=0.02):
+    """The fields with the ratios (velocities, phi, mu, I) left out where the packing is below
+    `floor`: a few beads' worth of kernel tail, not a flow."""
+    keep = [p >= floor for p in d["packing"]]
+    out = {}
+    for k, v in d.items():
+        ratio = k.startswith(("v", "phi", "mu", "inertial", "temperature", "shear"))
+        out[k] = [x if (ok or not ratio) else math.nan for x, ok in zip(v, keep)]
+    return out
+
+
 def profile(d, png, title):
+    d = masked(d)
     n = [1e3 * x for x in d["n"]]
     labels = species(d)
     fig, axes = plt.subplots(1, 5, figsize=(17, 4.6), sharey=True)
-    ax = axes[0]
-    ax.plot(d["packing"], n, "k", label="all")
-    for lab in labels:
-        ax.plot(d["packing_" + lab], n, label=lab.replace("_", " "))
-    ax.set_xlabel("packing (solid fraction)")
-    ax.legend(fontsize=8)
+    def all_and_species(ax, key, xlabel):
+        ax.plot(d[key], n, "k", label="all")
+        for lab in labels:
+            ax.plot(d[f"{key}_{lab}"], n, label=lab.replace("_", " "))
+        ax.set_xlabel(xlabel)
+        ax.legend(fontsize=8)
+
+    all_and_species(axes[0], "packing", "packing (solid fraction)")
     ax = axes[1]
     ax.plot(d["phi"], n, color="C2")
     ax.set_xlim(0, 1)
     ax.set_xlabel("phi, the small species' share")
-    ax = axes[2]
-    ax.plot(d["vs"], n, "k", label="all")
-    for lab in labels:
-        ax.plot(d["vs_" + lab], n, label=lab.replace("_", " "))
-    ax.set_xlabel("streamwise velocity v_s / (m/s)")
-    ax.legend(fontsize=8)
+    all_and_species(axes[2], "vs", "streamwise velocity v_s / (m/s)")
     ax = axes[3]
     ax.plot(d["pressure"], n, label="pressure p")
     ax.plot([-x for x in d["sigma_sn"]], n, label="shear stress -sigma_sn")
@@ -80,6 +89,7 @@ def profile(d, png, title):
 
 
 def cross_section(d, png, title):
+    d = masked(d)
     ts = sorted(set(d["t"]))
     ns = sorted(set(d["n"]))
     index = {(t, n): k for k, (t, n) in enumerate(zip(d["t"], d["n"]))}

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support.hpp"
 #include "talus/chute/chute_run.hpp"
 #include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
@@ -17,20 +18,11 @@ using namespace talus;
 
 namespace {
 
-std::string read(const std::string& path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
-const std::string kPaper = read(std::string(TALUS_SOURCE_DIR) + "/examples/paper-chute.toml");
+const std::string kPaper = read_text(std::string(TALUS_SOURCE_DIR) + "/examples/paper-chute.toml");
 
-std::string replace(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
-}
+const auto replace = test::replace_once;
 
 void expect_error(const std::string& text, std::initializer_list<std::string> parts) {
   try {

@@ -20,12 +20,7 @@ using namespace talus;
 
 namespace {
 
-std::string read(const std::string& path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 output::FieldsSpec flat_spec(bool map, measure::KernelShape shape, double width) {
   output::FieldsSpec f;
@@ -80,7 +75,7 @@ TEST(Fields, MassAndMomentumOnTheGridAreThoseOfTheBeadsInTheRegion) {
   // The periodic case's placed fill, every bead given a random velocity: the fields' integral
   // over the grid against the sums over the moving beads, for profiles and maps, both kernels.
   const config::Case c = config::parse_case(
-      read(std::string(TALUS_SOURCE_DIR) + "/tests/data/tiny-periodic.toml"), "p.toml");
+      read_text(std::string(TALUS_SOURCE_DIR) + "/tests/data/tiny-periodic.toml"), "p.toml");
   std::vector<std::size_t> counts;
   const engine::Simulation placed = chute::first_fill(c.chute_input(), counts);
   engine::Simulation sim(c.table, c.walls, c.settings);

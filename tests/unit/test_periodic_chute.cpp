@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support.hpp"
 #include "talus/chute/chute_run.hpp"
 #include "talus/chute/flow_regime.hpp"
 #include "talus/chute/roughness.hpp"
@@ -22,20 +23,12 @@ using namespace talus;
 
 namespace {
 
-std::string read(const std::string& path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
-const std::string kFlat = read(std::string(TALUS_SOURCE_DIR) + "/tests/data/tiny-periodic.toml");
+const std::string kFlat =
+    read_text(std::string(TALUS_SOURCE_DIR) + "/tests/data/tiny-periodic.toml");
 
-std::string replace(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
-}
+const auto replace = test::replace_once;
 
 // The error a case gives, or "" when it parses.
 std::string error_of(const std::string& text) {

@@ -6,11 +6,21 @@
 
 namespace talus::chute {
 
-double fill_depth_at_gate(const state::ParticleStore& p, const geometry::Chute& chute) {
+namespace {
+
+// The largest moving bead's diameter: the cell size the surface is read at (0: none moves).
+double largest_moving_diameter(const state::ParticleStore& p) {
   double d_max = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!p.is_fixed(i)) d_max = std::max(d_max, 2.0 * p.radius[i]);
   }
+  return d_max;
+}
+
+}  // namespace
+
+double fill_depth_at_gate(const state::ParticleStore& p, const geometry::Chute& chute) {
+  const double d_max = largest_moving_diameter(p);
   if (d_max == 0.0) return 0.0;
   const double gate = chute.spec().gate;
   std::map<long, double> top;  // highest grain top per transverse cell
@@ -29,10 +39,7 @@ double fill_depth_at_gate(const state::ParticleStore& p, const geometry::Chute& 
 }
 
 double bed_surface_height(const state::ParticleStore& p, const geometry::Chute& chute) {
-  double d_max = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!p.is_fixed(i)) d_max = std::max(d_max, 2.0 * p.radius[i]);
-  }
+  const double d_max = largest_moving_diameter(p);
   if (d_max == 0.0) return 0.0;
   // Into the period (beads drift past it between two wraps of the neighbour search).
   const double length = chute.spec().length;

@@ -222,3 +222,15 @@ TEST(FlowRegime, ALatticeBedGivesItsExactDepthPackingAndFroudeNumber) {
               1e-12);
   EXPECT_TRUE(r.dense());
 }
+
+TEST(PeriodicChute, TheWettedPerimeterOfEachSection) {
+  // The wall a bed of depth h covers, which its glued beads' share is taken over.
+  const auto circle = geometry::CrossSection::semicircle(0.075);
+  EXPECT_NEAR(circle.perimeter_below(0.075), core::kPi * 0.075, 1e-15);
+  EXPECT_NEAR(circle.perimeter_below(0.0375), 2.0 * 0.075 * std::acos(0.5), 1e-15);
+  EXPECT_NEAR(geometry::CrossSection::rectangle(0.1, 0.05).perimeter_below(0.02), 0.14, 1e-15);
+  const auto vee = geometry::CrossSection::vee(45.0, 0.04);
+  EXPECT_NEAR(vee.perimeter_below(0.01), 2.0 * std::sqrt(2.0) * 0.01, 1e-15);
+  EXPECT_NEAR(vee.perimeter_below(0.1), 2.0 * std::sqrt(2.0) * 0.04, 1e-15);
+  EXPECT_EQ(geometry::CrossSection::flat(0.02).perimeter_below(0.01), 0.02);
+}

@@ -194,10 +194,10 @@ double periodic_fill_volume(const ChuteCase& cc) {
   const FillSpec& fill = *cc.fill;
   const double depth =
       fill.mode == FillSpec::Mode::kFraction ? fill.target * spec.section->depth() : fill.target;
-  // Less the roughness spheres' halves above the base: coverage times (2/3) r of solid per
-  // unit of wall area.
+  // Less the roughness spheres' halves above the wall the bed covers: coverage times (2/3) r
+  // of solid per unit of wall area.
   const double rough = cc.roughness ? cc.roughness->coverage * cc.roughness->diameter / 3.0 *
-                                          spec.section->perimeter()
+                                          spec.section->perimeter_below(depth)
                                     : 0.0;
   return std::max(0.0, (kPeriodicPacking * spec.section->area_below(depth) - rough) * spec.length);
 }

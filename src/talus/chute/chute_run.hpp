@@ -89,7 +89,8 @@ engine::Simulation first_fill(const ChuteInput& c, std::vector<std::size_t>& cou
 // surface, held by the gate on the inclined base (m^3, bulk, not solid).
 double bed_volume(const geometry::Chute& chute, double fraction);
 // The solid volume a periodic fill of depth (or fraction) mode aims at: a bed of that depth
-// at a packing of 0.58 over the period, less the roughness spheres above the base (m^3).
+// at a packing of 0.58 over the period, less the roughness spheres above the wall it covers
+// (m^3).
 double periodic_fill_volume(const ChuteCase& cc);
 
 }  // namespace talus::chute

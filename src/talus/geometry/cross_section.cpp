@@ -148,6 +148,23 @@ double CrossSection::perimeter() const {
   return p;
 }
 
+double CrossSection::perimeter_below(double h) const {
+  if (flat_) return perimeter();
+  if (radius_ > 0.0) return 2.0 * radius_ * std::acos(1.0 - std::clamp(h, 0.0, depth_) / radius_);
+  double p = 0.0;
+  for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {
+    const Point2 &a = poly_[k], &b = poly_[k + 1];
+    const double lo = std::min(a.n, b.n), hi = std::max(a.n, b.n);
+    const double len = length(b.t - a.t, b.n - a.n);
+    if (h >= hi) {
+      p += len;
+    } else if (h > lo) {
+      p += len * (h - lo) / (hi - lo);  // a straight segment: its length is linear in n
+    }
+  }
+  return p;
+}
+
 Point2 CrossSection::at_arc_length(double u) const {
   if (radius_ > 0.0) {
     const double a = core::kPi + u / radius_;

@@ -96,6 +96,8 @@ class CrossSection {
   std::vector<Point2> outline(int arc_segments = 48) const;
   // Length of the wall from rim to rim, m.
   double perimeter() const;
+  // Length of the wall below height h (the wetted perimeter of a flow h deep), m.
+  double perimeter_below(double h) const;
   // The point at arc length u from the left rim (for placing roughness spheres).
   Point2 at_arc_length(double u) const;
 

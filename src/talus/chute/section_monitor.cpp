@@ -75,8 +75,9 @@ void SectionMonitor::regime(MonitorSample& m, double volume, double mass, double
   m.diameter = diameters / static_cast<double>(tops_.size());
   std::array<double, 3> small{};
   for (const Grain& g : grains_) {
+    // Clamped before the conversion: a bead flung far above the flow stays in the top third.
     const auto l = static_cast<std::size_t>(
-        std::clamp(static_cast<int>(std::floor(3.0 * g.height / m.depth)), 0, 2));
+        m.depth > 0.0 ? std::clamp(std::floor(3.0 * g.height / m.depth), 0.0, 2.0) : 0.0);
     m.layer_volume[l] += g.volume;
     if (g.small) small[l] += g.volume;
   }

@@ -136,7 +136,7 @@ def main():
         ax.axhline(phi_bar, color="k", ls="--", lw=1, label=f"mixture ({phi_bar:.2f})")
     axis(ax)
     ax.set_ylabel("volume fraction of small particles, phi")
-    ax.set_title("Small particles per third of the depth (steady; 1 = bottom)" if periodic
+    ax.set_title("Small particles per third of the depth (last fifth; 1 = bottom)" if periodic
                  else f"Small particles per bin ({method} bins; bin 1 = bottom)")
     ax.legend(fontsize=9)
     save(fig, out, "phi_per_bin")
@@ -145,7 +145,7 @@ def main():
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     lone = False
     for name, pts in series.items():
-        kinds = ((("S", "thirds of the depth, steady"), ("S_after_1m", "thirds, after a 1 m run"))
+        kinds = ((("S", "thirds of the depth, last fifth"), ("S_after_1m", "thirds, after a 1 m run"))
                  if periodic else (("S_ballistic", "ballistic bins"), ("S_layers", "layer bins")))
         for col, lab in kinds:
             lone |= errorbars(ax, [x_of(p) for p in pts], [float(p[col]) for p in pts],

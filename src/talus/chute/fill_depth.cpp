@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 
+#include "talus/neighbor/periodic_box.hpp"
+
 namespace talus::chute {
 
 namespace {
@@ -45,13 +47,11 @@ double bed_surface_height(const state::ParticleStore& p, const geometry::Chute& 
   const double length = chute.spec().length;
   const double width =
       chute.spec().section->is_flat() ? 2.0 * chute.spec().section->half_width(0.0) : 0.0;
-  const auto wrap = [](double x, double lo, double period) {
-    return period > 0.0 ? x - period * std::floor((x - lo) / period) : x;
-  };
   std::map<std::pair<long, long>, double> top;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_fixed(i)) continue;
-    const double s = wrap(p.x[i].x, 0.0, length), t = wrap(p.x[i].y, -0.5 * width, width);
+    const double s = neighbor::wrap_into(p.x[i].x, 0.0, length),
+                 t = neighbor::wrap_into(p.x[i].y, -0.5 * width, width);
     const std::pair<long, long> cell{std::lround(std::floor(s / d_max)),
                                      std::lround(std::floor(t / d_max))};
     const double h = p.x[i].z + p.radius[i] - chute.spec().base->elevation(p.x[i].x);

@@ -6,6 +6,7 @@
 #include "talus/core/constants.hpp"
 #include "talus/engine/simulation.hpp"
 #include "talus/measure/segregation.hpp"
+#include "talus/neighbor/periodic_box.hpp"
 
 namespace talus::chute {
 
@@ -24,7 +25,7 @@ void SectionMonitor::observe(const engine::Simulation& sim) {
   const double period = chute_.spec().periodic ? chute_.spec().length : 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_fixed(i)) continue;
-    const double s = period > 0.0 ? p.x[i].x - period * std::floor(p.x[i].x / period) : p.x[i].x;
+    const double s = neighbor::wrap_into(p.x[i].x, 0.0, period);
     if (s < lo || s >= hi) continue;
     ++m.count[p.species[i]];
     const core::Vec3 u = sim.velocity(i);

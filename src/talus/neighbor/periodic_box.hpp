@@ -12,6 +12,12 @@
 
 namespace talus::neighbor {
 
+// x taken into [lo, lo + period) along a periodic axis; x itself when period is 0 (not
+// periodic).
+inline double wrap_into(double x, double lo, double period) {
+  return period > 0.0 ? x - period * std::floor((x - lo) / period) : x;
+}
+
 struct PeriodicBox {
   std::array<bool, 3> periodic{};  // per axis
   core::Vec3 lo, hi;
@@ -22,7 +28,7 @@ struct PeriodicBox {
   // The position moved into the box along the periodic axes.
   core::Vec3 wrap(core::Vec3 x) const {
     for (int a = 0; a < 3; ++a) {
-      if (periodic[a]) x[a] -= length(a) * std::floor((x[a] - lo[a]) / length(a));
+      if (periodic[a]) x[a] = wrap_into(x[a], lo[a], length(a));
     }
     return x;
   }

@@ -11,6 +11,7 @@
 #include "talus/engine/simulation.hpp"
 #include "talus/io/atomic_file.hpp"
 #include "talus/measure/segregation.hpp"
+#include "talus/neighbor/periodic_box.hpp"
 
 namespace talus::output {
 
@@ -26,10 +27,6 @@ void symmetric(const Vec3& f, const Vec3& r, double* out) {
   out[3] = 0.5 * (f.x * r.z + f.z * r.x);
   out[4] = 0.5 * (f.x * r.y + f.y * r.x);
   out[5] = 0.5 * (f.y * r.z + f.z * r.y);
-}
-
-double wrap(double x, double lo, double period) {
-  return period > 0.0 ? x - period * std::floor((x - lo) / period) : x;
 }
 
 }  // namespace
@@ -71,8 +68,8 @@ void FieldsWriter::restart_at(double time) {
 
 FieldsWriter::Point FieldsWriter::frame(const Vec3& x) const {
   Point p;
-  p.s = wrap(x.x, 0.0, spec_.s_period);
-  p.t = spec_.t_periodic ? wrap(x.y, spec_.t_lo, spec_.t_hi - spec_.t_lo) : x.y;
+  p.s = neighbor::wrap_into(x.x, 0.0, spec_.s_period);
+  p.t = spec_.t_periodic ? neighbor::wrap_into(x.y, spec_.t_lo, spec_.t_hi - spec_.t_lo) : x.y;
   p.n = x.z - spec_.base->elevation(p.s);
   return p;
 }

@@ -8,11 +8,13 @@ add_library(talus_lib STATIC
   talus/geometry/chute.cpp
   talus/geometry/chute_surface.cpp
   talus/geometry/cross_section.cpp
+  talus/geometry/triangle_mesh.cpp
   # io
   talus/io/atomic_file.cpp
   talus/io/folder_lock.cpp
   talus/io/checkpoint_file.cpp
   talus/io/lammps_dump.cpp
+  talus/io/stl_file.cpp
   talus/io/toml_reader.cpp
   # neighbor
   talus/neighbor/cell_grid.cpp

@@ -15,6 +15,7 @@ endfunction()
 talus_test(unit_tests
   unit/test_mixing.cpp
   unit/test_wall_shapes.cpp
+  unit/test_mesh.cpp
   unit/test_history.cpp
   unit/test_pair_forces.cpp
   unit/test_neighbor.cpp

@@ -215,17 +215,3 @@ TEST(WallShapes, AMeshNamesEachFacetNearASphere) {
   EXPECT_EQ(out[0].primitive, 1u);
   EXPECT_NEAR(out[1].distance, core::norm(Vec3{5, 5, 5} - x), 1e-12);
 }
-
-TEST(WallShapes, AMeshRefusesAFacetWithoutArea) {
-  auto refused = [](std::vector<geometry::Facet> f, const std::string& what) {
-    try {
-      geometry::TriangleMesh::make(std::move(f));
-      ADD_FAILURE() << "accepted: " << what;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_EQ(std::string(e.what()), what);
-    }
-  };
-  refused({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}},
-          "facet 1 has no area");
-  refused({{{0, 0, 0}, {1, 0, NAN}, {0, 1, 0}}}, "facet 0 has a coordinate that is not finite");
-}

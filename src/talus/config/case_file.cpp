@@ -7,13 +7,16 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 
 #include "talus/config/case_readers.hpp"
 #include "talus/config/chute_case.hpp"
 #include "talus/contact/mixing.hpp"
 #include "talus/core/error.hpp"
+#include "talus/core/rotation.hpp"
 #include "talus/io/lammps_dump.hpp"
+#include "talus/io/stl_file.hpp"
 #include "talus/io/toml_reader.hpp"
 #include "talus/neighbor/verlet_list.hpp"
 
@@ -137,6 +140,13 @@ void read_initial_state(io::TableReader& r, Case& c, const std::vector<state::Ma
           fmt::format("{} has atoms of type {}, which no [[initial_state.types]] entry maps to a "
                       "material",
                       file.string(), a.type));
+    if (it->second.fixed && !(a.v == Vec3{} && a.w == Vec3{}))
+      r.fail("types",
+             fmt::format("{}: atom {} is of type {}, which is fixed, but the dump gives it a "
+                         "velocity ({:.6g}, {:.6g}, {:.6g}) m/s or spin ({:.6g}, {:.6g}, {:.6g}) "
+                         "rad/s: fixed beads never move; give them none, or make the type free "
+                         "(for a wall that moves, give a [[walls]] entry a motion)",
+                         file.string(), a.id, a.type, a.v.x, a.v.y, a.v.z, a.w.x, a.w.y, a.w.z));
     state::ParticleInit p;
     p.material = it->second.material;
     p.fixed = it->second.fixed;
@@ -178,10 +188,50 @@ Vec3 unit(io::TableReader& r, std::string_view key) {
   return v / n;
 }
 
-geometry::Wall read_wall(io::TableReader& r, const std::vector<state::Material>& materials) {
+// The facets of an STL file placed in the case: scaled about the file's origin, rotated about
+// it, then moved by `translate`.
+geometry::TriangleMesh read_mesh(io::TableReader& r, Case& c) {
+  std::filesystem::path file = r.string("file");
+  if (file.is_relative()) file = std::filesystem::path(c.file).parent_path() / file;
+  const double scale = r.number_or("scale", 1.0);
+  if (!(scale > 0.0)) r.fail("scale", fmt::format("must be > 0, got {}", scale));
+  const Vec3 translate = r.vec3_or("translate", {});
+  core::Rotation rotation;
+  if (std::optional<io::TableReader> rot = r.table("rotate")) {
+    const Vec3 axis = unit(*rot, "axis");
+    const double angle = rot->number("angle_deg");
+    if (!std::isfinite(angle)) rot->fail("angle_deg", "must be a finite number of degrees");
+    rot->finish();
+    rotation = core::Rotation::about(axis, angle * std::numbers::pi / 180.0);
+  }
+  io::StlFile stl = io::read_stl(file.string(), r.key_path("file"));
+  for (geometry::Facet& f : stl.facets) {
+    for (Vec3* v : {&f.a, &f.b, &f.c}) *v = rotation.apply(*v * scale) + translate;
+  }
+  geometry::MeshRepairs repairs;
+  try {
+    geometry::TriangleMesh mesh = geometry::TriangleMesh::make(stl.facets, &repairs);
+    if (repairs.merged_corners > 0)
+      c.warnings.push_back(fmt::format(
+          "{} = {}: {} facet corners lay within {:.3g} m of a vertex but not on it; they were "
+          "merged into it",
+          r.key_path("file"), file.string(), repairs.merged_corners, repairs.tolerance));
+    return mesh;
+  } catch (const geometry::MeshError& e) {
+    r.fail("file",
+           fmt::format("{}: {}: {}", file.string(), io::facet_place(stl, e.facet), e.detail));
+  } catch (const std::invalid_argument& e) {
+    r.fail("file", fmt::format("{}: {}", file.string(), e.what()));
+  }
+}
+
+geometry::Wall read_wall(io::TableReader& r, const std::vector<state::Material>& materials,
+                         Case& into) {
   geometry::Wall w;
   const std::string type = r.string("type");
-  if (type == "plane") {
+  if (type == "mesh") {
+    w.shape = read_mesh(r, into);
+  } else if (type == "plane") {
     w.shape = geometry::Plane{r.vec3("point"), unit(r, "normal")};
   } else if (type == "rectangle") {
     const Vec3 c = r.vec3("center");
@@ -209,7 +259,7 @@ geometry::Wall read_wall(io::TableReader& r, const std::vector<state::Material>&
     w.shape = cyl;
   } else {
     r.fail("type", fmt::format("unknown wall type '{}'; allowed: plane, rectangle, cylinder, "
-                               "half_cylinder",
+                               "half_cylinder, mesh",
                                type));
   }
   w.material = material_index(r, "material", materials);
@@ -496,7 +546,7 @@ Case parse_case(std::string_view text, const std::string& name,
   std::vector<io::TableReader> particle_entries = read_particles(root, materials, c, d_max);
   if (auto per = sim->table("periodic")) read_periodic(*per, c.settings.box);
   if (auto init = root.table("initial_state")) read_initial_state(*init, c, materials, d_max);
-  for (io::TableReader& e : root.tables("walls")) c.walls.push_back(read_wall(e, materials));
+  for (io::TableReader& e : root.tables("walls")) c.walls.push_back(read_wall(e, materials, c));
   if (chute) {
     if (!c.walls.empty()) root.fail("walls", "a chute case builds its own walls from [chute]");
     read_chute_case(root, c, materials);

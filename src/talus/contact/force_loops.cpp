@@ -666,6 +666,71 @@ void keep_clearances(const state::ParticleStore& p, const neighbor::WallCandidat
   }
 }
 
+// Wall pass 1e, on one thread over all the touching contacts (a sphere's facets of one mesh
+// may fall in two threads' blocks): of each sphere's touching facets of one mesh, the genuine
+// contacts (geometry::TriangleMesh::genuine_contacts) stay, the others are dropped with their
+// springs zeroed. A contact that moves on to a neighbouring facet (a sphere sliding across a
+// shared edge) takes its spring along: a genuine contact with no spring yet takes the spring
+// of a dropped one of the same sphere, of those the one whose normal is nearest its own.
+void keep_genuine_contacts(const state::ParticleStore& p, const neighbor::WallCandidates& cand,
+                           const std::vector<geometry::Wall>& walls, std::span<Vec3> xi,
+                           WallContacts& c, WallBuffer& buf) {
+  std::size_t out = 0;
+  auto move = [&c, &out](std::size_t q) {
+    c.candidate[out] = c.candidate[q];
+    c.particle[out] = c.particle[q];
+    c.overlap[out] = c.overlap[q];
+    c.normal[out] = c.normal[q];
+    ++out;
+  };
+  for (std::size_t q0 = 0, q1 = 0; q0 < c.size; q0 = q1) {
+    const std::uint32_t i = c.particle[q0];
+    const std::uint16_t w = cand.wall[c.candidate[q0]];
+    q1 = q0 + 1;
+    while (q1 < c.size && c.particle[q1] == i && cand.wall[c.candidate[q1]] == w) ++q1;
+    const auto* mesh = std::get_if<geometry::TriangleMesh>(&walls[w].shape);
+    if (!mesh || q1 - q0 == 1) {
+      for (std::size_t q = q0; q < q1; ++q) move(q);
+      continue;
+    }
+    const std::size_t n = q1 - q0;
+    buf.facet.resize(n);
+    buf.distance.resize(n);
+    buf.keep.assign(n, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      buf.facet[k] = cand.primitive[c.candidate[q0 + k]];
+      buf.distance[k] = p.radius[i] - c.overlap[q0 + k];
+    }
+    mesh->genuine_contacts(p.x[i], buf.facet, buf.distance, buf.keep);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t e = c.candidate[q0 + k];
+      if (!buf.keep[k] || !(xi[e] == Vec3{})) continue;
+      std::size_t from = n;
+      double nearest = -2.0;
+      for (std::size_t d = 0; d < n; ++d) {
+        const std::uint32_t ed = c.candidate[q0 + d];
+        if (buf.keep[d] || xi[ed] == Vec3{}) continue;
+        const double cosine = core::dot(c.normal[q0 + k], c.normal[q0 + d]);
+        if (cosine > nearest) {
+          nearest = cosine;
+          from = d;
+        }
+      }
+      if (from < n) {
+        xi[e] = xi[c.candidate[q0 + from]];
+        xi[c.candidate[q0 + from]] = {};
+      }
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (buf.keep[k])
+        move(q0 + k);
+      else
+        xi[c.candidate[q0 + k]] = {};
+    }
+  }
+  c.size = out;
+}
+
 // Wall pass 2 on run r of the touching contacts `all`: gather, the law on lanes, the springs
 // put back, and the results added to the particles (on one thread) or kept for the sums
 // (`on_team`). Returns the run's deepest overlap ratio.
@@ -742,7 +807,11 @@ ContactStats wall_loop(state::ParticleStore& p, const neighbor::WallCandidates& 
     buf.contacts.size = 0;
     for (std::size_t t = 0; t < blocks; ++t) buf.contacts.append(buf.shares[t].touching);
   }
-  const WallContacts& all = joined ? buf.contacts : buf.shares[0].touching;
+  WallContacts& all = joined ? buf.contacts : buf.shares[0].touching;
+  if (std::any_of(walls.begin(), walls.end(), [](const geometry::Wall& w) {
+        return std::holds_alternative<geometry::TriangleMesh>(w.shape);
+      }))
+    keep_genuine_contacts(p, cand, walls, xi, all, buf);
   const std::size_t contacts = all.size;
 
   const std::size_t runs = (contacts + WallLanes<M>::kSize - 1) / WallLanes<M>::kSize;

@@ -175,6 +175,10 @@ struct WallBuffer {
   std::vector<Vec3> force;                     // per contact, on its particle
   std::vector<Vec3> torque;                    // per contact, when the law runs on a team
   std::vector<WallShare> shares;               // per thread
+  // Scratch for one sphere's touching facets of one mesh (keep_genuine_contacts).
+  std::vector<std::uint32_t> facet;
+  std::vector<double> distance;
+  std::vector<char> keep;
   // Where the last pass's contacts are: in `contacts` (joined from several shares) or in the
   // first share's `touching`; none before a pass on the candidates as they are.
   bool joined = false;

@@ -104,8 +104,8 @@ TEST(MeshWalls, ABeadRollsAndSlidesOnASheetOfFacetsAsOnThePlane) {
   const geometry::Wall mesh = sheet();
   // Rolling without slip down 20 degrees (tan 20 < 7/2 mu): the spring holds the static
   // friction all the way, across some 40 facets; and sliding at 0.6 m/s until it rolls.
-  for (const auto& [tilt, v0] : {std::pair{20.0 * M_PI / 180.0, Vec3{}},
-                                 std::pair{0.0, Vec3{0.6, 0.05, 0.0}}}) {
+  for (const auto& [tilt, v0] :
+       {std::pair{20.0 * M_PI / 180.0, Vec3{}}, std::pair{0.0, Vec3{0.6, 0.05, 0.0}}}) {
     const Rolled a = roll(plane, tilt, v0), b = roll(mesh, tilt, v0);
     EXPECT_EQ(b.contacts_max, 1u);
     for (int k = 0; k < 3; ++k) {

@@ -39,6 +39,7 @@ talus_test(physics_tests
   physics/test_energy.cpp
   physics/test_rolling.cpp
   physics/test_mesh_walls.cpp
+  physics/test_moving_walls.cpp
   physics/test_determinism.cpp
   physics/test_run_checks.cpp
 )

@@ -189,7 +189,7 @@ TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {
     p.add(in, 2500.0);
   }
   neighbor::WallCandidates cand;
-  cand.build(p, walls, {1, 1}, 1e-3);
+  cand.build(p, walls, {1, 1}, 1e-3, 0.0);
   ASSERT_GT(cand.size(), 300u);
   std::vector<Vec3> xi_skip(cand.size()), xi_all(cand.size());
   contact::WallBuffer skip, all;
@@ -199,11 +199,11 @@ TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {
     // Random walks of up to 10 um a step (a sphere at 1 m/s moves 10 um).
     for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += Vec3{u(rng), u(rng), u(rng)} * 5.8e-6;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
-    const auto got = contact::wall_forces(p, cand, walls, table, xi_skip, skip, dt);
+    const auto got = contact::wall_forces(p, cand, walls, table, xi_skip, skip, dt, 0.0);
     const std::vector<Vec3> f = p.f, t = p.t;
     for (std::size_t i = 0; i < p.size(); ++i) p.f[i] = p.t[i] = {};
     all.reset(cand.size());
-    const auto want = contact::wall_forces(p, cand, walls, table, xi_all, all, dt);
+    const auto want = contact::wall_forces(p, cand, walls, table, xi_all, all, dt, 0.0);
     ASSERT_EQ(got.contacts, want.contacts) << "step " << step;
     for (std::size_t i = 0; i < p.size(); ++i) {
       ASSERT_EQ(f[i], p.f[i]) << "step " << step << " slot " << i;

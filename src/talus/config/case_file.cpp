@@ -225,6 +225,47 @@ geometry::TriangleMesh read_mesh(io::TableReader& r, Case& c) {
   }
 }
 
+// A wall's prescribed motion (geometry/motion.hpp).
+geometry::Motion read_motion(io::TableReader& m) {
+  using Kind = geometry::Motion::Kind;
+  geometry::Motion motion;
+  const std::string type = m.string("type");
+  auto finite = [&m](std::string_view key, double v, std::string_view unit_name) {
+    if (!std::isfinite(v)) m.fail(key, fmt::format("must be a finite number of {}", unit_name));
+    return v;
+  };
+  if (type == "translate") {
+    motion.kind = Kind::kTranslate;
+    motion.velocity = m.vec3("velocity");
+  } else if (type == "rotate") {
+    motion.kind = Kind::kRotate;
+    motion.axis_point = m.vec3("axis_point");
+    motion.axis = unit(m, "axis");
+    motion.angular_velocity = finite("angular_velocity", m.number("angular_velocity"), "rad/s");
+  } else if (type == "oscillate") {
+    motion.kind = Kind::kOscillate;
+    motion.axis = unit(m, "direction");
+    motion.amplitude = m.number("amplitude");
+    if (!(motion.amplitude > 0.0 && std::isfinite(motion.amplitude)))
+      m.fail("amplitude", fmt::format("must be > 0 m, got {}", motion.amplitude));
+    motion.frequency = m.number("frequency");
+    if (!(motion.frequency > 0.0 && std::isfinite(motion.frequency)))
+      m.fail("frequency", fmt::format("must be > 0 Hz, got {}", motion.frequency));
+  } else {
+    m.fail("type", fmt::format("unknown motion '{}'; allowed: translate, rotate, oscillate", type));
+  }
+  motion.start = m.number_or("start", 0.0);
+  if (!(motion.start >= 0.0 && std::isfinite(motion.start)))
+    m.fail("start", fmt::format("must be >= 0 s, got {}", motion.start));
+  if (const auto stop = m.optional_number("stop")) {
+    if (!(*stop > motion.start))
+      m.fail("stop", fmt::format("must be after start ({} s), got {}", motion.start, *stop));
+    motion.stop = *stop;
+  }
+  m.finish();
+  return motion;
+}
+
 geometry::Wall read_wall(io::TableReader& r, const std::vector<state::Material>& materials,
                          Case& into) {
   geometry::Wall w;
@@ -267,6 +308,7 @@ geometry::Wall read_wall(io::TableReader& r, const std::vector<state::Material>&
     if (!(*t >= 0.0)) r.fail("remove_at", fmt::format("must be >= 0 s, got {}", *t));
     w.remove_time = *t;
   }
+  if (std::optional<io::TableReader> m = r.table("motion")) w.motion = read_motion(*m);
   w.name = r.string_or("name", type);
   r.finish();
   return w;
@@ -291,7 +333,7 @@ void check_particles(const Case& c, std::vector<io::TableReader>& entries) {
   }
   for (std::size_t i = 0; i < store.size(); ++i) {
     for (const geometry::Wall& w : c.walls) {
-      const double d = geometry::nearest(w.shape, store.x[i]).distance;
+      const double d = geometry::nearest_at(w, store.x[i], 0.0).distance;
       if (d < store.radius[i])
         entries[i].fail("position",
                         fmt::format("particle {} overlaps wall '{}' (centre {:.6g} m from it, "
@@ -582,6 +624,8 @@ TimingReport analyse_timing(const Case& c) {
   r.typical_speed = 1.0;
   for (const auto& p : c.particles)
     r.typical_speed = std::max(r.typical_speed, core::norm(p.velocity));
+  for (const auto& w : c.walls)
+    r.typical_speed = std::max(r.typical_speed, geometry::fastest_speed(w));
   const auto& mats = c.table.materials();
   for (const state::Species& sp : c.species) {
     SpeciesTiming s;

@@ -57,8 +57,9 @@ struct SpeciesTiming {
 };
 
 struct TimingReport {
-  // m/s: the larger of 1 m/s and the fastest initial particle. Impacts (normal approach
-  // speeds) in a chute flow are far slower than its down-slope speed, so 1 m/s covers them.
+  // m/s: the largest of 1 m/s, the fastest initial particle and the fastest moving wall
+  // surface (geometry::fastest_speed). Impacts (normal approach speeds) in a chute flow are
+  // far slower than its down-slope speed, so 1 m/s covers them.
   double typical_speed = 0.0;
   std::vector<SpeciesTiming> species;
 };

@@ -245,8 +245,9 @@ TALUS_VECTOR_CLONES void law_on_lanes(Lanes<M>& b, std::size_t m, double dt, con
     law_loop<M, false, true>(b, m, dt, out, {});
 }
 
-// The same for wall contacts: a wall is a partner of infinite radius and mass, at rest
-// (PHYSICS.md section 1), so the kinematics are the sphere's own.
+// The same for wall contacts: a wall is a partner of infinite radius and mass (PHYSICS.md
+// section 1), so the kinematics are the sphere's own, less the wall's velocity at the contact
+// point and its spin where it moves.
 template <class M>
 struct WallLanes {
   static constexpr std::size_t kSize = 32;
@@ -254,6 +255,7 @@ struct WallLanes {
   double overlap[kSize];
   double vx[kSize], vy[kSize], vz[kSize];
   double wx[kSize], wy[kSize], wz[kSize];
+  double ox[kSize], oy[kSize], oz[kSize];  // the wall's angular velocity (a turning wall's)
   double r[kSize], m[kSize];
   double params[kParamCount<M>][kSize];
   double sx[kSize], sy[kSize], sz[kSize];  // the spring, updated in place
@@ -271,7 +273,7 @@ template <class M, bool kSame, bool kRolling>
     kin.normal = {b.nx[l], b.ny[l], b.nz[l]};
     kin.v_rel = {b.vx[l], b.vy[l], b.vz[l]};
     kin.w_lever = w * b.r[l];
-    kin.w_rel = w;
+    kin.w_rel = w - Vec3{b.ox[l], b.oy[l], b.oz[l]};
     kin.r_eff = b.r[l];
     kin.m_eff = b.m[l];
     return kin;
@@ -588,7 +590,8 @@ std::size_t candidates_to_look_at(const state::ParticleStore& p,
 // shape for each run of candidates of one wall (in wall order, found by bisection), the
 // chute's in a vector loop.
 void nearest_of_looked(const state::ParticleStore& p, const neighbor::WallCandidates& cand,
-                       const std::vector<geometry::Wall>& walls, std::size_t looks,
+                       const std::vector<geometry::Wall>& walls,
+                       const std::vector<geometry::Pose>& pose, std::size_t looks,
                        WallShare& share) {
   if (share.at.size() < looks) {
     share.at.resize(looks);
@@ -609,8 +612,17 @@ void nearest_of_looked(const state::ParticleStore& p, const neighbor::WallCandid
       for (std::size_t q = q0; q < q1; ++q) share.primitive[q] = cand.primitive[list[q]];
       primitive = share.primitive.data() + q0;
     }
+    // A moving wall's nearest points are found in its body frame, the normals turned back.
+    const bool moves = walls[w].motion.moves();
+    if (moves) {
+      for (std::size_t q = q0; q < q1; ++q) share.at[q] = pose[w].to_body(share.at[q]);
+    }
     geometry::nearest_points(walls[w].shape, {share.at.data() + q0, q1 - q0}, primitive,
                              share.nearest.data() + q0);
+    if (moves) {
+      for (std::size_t q = q0; q < q1; ++q)
+        share.nearest[q].normal = pose[w].rotation.apply(share.nearest[q].normal);
+    }
   }
 }
 
@@ -701,7 +713,8 @@ void keep_genuine_contacts(const state::ParticleStore& p, const neighbor::WallCa
       buf.facet[k] = cand.primitive[c.candidate[q0 + k]];
       buf.distance[k] = p.radius[i] - c.overlap[q0 + k];
     }
-    mesh->genuine_contacts(p.x[i], buf.facet, buf.distance, buf.keep);
+    const Vec3 x = walls[w].motion.moves() ? buf.pose[w].to_body(p.x[i]) : p.x[i];
+    mesh->genuine_contacts(x, buf.facet, buf.distance, buf.keep);
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t e = c.candidate[q0 + k];
       if (!buf.keep[k] || !(xi[e] == Vec3{})) continue;
@@ -748,7 +761,19 @@ double wall_law_run(state::ParticleStore& p, const neighbor::WallCandidates& can
   for (std::size_t l = 0; l < m; ++l) {
     put(b.nx, b.ny, b.nz, l, all.normal[c0 + l]);
     b.overlap[l] = all.overlap[c0 + l];
-    put(b.vx, b.vy, b.vz, l, p.v[i[l]]);
+    const std::uint16_t w = cand.wall[e[l]];
+    if (buf.moving[w]) {
+      // The wall's velocity where it touches: its surface point, the overlap's depth beyond
+      // the sphere's surface.
+      const double radius = p.radius[i[l]];
+      const Vec3 at = p.x[i[l]] + all.normal[c0 + l] * (radius - all.overlap[c0 + l]);
+      const geometry::Motion& motion = walls[w].motion;
+      put(b.vx, b.vy, b.vz, l, p.v[i[l]] - motion.velocity_at(at, buf.time));
+      put(b.ox, b.oy, b.oz, l, motion.spin_at(buf.time));
+    } else {
+      put(b.vx, b.vy, b.vz, l, p.v[i[l]]);
+      put(b.ox, b.oy, b.oz, l, Vec3{});
+    }
     put(b.wx, b.wy, b.wz, l, p.w[i[l]]);
     b.r[l] = p.radius[i[l]];
     b.m[l] = p.mass[i[l]];
@@ -781,12 +806,22 @@ double wall_law_run(state::ParticleStore& p, const neighbor::WallCandidates& can
 template <class M>
 ContactStats wall_loop(state::ParticleStore& p, const neighbor::WallCandidates& cand,
                        const std::vector<geometry::Wall>& walls, const contact::PairTable& table,
-                       std::span<Vec3> xi, WallBuffer& buf, double dt) {
+                       std::span<Vec3> xi, WallBuffer& buf, double dt, double time) {
   const std::size_t nc = cand.size();
   if (buf.clearance.size() != nc) buf.reset(nc);
   buf.bound.resize(walls.size());
-  for (std::size_t w = 0; w < walls.size(); ++w)
-    buf.bound[w] = geometry::distance_bound(walls[w].shape);
+  buf.pose.resize(walls.size());
+  buf.moving.resize(walls.size());
+  buf.time = time;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const geometry::Motion& motion = walls[w].motion;
+    // A moving wall's distance to a sphere changes as the wall moves too: no clearance holds,
+    // and every candidate is looked at each step.
+    buf.bound[w] =
+        motion.moves() ? geometry::DistanceBound{} : geometry::distance_bound(walls[w].shape);
+    buf.pose[w] = motion.pose(time);
+    buf.moving[w] = motion.moving_at(time);
+  }
 
   const int teams = core::team_for(nc, kParallelMin);
   if (buf.shares.size() < static_cast<std::size_t>(teams))
@@ -795,7 +830,7 @@ ContactStats wall_loop(state::ParticleStore& p, const neighbor::WallCandidates& 
       core::in_blocks(nc, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
         WallShare& share = buf.shares[t];
         const std::size_t looks = candidates_to_look_at(p, cand, buf, lo, hi, share);
-        nearest_of_looked(p, cand, walls, looks, share);
+        nearest_of_looked(p, cand, walls, buf.pose, looks, share);
         split_touching<M>(p, cand, looks, buf, share);
         keep_clearances(p, cand, xi, buf, share);
       });
@@ -913,9 +948,9 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
 
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,
                          const std::vector<geometry::Wall>& walls, const contact::PairTable& table,
-                         std::span<Vec3> xi, WallBuffer& buf, double dt) {
+                         std::span<Vec3> xi, WallBuffer& buf, double dt, double time) {
   return with_model(table.model(), [&](auto model) {
-    return wall_loop<decltype(model)>(p, cand, walls, table, xi, buf, dt);
+    return wall_loop<decltype(model)>(p, cand, walls, table, xi, buf, dt, time);
   });
 }
 

@@ -171,10 +171,14 @@ struct WallBuffer {
   std::vector<Vec3> clear_at;
   std::vector<double> clearance;               // 0: look again at the next step
   std::vector<geometry::DistanceBound> bound;  // per wall
-  WallContacts contacts;                       // of every share, when there are several
-  std::vector<Vec3> force;                     // per contact, on its particle
-  std::vector<Vec3> torque;                    // per contact, when the law runs on a team
-  std::vector<WallShare> shares;               // per thread
+  // Per wall at the time of the pass: where it is (a moving wall's), and whether it moves then.
+  std::vector<geometry::Pose> pose;
+  std::vector<char> moving;
+  double time = 0.0;
+  WallContacts contacts;          // of every share, when there are several
+  std::vector<Vec3> force;        // per contact, on its particle
+  std::vector<Vec3> torque;       // per contact, when the law runs on a team
+  std::vector<WallShare> shares;  // per thread
   // Scratch for one sphere's touching facets of one mesh (keep_genuine_contacts).
   std::vector<std::uint32_t> facet;
   std::vector<double> distance;
@@ -226,6 +230,6 @@ ContactStats pair_forces(state::ParticleStore& p, const neighbor::VerletList& li
 // Forces between particles and walls; xi parallel to the candidates.
 ContactStats wall_forces(state::ParticleStore& p, const neighbor::WallCandidates& cand,
                          const std::vector<geometry::Wall>& walls, const contact::PairTable& table,
-                         std::span<Vec3> xi, WallBuffer& buf, double dt);
+                         std::span<Vec3> xi, WallBuffer& buf, double dt, double time);
 
 }  // namespace talus::contact

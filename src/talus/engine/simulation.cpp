@@ -103,7 +103,7 @@ void Simulation::build_pair_list() {
 }
 
 void Simulation::find_wall_candidates() {
-  wall_cand_.build(particles_, walls_, wall_active_, settings_.skin);
+  wall_cand_.build(particles_, walls_, wall_active_, settings_.skin, wall_time_);
   wall_buffer_.reset(wall_cand_.size());
 }
 
@@ -133,6 +133,7 @@ void Simulation::save(core::ArchiveWriter& out) const {
   out.put(list_.common_drift());
   out.put(drift_centre_);
   out.put_vector(wall_cand_.at_build);
+  out.put(wall_cand_.time);
   out.put(static_cast<std::uint64_t>(wall_cand_.builds));
   // What the lists must rebuild to (checked on restoring), and the springs by key.
   out.put(static_cast<std::uint64_t>(list_.pair_count()));
@@ -167,6 +168,7 @@ void Simulation::restore(core::ArchiveReader& in) {
   const auto common_drift = in.get<Vec3>();
   in.get(drift_centre_);
   auto wall_ref = in.get_vector<Vec3>();
+  const auto wall_ref_time = in.get<double>();
   const auto wall_builds = in.get<std::uint64_t>();
   const auto pair_count = in.get<std::uint64_t>();
   const auto cand_key = in.get_vector<std::uint64_t>();
@@ -188,6 +190,7 @@ void Simulation::restore(core::ArchiveReader& in) {
     build_pair_list();
     std::swap(particles_.x, x_ref);
     std::swap(particles_.x, wall_ref);
+    wall_time_ = wall_ref_time;
     find_wall_candidates();
     std::swap(particles_.x, wall_ref);
     list_.set_drift(list_drift, common_drift);
@@ -200,6 +203,7 @@ void Simulation::restore(core::ArchiveReader& in) {
       throw core::ArchiveError("the contact lists do not rebuild as saved");
   }
   // Else the next step rebuilds the lists; until then the springs wait in the store, by key.
+  wall_time_ = time_;
   list_.set_builds(builds);
   wall_cand_.builds = wall_builds;
 }
@@ -215,7 +219,7 @@ double Simulation::compute_forces(double spring_dt, double spread, Vec3 common) 
   {
     ScopedPhase timer(times_, Phase::kWallForces);
     wall = contact::wall_forces(particles_, wall_cand_, walls_, table_, history_.wall_springs(),
-                                wall_buffer_, spring_dt);
+                                wall_buffer_, spring_dt, wall_time_);
   }
   contacts_ = pair.contacts + wall.contacts;
   const double step_overlap = std::max(pair.max_overlap_ratio, wall.max_overlap_ratio);
@@ -291,7 +295,8 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
     const std::uint32_t i = wall_cand_.particle[e];
     const geometry::Wall& w = walls_[wall_cand_.wall[e]];
     const double r =
-        (p.radius[i] - geometry::nearest(w.shape, p.x[i], wall_cand_.primitive[e]).distance) /
+        (p.radius[i] -
+         geometry::nearest_at(w, p.x[i], wall_cand_.primitive[e], wall_time_).distance) /
         (2.0 * p.radius[i]);
     if (r > worst) {
       worst = r;
@@ -335,6 +340,7 @@ void Simulation::prepare() {
     integrate::half_kick(particles_, settings_.time_step);
     kicks_behind_ = false;
   }
+  wall_time_ = time_;
   rebuild_neighbors();
   const double overlap = compute_forces(0.0, std::numeric_limits<double>::infinity(), {});
   ScopedPhase timer(times_, Phase::kIntegrate);
@@ -372,11 +378,13 @@ void Simulation::step() {
       if (walls_[w].remove_time <= t_new) deactivate_wall(w);
     }
   }
+  // The walls as they are at the new time: the forces are of the new positions.
+  wall_time_ = t_new;
   {
     ScopedPhase timer(times_, Phase::kNeighbor);
     if (topology_changed_ || list_.needs_rebuild(particles_))
       rebuild_neighbors();
-    else if (wall_cand_.needs_rebuild(particles_))
+    else if (wall_cand_.needs_rebuild(particles_, walls_, wall_active_, wall_time_))
       rebuild_wall_candidates();
   }
   const double overlap = compute_forces(dt, spread, common);

@@ -197,6 +197,9 @@ class Simulation {
   Vec3 drift_centre_;
   std::uint64_t step_ = 0;
   double time_ = 0.0;
+  // The time the walls are where they are for the forces and the wall candidates: the new
+  // time in a step (the forces are those of the new positions), else the current one.
+  double wall_time_ = 0.0;
   bool prepared_ = false;
   bool topology_changed_ = true;
   // Whether the second half kicks of the velocities and angular velocities are still to come

@@ -19,7 +19,7 @@
 
 namespace talus::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 9;
+inline constexpr std::uint32_t kCheckpointVersion = 10;
 
 class CheckpointError : public std::runtime_error {
  public:

@@ -21,7 +21,7 @@ std::vector<std::uint32_t> WallCandidates::first_primitive(
 }
 
 void WallCandidates::build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
-                           const std::vector<char>& wall_active, double skin) {
+                           const std::vector<char>& wall_active, double skin, double t) {
   particle.clear();
   wall.clear();
   primitive.clear();
@@ -37,11 +37,18 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
       exact = false;
   }
   reach = exact ? (1.0 - 1e-6) * skin : 0.5 * skin;
+  time = t;
+  pivot_radius.assign(walls.size(), 0.0);
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (!wall_active[w]) continue;
+    const geometry::Motion& motion = walls[w].motion;
+    const geometry::Pose pose = motion.pose(t);
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.is_fixed(i)) continue;
-      geometry::for_each_primitive_near(walls[w].shape, p.x[i], p.radius[i] + skin,
+      const state::Vec3 x = motion.moves() ? pose.to_body(p.x[i]) : p.x[i];
+      if (motion.kind == geometry::Motion::Kind::kRotate)
+        pivot_radius[w] = std::max(pivot_radius[w], core::norm(p.x[i] - motion.axis_point));
+      geometry::for_each_primitive_near(walls[w].shape, x, p.radius[i] + skin,
                                         [&](const geometry::SurfacePoint& sp) {
                                           particle.push_back(static_cast<std::uint32_t>(i));
                                           wall.push_back(static_cast<std::uint16_t>(w));
@@ -49,6 +56,7 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
                                           key.push_back(wall_key(first[w] + sp.primitive, p.id[i]));
                                         });
     }
+    pivot_radius[w] += reach;
   }
 }
 

@@ -6,6 +6,7 @@
 // the pair list, which follows the flow): they are found again at each rebuild of the pair list,
 // and on their own in between when some particle has moved that far.
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -33,18 +34,35 @@ struct WallCandidates {
   // some wall's distance is not (a curved chute base's is within O(d^2 / R_c) of it).
   double reach = 0.0;
 
-  // Whether some particle may have moved `reach` since the candidates were found.
-  bool needs_rebuild(const state::ParticleStore& p) const {
+  // When they were found: a moving wall's candidates are found where it was then.
+  double time = 0.0;
+  // Per wall: the farthest a particle was from a rotating wall's pivot at the build, plus
+  // `reach` (how far its turn can move a sphere's body-frame position: Motion::moved_between).
+  std::vector<double> pivot_radius;
+
+  // Whether some particle may have moved `reach` relative to some wall since the candidates
+  // were found: the particles' own moves, and the walls' since then.
+  bool needs_rebuild(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
+                     const std::vector<char>& wall_active, double t) const {
     if (p.size() != at_build.size()) return true;
-    return !drift.surely_within(reach) && moved_beyond(p.x, at_build, reach);
+    double walls_moved = 0.0;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      if (wall_active[w] && walls[w].motion.moves())
+        walls_moved =
+            std::max(walls_moved, walls[w].motion.moved_between(time, t, pivot_radius[w]));
+    }
+    if (walls_moved >= 0.5 * reach) return true;
+    const double left = reach - walls_moved;
+    return !drift.surely_within(left) && moved_beyond(p.x, at_build, left);
   }
 
   std::size_t size() const { return particle.size(); }
   // Where each wall's primitives start in the numbering across all walls that the keys use;
   // throws std::invalid_argument when they are more than 32 bits can number.
   static std::vector<std::uint32_t> first_primitive(const std::vector<geometry::Wall>& walls);
+  // The candidates at time t (where the moving walls are then).
   void build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
-             const std::vector<char>& wall_active, double skin);
+             const std::vector<char>& wall_active, double skin, double t);
   // For particles removed (as VerletList::remove_particles): drops their candidates and
   // renumbers the rest; `kept` gets each remaining candidate's index before.
   void remove_particles(std::span<const std::uint32_t> slot_after,

@@ -89,6 +89,11 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
             ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_demo)
   set_tests_properties(docs.readme_demo_output PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   # Dense incline flow against the literature: seconds of flow (tens of seconds of run).
+  # A rotating drum segregates radially: 1.5 turns of a small drum (half a minute).
+  add_test(NAME physics.rotating_drum
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_rotating_drum.py ${TALUS_BIN}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rotating_drum)
+  set_tests_properties(physics.rotating_drum PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   foreach(check bagnold sieving)
     add_test(NAME physics.incline_${check}
       COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_incline.py ${TALUS_BIN}

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <numbers>
 #include <type_traits>
 #include <vector>
 
@@ -11,6 +14,8 @@
 #include "talus/io/atomic_file.hpp"
 
 namespace talus::output {
+
+using core::Vec3;
 
 namespace {
 
@@ -73,7 +78,96 @@ void data_array(std::string& out, VtkFormat format, const char* name, int compon
   out += "\n        </DataArray>\n";
 }
 
+// The wall's surface as triangles in the world at time t, for drawing: a mesh's facets, a
+// cylinder in 96 strips a turn (48 for a half), a rectangle in two, a plane as the square of
+// the particles' span about their centroid's foot on it. The chute's own surface is drawn
+// once, in chute.vtp.
+void wall_triangles(const geometry::Wall& w, double t, const Vec3& lo, const Vec3& hi,
+                    std::vector<geometry::Facet>& out) {
+  const std::size_t first = out.size();
+  auto quad = [&out](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    out.push_back({a, b, c});
+    out.push_back({a, c, d});
+  };
+  std::visit(
+      [&](const auto& s) {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, geometry::TriangleMesh>) {
+          out.insert(out.end(), s.facets().begin(), s.facets().end());
+        } else if constexpr (std::is_same_v<S, geometry::Cylinder>) {
+          const Vec3 e1 = s.half ? -s.open : geometry::perpendicular(s.axis);
+          const Vec3 e2 = core::cross(s.axis, e1);
+          const int n = s.half ? 48 : 96;
+          const double turn = s.half ? std::numbers::pi : 2.0 * std::numbers::pi;
+          const double a0 = s.half ? -0.5 * std::numbers::pi : 0.0;
+          auto at = [&](int k, double along) {
+            const double a = a0 + turn * k / n;
+            return s.origin + s.axis * along + (e1 * std::cos(a) + e2 * std::sin(a)) * s.radius;
+          };
+          for (int k = 0; k < n; ++k)
+            quad(at(k, 0), at(k + 1, 0), at(k + 1, s.length), at(k, s.length));
+        } else if constexpr (std::is_same_v<S, geometry::Rectangle>) {
+          const Vec3 u = s.u * s.half_u, v = s.v * s.half_v;
+          quad(s.center - u - v, s.center + u - v, s.center + u + v, s.center - u + v);
+        } else if constexpr (std::is_same_v<S, geometry::Plane>) {
+          const Vec3 mid = (lo + hi) * 0.5;
+          const Vec3 foot = mid - s.normal * core::dot(mid - s.point, s.normal);
+          const double half = 0.6 * std::max(core::norm(hi - lo), 1e-3);
+          const Vec3 u = geometry::perpendicular(s.normal) * half;
+          const Vec3 v = core::cross(s.normal, u);
+          quad(foot - u - v, foot + u - v, foot + u + v, foot - u + v);
+        }
+      },
+      w.shape);
+  if (!w.motion.moves()) return;
+  const geometry::Pose pose = w.motion.pose(t);
+  for (std::size_t k = first; k < out.size(); ++k) {
+    for (Vec3* p : {&out[k].a, &out[k].b, &out[k].c}) *p = pose.to_world(*p);
+  }
+}
+
 }  // namespace
+
+std::string walls_vtp(const engine::Simulation& sim, VtkFormat format) {
+  const state::ParticleStore& p = sim.particles();
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = i == 0 ? p.x[i][a] : std::min(lo[a], p.x[i][a]);
+      hi[a] = i == 0 ? p.x[i][a] : std::max(hi[a], p.x[i][a]);
+    }
+  }
+  std::vector<geometry::Facet> tri;
+  std::vector<std::int32_t> wall;
+  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+    if (!sim.wall_active(w)) continue;
+    wall_triangles(sim.walls()[w], sim.time(), lo, hi, tri);
+    wall.resize(tri.size(), static_cast<std::int32_t>(w));
+  }
+  const std::size_t n = tri.size();
+  std::string out =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n  <PolyData>\n";
+  out += fmt::format(
+      "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
+      "NumberOfStrips=\"0\" NumberOfPolys=\"{}\">\n",
+      3 * n, n);
+  out += "      <CellData Scalars=\"wall\">\n";
+  data_array<std::int32_t>(out, format, "wall", 1, n, [&](std::size_t k, int) { return wall[k]; });
+  out += "      </CellData>\n      <Points>\n";
+  data_array<double>(out, format, "position", 3, 3 * n, [&](std::size_t q, int c) {
+    const geometry::Facet& f = tri[q / 3];
+    return (q % 3 == 0 ? f.a : q % 3 == 1 ? f.b : f.c)[c];
+  });
+  out += "      </Points>\n      <Polys>\n";
+  data_array<std::int64_t>(out, format, "connectivity", 1, 3 * n,
+                           [](std::size_t q, int) { return static_cast<std::int64_t>(q); });
+  data_array<std::int64_t>(out, format, "offsets", 1, n,
+                           [](std::size_t k, int) { return static_cast<std::int64_t>(3 * k + 3); });
+  out += "      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  return out;
+}
 
 std::string particles_vtp(const engine::Simulation& sim, VtkFormat format) {
   const state::ParticleStore& p = sim.particles();
@@ -122,7 +216,10 @@ VtkWriter::VtkWriter(std::filesystem::path dir, std::int64_t every, VtkFormat fo
 
 void VtkWriter::observe(const engine::Simulation& sim) {
   // Step 0 again: a new simulation (a chute refilled) starts the series afresh.
-  if (sim.step_count() == 0) snapshots_.clear();
+  if (sim.step_count() == 0) {
+    snapshots_.clear();
+    wall_snapshots_.clear();
+  }
   write_snapshot(sim);
 }
 
@@ -130,6 +227,21 @@ void VtkWriter::write_snapshot(const engine::Simulation& sim) {
   const std::string name = fmt::format("vtk/particles_{:09d}.vtp", sim.step_count());
   io::write_file_atomically(dir_ / name, particles_vtp(sim, format_));
   snapshots_.emplace_back(sim.time(), name);
+  // The walls: at every snapshot while one moves; else once, and again when one is removed.
+  std::vector<char> active;
+  bool drawn = false, moving = false;
+  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+    active.push_back(static_cast<char>(sim.wall_active(w)));
+    const geometry::Wall& wall = sim.walls()[w];
+    if (!sim.wall_active(w) || std::holds_alternative<geometry::ChuteSurface>(wall.shape)) continue;
+    drawn = true;
+    moving = moving || wall.motion.moves();
+  }
+  if (!drawn || (!moving && !wall_snapshots_.empty() && active == walls_drawn_)) return;
+  const std::string walls = fmt::format("vtk/walls_{:09d}.vtp", sim.step_count());
+  io::write_file_atomically(dir_ / walls, walls_vtp(sim, format_));
+  wall_snapshots_.emplace_back(sim.time(), walls);
+  walls_drawn_ = active;
 }
 
 void VtkWriter::finish(const engine::Simulation& sim) {
@@ -140,32 +252,45 @@ void VtkWriter::finish(const engine::Simulation& sim) {
 
 void VtkWriter::save(core::ArchiveWriter& out) const {
   out.section("vtk");
-  out.put<std::uint64_t>(snapshots_.size());
-  for (const auto& [t, name] : snapshots_) {
-    out.put(t);
-    out.put_string(name);
+  for (const auto* series : {&snapshots_, &wall_snapshots_}) {
+    out.put<std::uint64_t>(series->size());
+    for (const auto& [t, name] : *series) {
+      out.put(t);
+      out.put_string(name);
+    }
   }
+  out.put_vector(walls_drawn_);
 }
 
 void VtkWriter::restore(core::ArchiveReader& in) {
   in.expect_section("vtk");
-  const auto n = in.get<std::uint64_t>();
-  snapshots_.clear();
-  for (std::uint64_t k = 0; k < n; ++k) {
-    const double t = in.get<double>();
-    snapshots_.emplace_back(t, in.get_string());
+  for (auto* series : {&snapshots_, &wall_snapshots_}) {
+    const auto n = in.get<std::uint64_t>();
+    series->clear();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const double t = in.get<double>();
+      series->emplace_back(t, in.get_string());
+    }
   }
+  in.get_vector(walls_drawn_);
 }
 
 void VtkWriter::write_index() const {
-  std::string out =
-      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-  // Simulation times kept, shown from the time origin as it is at the end: a chute's release,
-  // which is known only once the fill has settled (the settling then at negative times).
-  for (const auto& [t, name] : snapshots_)
-    out += fmt::format("    <DataSet timestep=\"{:.9g}\" file=\"{}\"/>\n", time_of(t), name);
-  out += "  </Collection>\n</VTKFile>\n";
-  io::write_file_atomically(dir_ / "particles.pvd", out);
+  auto index = [this](const std::vector<std::pair<double, std::string>>& series) {
+    std::string out =
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  "
+        "<Collection>\n";
+    // Simulation times kept, shown from the time origin as it is at the end: a chute's
+    // release, which is known only once the fill has settled (the settling then at negative
+    // times).
+    for (const auto& [t, name] : series)
+      out += fmt::format("    <DataSet timestep=\"{:.9g}\" file=\"{}\"/>\n", time_of(t), name);
+    out += "  </Collection>\n</VTKFile>\n";
+    return out;
+  };
+  io::write_file_atomically(dir_ / "particles.pvd", index(snapshots_));
+  if (!wall_snapshots_.empty())
+    io::write_file_atomically(dir_ / "walls.pvd", index(wall_snapshots_));
 }
 
 }  // namespace talus::output

@@ -2,7 +2,8 @@
 // VTK snapshots for ParaView: one PolyData file (.vtp) per snapshot, with radius, velocity,
 // angular velocity, species, id and fixed (1 for a glued bead) as point data, and a .pvd index that
 // lists them with their times (open particles.pvd in ParaView; a Glyph filter scaled by radius
-// draws the spheres).
+// draws the spheres). The walls go into walls.pvd: their triangles at every snapshot while one
+// of them moves (a drum turning), else once (and again when a gate is removed).
 
 #include <cstdint>
 #include <filesystem>
@@ -21,6 +22,9 @@ enum class VtkFormat { kBinary, kAscii };
 
 // The .vtp file of one snapshot of the simulation's particles.
 std::string particles_vtp(const engine::Simulation& sim, VtkFormat format = VtkFormat::kBinary);
+// The .vtp file of its active walls where they are now, as triangles with each one's wall
+// number (cell data "wall"): all but a chute's own surface (chute.vtp).
+std::string walls_vtp(const engine::Simulation& sim, VtkFormat format = VtkFormat::kBinary);
 
 class VtkWriter : public engine::Observer {
  public:
@@ -38,6 +42,9 @@ class VtkWriter : public engine::Observer {
   std::filesystem::path dir_;
   VtkFormat format_;
   std::vector<std::pair<double, std::string>> snapshots_;
+  // walls.pvd's: a file at every snapshot while a wall moves, else when the walls change.
+  std::vector<std::pair<double, std::string>> wall_snapshots_;
+  std::vector<char> walls_drawn_;  // which walls were active in the last walls file
 };
 
 }  // namespace talus::output

@@ -9,6 +9,7 @@ add_library(talus_lib STATIC
   talus/geometry/chute_surface.cpp
   talus/geometry/cross_section.cpp
   talus/geometry/triangle_mesh.cpp
+  talus/geometry/mesh_section.cpp
   # io
   talus/io/atomic_file.cpp
   talus/io/folder_lock.cpp

@@ -94,6 +94,11 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_rotating_drum.py ${TALUS_BIN}
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rotating_drum)
   set_tests_properties(physics.rotating_drum PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # A chute of an STL half pipe against the analytic one (a quarter of a minute).
+  add_test(NAME physics.stl_chute
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_stl_chute.py ${TALUS_BIN}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stl_chute)
+  set_tests_properties(physics.stl_chute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   foreach(check bagnold sieving)
     add_test(NAME physics.incline_${check}
       COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_incline.py ${TALUS_BIN}

@@ -188,43 +188,6 @@ Vec3 unit(io::TableReader& r, std::string_view key) {
   return v / n;
 }
 
-// The facets of an STL file placed in the case: scaled about the file's origin, rotated about
-// it, then moved by `translate`.
-geometry::TriangleMesh read_mesh(io::TableReader& r, Case& c) {
-  std::filesystem::path file = r.string("file");
-  if (file.is_relative()) file = std::filesystem::path(c.file).parent_path() / file;
-  const double scale = r.number_or("scale", 1.0);
-  if (!(scale > 0.0)) r.fail("scale", fmt::format("must be > 0, got {}", scale));
-  const Vec3 translate = r.vec3_or("translate", {});
-  core::Rotation rotation;
-  if (std::optional<io::TableReader> rot = r.table("rotate")) {
-    const Vec3 axis = unit(*rot, "axis");
-    const double angle = rot->number("angle_deg");
-    if (!std::isfinite(angle)) rot->fail("angle_deg", "must be a finite number of degrees");
-    rot->finish();
-    rotation = core::Rotation::about(axis, angle * std::numbers::pi / 180.0);
-  }
-  io::StlFile stl = io::read_stl(file.string(), r.key_path("file"));
-  for (geometry::Facet& f : stl.facets) {
-    for (Vec3* v : {&f.a, &f.b, &f.c}) *v = rotation.apply(*v * scale) + translate;
-  }
-  geometry::MeshRepairs repairs;
-  try {
-    geometry::TriangleMesh mesh = geometry::TriangleMesh::make(stl.facets, &repairs);
-    if (repairs.merged_corners > 0)
-      c.warnings.push_back(fmt::format(
-          "{} = {}: {} facet corners lay within {:.3g} m of a vertex but not on it; they were "
-          "merged into it",
-          r.key_path("file"), file.string(), repairs.merged_corners, repairs.tolerance));
-    return mesh;
-  } catch (const geometry::MeshError& e) {
-    r.fail("file",
-           fmt::format("{}: {}: {}", file.string(), io::facet_place(stl, e.facet), e.detail));
-  } catch (const std::invalid_argument& e) {
-    r.fail("file", fmt::format("{}: {}", file.string(), e.what()));
-  }
-}
-
 // A wall's prescribed motion (geometry/motion.hpp).
 geometry::Motion read_motion(io::TableReader& m) {
   using Kind = geometry::Motion::Kind;
@@ -525,6 +488,43 @@ void read_checkpoint(io::TableReader& ck, engine::CheckpointSpec& spec) {
 }
 
 }  // namespace
+
+// The facets of an STL file placed in the case: scaled about the file's origin, rotated about
+// it, then moved by `translate`.
+geometry::TriangleMesh read_mesh(io::TableReader& r, Case& c) {
+  std::filesystem::path file = r.string("file");
+  if (file.is_relative()) file = std::filesystem::path(c.file).parent_path() / file;
+  const double scale = r.number_or("scale", 1.0);
+  if (!(scale > 0.0)) r.fail("scale", fmt::format("must be > 0, got {}", scale));
+  const Vec3 translate = r.vec3_or("translate", {});
+  core::Rotation rotation;
+  if (std::optional<io::TableReader> rot = r.table("rotate")) {
+    const Vec3 axis = unit(*rot, "axis");
+    const double angle = rot->number("angle_deg");
+    if (!std::isfinite(angle)) rot->fail("angle_deg", "must be a finite number of degrees");
+    rot->finish();
+    rotation = core::Rotation::about(axis, angle * std::numbers::pi / 180.0);
+  }
+  io::StlFile stl = io::read_stl(file.string(), r.key_path("file"));
+  for (geometry::Facet& f : stl.facets) {
+    for (Vec3* v : {&f.a, &f.b, &f.c}) *v = rotation.apply(*v * scale) + translate;
+  }
+  geometry::MeshRepairs repairs;
+  try {
+    geometry::TriangleMesh mesh = geometry::TriangleMesh::make(stl.facets, &repairs);
+    if (repairs.merged_corners > 0)
+      c.warnings.push_back(fmt::format(
+          "{} = {}: {} facet corners lay within {:.3g} m of a vertex but not on it; they were "
+          "merged into it",
+          r.key_path("file"), file.string(), repairs.merged_corners, repairs.tolerance));
+    return mesh;
+  } catch (const geometry::MeshError& e) {
+    r.fail("file",
+           fmt::format("{}: {}: {}", file.string(), io::facet_place(stl, e.facet), e.detail));
+  } catch (const std::invalid_argument& e) {
+    r.fail("file", fmt::format("{}: {}", file.string(), e.what()));
+  }
+}
 
 // Without simulation.domain, a box around the initial particles with a margin of 1 m or twice
 // their largest extent on every side, whichever is more: wide enough for any flow the case

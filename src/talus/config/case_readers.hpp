@@ -13,6 +13,10 @@ namespace talus::config {
 // The index of the material named by `key`; an error lists the defined names.
 std::uint16_t material_index(io::TableReader& r, std::string_view key,
                              const std::vector<state::Material>& materials);
+// A triangle mesh from the STL file of the table's `file` (relative to the case file), with
+// its `scale`, `rotate` ({ axis, angle_deg }) and `translate`; corners it merged are a warning
+// in c.warnings, a bad facet an error naming the file, the facet and its line.
+geometry::TriangleMesh read_mesh(io::TableReader& r, Case& c);
 // The species of this material and diameter, moving or glued (fixed), added when new.
 std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t material,
                             double diameter, bool fixed = false);

@@ -8,6 +8,7 @@
 
 #include "talus/config/case_readers.hpp"
 #include "talus/core/constants.hpp"
+#include "talus/geometry/mesh_section.hpp"
 
 namespace talus::config {
 
@@ -123,18 +124,26 @@ std::vector<insert::MixSpecies> read_mix(io::TableReader& parent, std::string_vi
 
 // [chute]'s own keys: length, inclination, cross-section, base, material, gate, gravity.
 geometry::ChuteSpec read_chute_spec(io::TableReader& ch,
-                                    const std::vector<state::Material>& materials) {
+                                    const std::vector<state::Material>& materials, Case& c) {
   geometry::ChuteSpec spec;
   spec.length = positive(ch, "length");
   spec.inclination_deg = ch.number("inclination_deg");
   if (!(spec.inclination_deg > -90.0 && spec.inclination_deg < 90.0))
     ch.fail("inclination_deg",
             fmt::format("must be in (-90, 90) degrees, got {}", spec.inclination_deg));
+  std::optional<io::TableReader> mesh = ch.table("mesh");
   auto section = ch.table("cross_section");
-  if (!section)
+  if (mesh && section)
+    ch.fail("mesh",
+            "the mesh replaces the cross-section: give chute.mesh or "
+            "chute.cross_section, not both");
+  if (mesh && ch.has("base"))
+    ch.fail("mesh", "the mesh replaces the base profile too: leave chute.base out");
+  if (!section && !mesh)
     ch.fail("cross_section",
-            "required: { shape = \"semicircle\", radius = 0.075 } or another shape");
-  spec.section = read_section(*section);
+            "required: { shape = \"semicircle\", radius = 0.075 } or another shape (or a "
+            "chute.mesh)");
+  if (section) spec.section = read_section(*section);
   if (auto base = ch.table("base")) {
     spec.base = read_base(*base, spec.length);
   } else {
@@ -150,6 +159,22 @@ geometry::ChuteSpec read_chute_spec(io::TableReader& ch,
   if (spec.gate != 0.0 && !(spec.gate > 0.0 && spec.gate < spec.length))
     ch.fail("gate",
             fmt::format("must lie inside the chute, in (0, {}) m, got {}", spec.length, spec.gate));
+  if (mesh) {
+    if (spec.periodic)
+      ch.fail("mesh",
+              "a periodic chute of a mesh is not supported: give a "
+              "cross_section");
+    spec.mesh = read_mesh(*mesh, c);
+    mesh->finish();
+    // The fill, the fill fraction, the bins and the monitors take the section at the gate.
+    const double at = spec.gate > 0.0 ? spec.gate : 0.5 * spec.length;
+    try {
+      spec.section =
+          std::make_shared<geometry::CrossSection>(geometry::mesh_section(*spec.mesh, at));
+    } catch (const std::invalid_argument& e) {
+      ch.fail("mesh", fmt::format("{}: {}", mesh->string("file"), e.what()));
+    }
+  }
   spec.gravity = ch.number_or("gravity", 9.81);
   if (!(spec.gravity >= 0.0)) ch.fail("gravity", "must be >= 0 m/s^2");
   if (spec.section->is_flat() && !spec.periodic)
@@ -329,7 +354,7 @@ void read_chute_case(io::TableReader& root, Case& c,
                      const std::vector<state::Material>& materials) {
   chute::ChuteCase cc;
   io::TableReader ch = *root.table("chute");
-  cc.chute = read_chute_spec(ch, materials);
+  cc.chute = read_chute_spec(ch, materials, c);
   const geometry::ChuteSpec& spec = cc.chute;
   if (auto rough = ch.table("roughness")) {
     // Coverage 0 is the smooth wall, so that a sweep can take roughness away.

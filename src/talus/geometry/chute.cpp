@@ -23,7 +23,10 @@ core::Vec3 Chute::gravity() const {
 
 std::vector<Wall> Chute::walls() const {
   std::vector<Wall> w(spec_.periodic ? 1 : 2);
-  if (spec_.section->is_flat()) {
+  if (spec_.mesh) {
+    w[0].shape = *spec_.mesh;
+    w[0].name = "chute";
+  } else if (spec_.section->is_flat()) {
     w[0].shape = Plane{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
     w[0].name = "base";
   } else {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "talus/core/vec3.hpp"
@@ -26,6 +27,10 @@ struct ChuteSpec {
   // Periodic along s with period `length` (and across t for a flat section): no upper end, no
   // gate, no exit; the base must be straight.
   bool periodic = false;
+  // The chute's wall as a mesh in the chute frame, in place of the section swept along the
+  // base (then `section` is the mesh's at the gate, for the fill, the bins and the monitors,
+  // and the base is straight).
+  std::optional<TriangleMesh> mesh;
 };
 
 // Where a particle is relative to the chute.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "talus/core/constants.hpp"
 
@@ -39,6 +40,7 @@ CrossSection CrossSection::rectangle(double width, double height) {
   c.poly_ = {
       {-0.5 * width, height}, {-0.5 * width, 0.0}, {0.5 * width, 0.0}, {0.5 * width, height}};
   c.depth_ = height;
+  c.bottom_ = c.poly_.size() / 2;
   return c;
 }
 
@@ -47,6 +49,7 @@ CrossSection CrossSection::vee(double half_angle_deg, double height) {
   const double w = height * std::tan(deg(half_angle_deg));
   c.poly_ = {{-w, height}, {0.0, 0.0}, {w, height}};
   c.depth_ = height;
+  c.bottom_ = c.poly_.size() / 2;
   return c;
 }
 
@@ -55,6 +58,7 @@ CrossSection CrossSection::trapezoid(double base_width, double half_angle_deg, d
   const double b = 0.5 * base_width, w = b + height * std::tan(deg(half_angle_deg));
   c.poly_ = {{-w, height}, {-b, 0.0}, {b, 0.0}, {w, height}};
   c.depth_ = height;
+  c.bottom_ = c.poly_.size() / 2;
   return c;
 }
 
@@ -63,6 +67,21 @@ CrossSection CrossSection::flat(double width) {
   c.poly_ = {{-0.5 * width, 0.0}, {0.5 * width, 0.0}};
   c.depth_ = std::numeric_limits<double>::infinity();
   c.flat_ = true;
+  c.bottom_ = 1;
+  return c;
+}
+
+CrossSection CrossSection::polyline(std::vector<Point2> points, std::string shape) {
+  if (points.size() < 2) throw std::invalid_argument("a section needs two points at least");
+  CrossSection c(std::move(shape));
+  c.poly_ = std::move(points);
+  c.depth_ = std::min(c.poly_.front().n, c.poly_.back().n);
+  c.bottom_ = 0;
+  c.monotone_ = true;
+  for (std::size_t k = 0; k < c.poly_.size(); ++k) {
+    if (c.poly_[k].n <= c.poly_[c.bottom_].n) c.bottom_ = k;
+    if (k > 0 && c.poly_[k].t < c.poly_[k - 1].t) c.monotone_ = false;
+  }
   return c;
 }
 
@@ -72,7 +91,7 @@ double CrossSection::half_width(double h) const {
     return std::sqrt(std::max(0.0, radius_ * radius_ - (radius_ - h) * (radius_ - h)));
   // Right half of the polyline: vertices from the bottom-right to the rim.
   const Point2* prev = nullptr;
-  for (std::size_t k = poly_.size() / 2; k < poly_.size(); ++k) {
+  for (std::size_t k = bottom_; k < poly_.size(); ++k) {
     const Point2& p = poly_[k];
     if (prev && p.n >= h && p.n > prev->n)
       return prev->t + (p.t - prev->t) * (h - prev->n) / (p.n - prev->n);
@@ -98,9 +117,30 @@ double CrossSection::area_below(double h) const {
   return a;
 }
 
+std::size_t CrossSection::segment_at(double t) const {
+  // The last vertex at or left of t (t rising along the line), as a segment index.
+  const auto it = std::upper_bound(poly_.begin(), poly_.end(), t,
+                                   [](double v, const Point2& p) { return v < p.t; });
+  const auto k = static_cast<std::size_t>(it - poly_.begin());
+  return std::clamp<std::size_t>(k == 0 ? 0 : k - 1, 0, poly_.size() - 2);
+}
+
 double CrossSection::polyline_wall_height(double t) const {
   // Periodic across t: the plane is under every t, also beyond the period a bead drifts to.
   if (flat_) return 0.0;
+  if (monotone_ && poly_.size() > 8) {
+    // A long line (a mesh's section) whose t rises from rim to rim: the segment under t by
+    // bisection, and its neighbours where a vertical one shares the t.
+    const std::size_t k = segment_at(t);
+    double best = depth_;
+    for (std::size_t j = k == 0 ? 0 : k - 1; j <= std::min(k + 1, poly_.size() - 2); ++j) {
+      const Point2 &a = poly_[j], &b = poly_[j + 1];
+      if (t < a.t || t > b.t) continue;
+      best = std::min(best,
+                      b.t > a.t ? a.n + (b.n - a.n) * (t - a.t) / (b.t - a.t) : std::min(a.n, b.n));
+    }
+    return best;
+  }
   // The lowest wall point at this t among the polyline's segments.
   double best = depth_;
   for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {
@@ -123,6 +163,22 @@ SectionPoint CrossSection::polyline_nearest(double t, double n) const {
   if (flat_) return {{t, 0.0}, {1.0, 0.0}, std::fabs(n)};
   SectionPoint best;
   best.distance = std::numeric_limits<double>::infinity();
+  if (monotone_ && poly_.size() > 8) {
+    // Outwards from the segment under t, each way until a segment's nearest end is farther
+    // along t alone than the nearest point found: none beyond can be nearer.
+    const std::size_t k = segment_at(t);
+    for (std::size_t j = k + 1; j-- > 0;) {
+      if (t - poly_[j + 1].t > best.distance) break;
+      const SectionPoint s = nearest_on_segment(poly_[j], poly_[j + 1], t, n);
+      if (s.distance < best.distance) best = s;
+    }
+    for (std::size_t j = k + 1; j + 1 < poly_.size(); ++j) {
+      if (poly_[j].t - t > best.distance) break;
+      const SectionPoint s = nearest_on_segment(poly_[j], poly_[j + 1], t, n);
+      if (s.distance < best.distance) best = s;
+    }
+    return best;
+  }
   for (std::size_t k = 0; k + 1 < poly_.size(); ++k) {
     const SectionPoint s = nearest_on_segment(poly_[k], poly_[k + 1], t, n);
     if (s.distance < best.distance) best = s;

@@ -30,6 +30,11 @@ class CrossSection {
   static CrossSection vee(double half_angle_deg, double height);
   static CrossSection trapezoid(double base_width, double half_angle_deg, double height);
   static CrossSection flat(double width);
+  // A polyline from the left rim to the right rim (a mesh's section, mesh_section.hpp), its
+  // lowest point at n = 0 and its rim the lower of its two ends. Widths and areas take its
+  // right half (from its lowest vertex on) as the half width, so it should be symmetric about
+  // t = 0. Throws std::invalid_argument for fewer than two points.
+  static CrossSection polyline(std::vector<Point2> points, std::string shape);
 
   bool is_flat() const { return flat_; }
 
@@ -103,11 +108,14 @@ class CrossSection {
 
  private:
   double polyline_wall_height(double t) const;
+  std::size_t segment_at(double t) const;
   SectionPoint polyline_nearest(double t, double n) const;
   explicit CrossSection(std::string shape) : shape_(std::move(shape)) {}
   std::string shape_;
   double radius_ = 0.0;       // semicircle only
   std::vector<Point2> poly_;  // polyline shapes: vertices from left rim to right rim
+  std::size_t bottom_ = 0;    // the last of the lowest vertices: the right half starts there
+  bool monotone_ = false;     // t never falls from rim to rim (a polyline's, for bisection)
   double depth_ = 0.0;
   bool flat_ = false;
 };

@@ -122,11 +122,13 @@ FacetGrid bin_facets(const std::vector<Facet>& facets, const Vec3& box_lo, const
       lo[k][a] = std::min({f.a[a], f.b[a], f.c[a]});
       hi[k][a] = std::max({f.a[a], f.b[a], f.c[a]});
     }
-    extent[k] = std::max({hi[k].x - lo[k].x, hi[k].y - lo[k].y, hi[k].z - lo[k].z});
+    // The side of the square of twice its area: a long thin facet counts by its width too,
+    // and the grid's cells are not as long as it is.
+    extent[k] = std::sqrt(core::norm(core::cross(f.b - f.a, f.c - f.a)));
   }
   // Cells of about a facet's size (the median's), so that a sphere's box meets few cells and
   // each cell holds few facets; coarser where that would make many more cells than facets
-  // (a few large facets and many small ones).
+  // (a few large facets and many small ones, or a sheet of facets across a large box).
   std::vector<double> sorted = extent;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
                    sorted.end());
@@ -135,7 +137,7 @@ FacetGrid bin_facets(const std::vector<Facet>& facets, const Vec3& box_lo, const
   g.lo = box_lo;
   g.cell = sorted[sorted.size() / 2];
   if (!(g.cell > 0.0)) g.cell = std::max({size.x, size.y, size.z});
-  const double max_cells = 8.0 * static_cast<double>(facets.size()) + 4096.0;
+  const double max_cells = 32.0 * static_cast<double>(facets.size()) + 4096.0;
   for (;;) {
     double cells = 1.0;
     for (int a = 0; a < 3; ++a) {

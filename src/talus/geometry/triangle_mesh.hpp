@@ -144,6 +144,8 @@ struct TriangleMesh {
   void for_each_near(const Vec3& x, double reach, F&& f) const {
     std::vector<std::uint32_t>& near = facets_in_reach(x, reach);
     for (const std::uint32_t k : near) {
+      // The facet's plane first: no nearer than it (most facets of a cell are off the plane).
+      if (!(std::fabs(core::dot(x - data->facets[k].a, data->normals[k])) < reach)) continue;
       const SurfacePoint sp = nearest(x, k);
       if (sp.distance < reach) f(sp);
     }

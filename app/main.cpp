@@ -59,8 +59,11 @@ CLI::App* add_run(CLI::App& app, Options& o) {
   cmd->add_flag("--no-figures", o.no_figures, "Do not draw the chute figures (PNG)");
   cmd->footer(
       "Writes summary.json (the resolved case, steps, wall time, particle-steps per second),\n"
-      "trajectory.csv when [output.trajectory] is set, and VTK files (particles.pvd, vtk/)\n"
-      "when [output.vtk] is set. A chute case ([chute]) also writes bins.csv, exit.csv,\n"
+      "trajectory.csv when [output.trajectory] is set, and VTK files (particles.pvd, and the\n"
+      "walls in walls.pvd, drawn at every snapshot while a wall moves; vtk/) when [output.vtk]\n"
+      "is set. Walls may be STL meshes ([[walls]] type = \"mesh\", file = ...) and may move\n"
+      "([walls.motion]: translate, rotate, oscillate); a chute may take its wall from a mesh\n"
+      "([chute] mesh = { file = ... }). A chute case ([chute]) also writes bins.csv, exit.csv,\n"
       "discharge.csv, monitor_K.csv, chute.vtp and the figures bins.png, monitors.png and\n"
       "discharge.png, and prints the bin table and the segregation intensity S (a periodic\n"
       "chute, chute.periodic = true, has no exit: no bins, exit or discharge). A case of two\n"

@@ -40,6 +40,7 @@ add_library(talus_lib STATIC
   talus/output/fields_writer.cpp
   talus/output/trajectory_writer.cpp
   talus/output/vtk_writer.cpp
+  talus/output/wall_load_writer.cpp
   # chute
   talus/chute/chute_output.cpp
   talus/chute/chute_run.cpp

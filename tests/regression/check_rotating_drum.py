@@ -70,6 +70,33 @@ def main():
     want = 2.56 * (walls[-1][0] - 0.3)
     diff = (angle[1] - angle[0] - want + math.pi) % (2 * math.pi) - math.pi
     assert abs(diff) < 1e-6, (angle, want)
+    # The drum carries the bed: over the last turn its load (walls.csv) is the beads' weight,
+    # and its torque about the axis is that of their weight, -M g y_com (the bed held up the
+    # rising side), both in the mean.
+    with open(os.path.join(work, "walls.csv"), newline="") as f:
+        loads = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    reader = vtkXMLPolyDataReader()
+    reader.SetFileName(os.path.join(work, particles[-1].get("file")))
+    reader.Update()
+    radius = vtk_to_numpy(reader.GetOutput().GetPointData().GetArray("radius"))
+    mass = float((2500.0 * 4.0 / 3.0 * math.pi * radius ** 3).sum())
+    late_loads = [l for l in loads if l["time"] >= 0.3 + 2 * math.pi / 2.56]
+    fz = sum(l["drum_fz"] for l in late_loads) / len(late_loads)
+    assert abs(fz / (-mass * 9.81) - 1.0) < 0.02, (fz, mass)
+    ycom = []
+    for d in particles:
+        if float(d.get("timestep")) < 0.3 + 2 * math.pi / 2.56:
+            continue
+        reader.SetFileName(os.path.join(work, d.get("file")))
+        reader.Update()
+        p = vtk_to_numpy(reader.GetOutput().GetPoints().GetData())
+        r = vtk_to_numpy(reader.GetOutput().GetPointData().GetArray("radius"))
+        ycom.append(float((p[:, 1] * r ** 3).sum() / (r ** 3).sum()))
+    tx = sum(l["drum_tx"] for l in late_loads) / len(late_loads)
+    want = -mass * 9.81 * sum(ycom) / len(ycom)
+    assert abs(tx / want - 1.0) < 0.05, (tx, want)
+    print(f"drum load {fz:.4f} N (weight {mass * 9.81:.4f} N), torque {tx:.3e} N m "
+          f"(-M g y_com {want:.3e} N m)")
     print(f"core index {core:.3f}, dynamic angle of repose {repose:.1f} deg: ok")
 
 

@@ -87,10 +87,12 @@ TEST(CaseFile, TheIssueExampleIsValid) {
   EXPECT_EQ(c.particles[0].velocity.x, 0.5);
   EXPECT_EQ(c.species.size(), 2u);
   EXPECT_EQ(c.particles[1].species, 1);
-  // The trajectory it asks for, and the segregation series a case of two species gets.
-  ASSERT_EQ(c.outputs.size(), 2u);
+  // The trajectory it asks for, the segregation series a case of two species gets, and the
+  // loads of its wall.
+  ASSERT_EQ(c.outputs.size(), 3u);
   EXPECT_EQ(c.outputs[0].name, "trajectory");
   EXPECT_EQ(c.outputs[1].name, "segregation");
+  EXPECT_EQ(c.outputs[2].name, "walls");
   EXPECT_NEAR(c.table.params<contact::HertzMindlin>(0, 0).youngs_eff, 3134796.2382445, 1e-6);
   // Defaults are written into the resolved case.
   EXPECT_TRUE(c.resolved["simulation"]["neighbor_skin"].is_number());
@@ -335,4 +337,39 @@ TEST(CaseFile, EndTimeOfNoStepIsRefusedAndOfTooManyStepsAWarning) {
   // talus check gives the step count in a few digits, not three hundred.
   EXPECT_NE(run::check_report(c).find(": 1e+306 steps"), std::string::npos) << run::check_report(c);
   EXPECT_TRUE(config::parse_case(kValid, "case.toml").warnings.empty());
+}
+
+TEST(CaseFile, WallMotionIsReadAndChecked) {
+  const std::string plane = "normal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"\n";
+  auto with = [&](const std::string& motion) {
+    return replace(kValid, plane, plane + "motion = " + motion + "\n");
+  };
+  const config::Case c = config::parse_case(
+      with("{ type = \"rotate\", axis_point = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 2.0], "
+           "angular_velocity = 3.0, start = 0.1, stop = 0.5 }"),
+      "case.toml");
+  const geometry::Motion& m = c.walls[0].motion;
+  EXPECT_EQ(m.kind, geometry::Motion::Kind::kRotate);
+  EXPECT_EQ(m.axis.z, 1.0);
+  EXPECT_EQ(m.angular_velocity, 3.0);
+  EXPECT_EQ(m.start, 0.1);
+  EXPECT_EQ(m.stop, 0.5);
+  // The wall's fastest point counts as an impact speed for the time step: none for a plane.
+  EXPECT_EQ(config::analyse_timing(c).typical_speed, 1.0);
+  const config::Case belt =
+      config::parse_case(with("{ type = \"translate\", velocity = [3.0, 0.0, 0.0] }"), "case.toml");
+  EXPECT_EQ(config::analyse_timing(belt).typical_speed, 3.0);
+  expect_error(with("{ type = \"spin\" }"),
+               {"walls[0].motion.type", "unknown motion 'spin'", "translate, rotate, oscillate"});
+  expect_error(with("{ type = \"rotate\", axis_point = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 0.0], "
+                    "angular_velocity = 1.0 }"),
+               {"walls[0].motion.axis", "non-zero"});
+  expect_error(with("{ type = \"oscillate\", direction = [0.0, 0.0, 1.0], amplitude = -1.0, "
+                    "frequency = 10.0 }"),
+               {"walls[0].motion.amplitude", "must be > 0 m"});
+  expect_error(
+      with("{ type = \"translate\", velocity = [1.0, 0.0, 0.0], start = 1.0, stop = 0.5 }"),
+      {"walls[0].motion.stop", "must be after start"});
+  // A velocity on the wall itself is not a key: it names motion.
+  expect_error(replace(kValid, plane, plane + "velocity = [1.0, 0.0, 0.0]\n"), {"velocity"});
 }

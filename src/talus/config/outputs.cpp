@@ -15,6 +15,7 @@
 #include "talus/output/segregation_writer.hpp"
 #include "talus/output/trajectory_writer.hpp"
 #include "talus/output/vtk_writer.hpp"
+#include "talus/output/wall_load_writer.hpp"
 
 namespace talus::config {
 
@@ -85,6 +86,25 @@ Factory read_segregation(io::TableReader& t, const Case& c) {
   };
 }
 
+// [output.walls]: walls.csv, each wall's force and torque over time.
+Factory read_walls(io::TableReader& t, const Case& c) {
+  const double interval = t.number_or("interval", 0.01);
+  if (!(interval > 0.0)) t.fail("interval", fmt::format("must be > 0 s, got {}", interval));
+  std::vector<std::string> names;
+  for (std::size_t w = 0; w < c.walls.size(); ++w) {
+    // Column names: the wall's name, made unique by its number where two share one.
+    std::string n = c.walls[w].name;
+    for (char& ch : n) ch = (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') ? ch : '_';
+    const bool shared = std::count_if(c.walls.begin(), c.walls.end(), [&](const geometry::Wall& o) {
+                          return o.name == c.walls[w].name;
+                        }) > 1;
+    names.push_back(shared ? fmt::format("{}{}", n, w) : n);
+  }
+  return [interval, names](const OutputPlace& at) {
+    return std::make_unique<output::WallLoadWriter>(at.dir, interval, names);
+  };
+}
+
 struct Entry {
   std::string_view name;
   Factory (*read)(io::TableReader&, const Case&);
@@ -95,19 +115,28 @@ constexpr Entry kOutputs[] = {
     {"trajectory", read_trajectory},
     {"vtk", read_vtk},
     {"segregation", read_segregation},
+    {"walls", read_walls},
 };
 
 }  // namespace
 
 void add_default_outputs(Case& c) {
-  const bool asked = std::any_of(c.outputs.begin(), c.outputs.end(),
-                                 [](const Output& o) { return o.name == "segregation"; });
+  auto asked = [&c](std::string_view name) {
+    return std::any_of(c.outputs.begin(), c.outputs.end(),
+                       [name](const Output& o) { return o.name == name; });
+  };
   const auto moving = std::count_if(c.species.begin(), c.species.end(),
                                     [](const state::Species& s) { return !s.fixed; });
-  if (asked || moving < 2) return;
   toml::table empty;
-  io::TableReader defaults(empty, "output.segregation", c.file);
-  c.outputs.push_back({"segregation", read_segregation(defaults, c)});
+  if (!asked("segregation") && moving >= 2) {
+    io::TableReader defaults(empty, "output.segregation", c.file);
+    c.outputs.push_back({"segregation", read_segregation(defaults, c)});
+  }
+  // The walls' loads for a case of walls of its own (a chute's are the chute's).
+  if (!asked("walls") && !c.walls.empty() && !c.chute) {
+    io::TableReader defaults(empty, "output.walls", c.file);
+    c.outputs.push_back({"walls", read_walls(defaults, c)});
+  }
 }
 
 namespace {

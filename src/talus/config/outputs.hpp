@@ -36,7 +36,8 @@ void read_outputs(io::TableReader& output, Case& c);
 // The [[fields]] entries into c.outputs: coarse-grained fields of a chute case.
 void read_fields(io::TableReader& root, Case& c);
 // The outputs every case of its kind gets when its file does not ask otherwise: segregation and
-// energy over time ([output.segregation]) for a case of two species or more.
+// energy over time ([output.segregation]) for a case of two species or more, and the walls'
+// loads over time ([output.walls]) for a case with [[walls]].
 void add_default_outputs(Case& c);
 
 }  // namespace talus::config

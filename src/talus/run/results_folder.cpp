@@ -19,11 +19,11 @@ namespace {
 
 // What the writers of run/, chute/ and output/ and the figure script (tools/plot_chute.py)
 // write into a run's folder.
-constexpr std::array<std::string_view, 17> kNames = {
+constexpr std::array<std::string_view, 18> kNames = {
     "summary.json",    "summary.toml", "trajectory.csv", "particles.pvd",   "vtk",
     "checkpoint",      "bins.csv",     "exit.csv",       "discharge.csv",   "chute.vtp",
     "bins.png",        "monitors.png", "discharge.png",  "segregation.csv", "energy.csv",
-    "segregation.png", "walls.pvd"};
+    "segregation.png", "walls.pvd",    "walls.csv"};
 
 // Whether n is head + middle + tail, the middle of characters `allowed` accepts.
 bool has_form(std::string_view n, std::string_view head, std::string_view tail,

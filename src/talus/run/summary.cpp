@@ -8,6 +8,7 @@
 #include "talus/core/version.hpp"
 #include "talus/measure/segregation.hpp"
 #include "talus/output/segregation_writer.hpp"
+#include "talus/output/wall_load_writer.hpp"
 
 namespace talus::run {
 
@@ -21,6 +22,20 @@ std::int64_t peak_memory_kb() {
 
 void add_writer_summaries(toml::table& summary, std::span<engine::Observer* const> writers) {
   for (const engine::Observer* o : writers) {
+    if (const auto* loads = dynamic_cast<const output::WallLoadWriter*>(o)) {
+      if (loads->rows().empty()) continue;
+      auto vec = [](const core::Vec3& v) { return toml::array{v.x, v.y, v.z}; };
+      toml::array walls;
+      const output::WallLoadRow& last = loads->rows().back();
+      for (std::size_t w = 0; w < last.walls.size(); ++w) {
+        walls.push_back(toml::table{{"name", loads->names()[w]},
+                                    {"force", vec(last.walls[w].force)},
+                                    {"torque", vec(last.walls[w].torque)},
+                                    {"torque_about", vec(last.walls[w].about)}});
+      }
+      summary.insert_or_assign("wall_loads", toml::table{{"time", last.time}, {"walls", walls}});
+      continue;
+    }
     const auto* w = dynamic_cast<const output::SegregationWriter*>(o);
     if (!w || w->rows().empty()) continue;
     const output::SegregationRow& last = w->rows().back();

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -97,6 +98,40 @@ inline std::vector<geometry::Wall> closed_box(double side) {
     }
   }
   return walls;
+}
+
+// The plane z = origin.z as a grid of nx x ny squares of side h from `origin`, two facets
+// each, the diagonals alternating (4, 6 or 8 facets around a vertex); with `jitter` (m) the
+// inner grid points are moved at random in the plane: facets of unequal shapes. Up to h / 5 no
+// facet turns over (a vertex moves 0.28 h at most, half the 0.71 h to its opposite side); more
+// may fold the sheet onto itself.
+inline std::vector<geometry::Facet> facet_sheet(int nx, int ny, double h, core::Vec3 origin = {},
+                                                double jitter = 0.0, unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  std::vector<core::Vec3> p(static_cast<std::size_t>((nx + 1) * (ny + 1)));
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      const bool inner = i > 0 && j > 0 && i < nx && j < ny;
+      p[j * (nx + 1) + i] =
+          origin + core::Vec3{h * i + (inner ? u(rng) : 0.0), h * j + (inner ? u(rng) : 0.0), 0.0};
+    }
+  }
+  std::vector<geometry::Facet> f;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const core::Vec3 a = p[j * (nx + 1) + i], b = p[j * (nx + 1) + i + 1];
+      const core::Vec3 c = p[(j + 1) * (nx + 1) + i + 1], d = p[(j + 1) * (nx + 1) + i];
+      if ((i + j) % 2 == 0) {
+        f.push_back({a, b, c});
+        f.push_back({a, c, d});
+      } else {
+        f.push_back({a, b, d});
+        f.push_back({b, c, d});
+      }
+    }
+  }
+  return f;
 }
 
 }  // namespace talus::test

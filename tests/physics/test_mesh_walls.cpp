@@ -40,38 +40,13 @@ engine::Simulation bead_in_groove(double friction, double spin = 0.0) {
 }
 
 // The plane z = 0 over [0, 0.4] x [-0.03, 0.03] m as a grid of 2 mm squares, two facets
-// each, its inner points moved at random by up to 0.8 mm in the plane: 12,000 facets of
+// each, its inner points moved at random by up to 0.4 mm in the plane: 12,000 facets of
 // unequal shapes, fans of 4 to 8 around a vertex.
 geometry::Wall sheet() {
-  const int nx = 200, ny = 30;
-  const double h = 0.002;
-  std::mt19937 rng(17);
-  std::uniform_real_distribution<double> u(-0.0008, 0.0008);
-  std::vector<Vec3> p((nx + 1) * (ny + 1));
-  for (int j = 0; j <= ny; ++j) {
-    for (int i = 0; i <= nx; ++i) {
-      const bool inner = i > 0 && j > 0 && i < nx && j < ny;
-      p[j * (nx + 1) + i] = {h * i + (inner ? u(rng) : 0.0), -0.03 + h * j + (inner ? u(rng) : 0.0),
-                             0.0};
-    }
-  }
-  std::vector<geometry::Facet> f;
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const Vec3 a = p[j * (nx + 1) + i], b = p[j * (nx + 1) + i + 1];
-      const Vec3 c = p[(j + 1) * (nx + 1) + i + 1], d = p[(j + 1) * (nx + 1) + i];
-      if ((i + j) % 2 == 0) {
-        f.push_back({a, b, c});
-        f.push_back({a, c, d});
-      } else {
-        f.push_back({a, b, d});
-        f.push_back({b, c, d});
-      }
-    }
-  }
   geometry::Wall w;
   w.name = "sheet";
-  w.shape = geometry::TriangleMesh::make(std::move(f));
+  w.shape =
+      geometry::TriangleMesh::make(test::facet_sheet(200, 30, 0.002, {0, -0.03, 0}, 0.0004, 17));
   return w;
 }
 

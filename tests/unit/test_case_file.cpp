@@ -3,10 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
+#include "talus/io/stl_file.hpp"
 #include "talus/io/toml_reader.hpp"
 #include "talus/run/check_report.hpp"
 
@@ -74,6 +77,15 @@ void expect_error(const std::string& text, std::initializer_list<std::string> pa
       EXPECT_EQ(e.line(), line) << msg;
     }
   }
+}
+
+// A file of these bytes in a temporary folder of the tests'; its path.
+std::string temp_file(const std::string& name, const std::string& bytes) {
+  const auto dir = std::filesystem::temp_directory_path() / "talus_test_case_file";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path.string();
 }
 
 }  // namespace
@@ -372,4 +384,56 @@ TEST(CaseFile, WallMotionIsReadAndChecked) {
       {"walls[0].motion.stop", "must be after start"});
   // A velocity on the wall itself is not a key: it names motion.
   expect_error(replace(kValid, plane, plane + "velocity = [1.0, 0.0, 0.0]\n"), {"velocity"});
+}
+
+TEST(CaseFile, AMeshWallIsPlacedAndItsBadFacetNamed) {
+  // The unit square in z = 0, scaled to 1 cm, turned 90 degrees about x (onto y = 0: the
+  // point (x, y, 0) goes to (x, 0, y)) and moved 2 cm along y and 5 cm down.
+  const std::vector<geometry::Facet> square = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}},
+                                               {{0, 0, 0}, {1, 1, 0}, {0, 1, 0}}};
+  temp_file("square.stl", io::ascii_stl(square, "square"));
+  const std::string base = replace(kValid,
+                                   "type = \"plane\"\npoint = [0.0, 0.0, -0.01]\n"
+                                   "normal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"\n",
+                                   "type = \"mesh\"\nfile = \"square.stl\"\nscale = 0.01\n"
+                                   "rotate = { axis = [1.0, 0.0, 0.0], angle_deg = 90.0 }\n"
+                                   "translate = [0.0, 0.02, -0.05]\nmaterial = \"glass\"\n"
+                                   "name = \"plate\"\n");
+  const std::string path = temp_file("mesh-case.toml", base);
+  const config::Case c = config::load_case(path);
+  ASSERT_EQ(c.walls.size(), 1u);
+  EXPECT_EQ(c.walls[0].name, "plate");
+  const auto& mesh = std::get<geometry::TriangleMesh>(c.walls[0].shape);
+  ASSERT_EQ(mesh.primitive_count(), 2u);
+  const geometry::Facet& f = mesh.facets()[0];
+  for (const auto& [got, want] :
+       {std::pair{f.a, core::Vec3{0, 0.02, -0.05}}, std::pair{f.b, core::Vec3{0.01, 0.02, -0.05}},
+        std::pair{f.c, core::Vec3{0.01, 0.02, -0.04}}}) {
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], want[k], 1e-17);
+  }
+  EXPECT_TRUE(c.warnings.empty());
+
+  // A facet of no area, named with its line; corners a hair off merged, with a warning.
+  std::vector<geometry::Facet> bad = square;
+  bad.push_back({{2, 0, 0}, {3, 0, 0}, {4, 0, 0}});
+  temp_file("bad.stl", io::ascii_stl(bad, "bad"));
+  try {
+    config::load_case(temp_file("bad-case.toml", replace(base, "square.stl", "bad.stl")));
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.key(), "walls[0].file");
+    EXPECT_NE(std::string(e.what()).find("bad.stl: facet 3, line 16: has no area: its corners are "
+                                         "on one line"),
+              std::string::npos)
+        << e.what();
+  }
+  std::vector<geometry::Facet> off = square;
+  off[1].b.x += 1e-9;
+  temp_file("off.stl", io::ascii_stl(off, "off"));
+  const config::Case w =
+      config::load_case(temp_file("off-case.toml", replace(base, "square.stl", "off.stl")));
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_NE(w.warnings[0].find("1 facet corners lay within 1.41e-09 m of a vertex"),
+            std::string::npos)
+      << w.warnings[0];
 }

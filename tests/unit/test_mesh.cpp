@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "talus/config/case_file.hpp"
+#include "support.hpp"
 #include "talus/core/error.hpp"
 #include "talus/geometry/triangle_mesh.hpp"
 #include "talus/io/stl_file.hpp"
@@ -24,37 +24,6 @@ using geometry::Facet;
 using geometry::TriangleMesh;
 
 namespace {
-
-// A grid of n x n squares of side h in z = 0 from the origin, two facets each; with `jitter`
-// the inner grid points are moved in the plane (fans of unequal, thin facets).
-std::vector<Facet> flat_grid(int n, double h, double jitter = 0.0, unsigned seed = 1) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-jitter, jitter);
-  std::vector<Vec3> p((n + 1) * (n + 1));
-  for (int j = 0; j <= n; ++j) {
-    for (int i = 0; i <= n; ++i) {
-      const bool inner = i > 0 && j > 0 && i < n && j < n;
-      p[j * (n + 1) + i] = {h * (i + (inner ? u(rng) : 0.0)), h * (j + (inner ? u(rng) : 0.0)),
-                            0.0};
-    }
-  }
-  std::vector<Facet> f;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const Vec3 a = p[j * (n + 1) + i], b = p[j * (n + 1) + i + 1];
-      const Vec3 c = p[(j + 1) * (n + 1) + i + 1], d = p[(j + 1) * (n + 1) + i];
-      // Alternate diagonals, so vertices have 4, 6 and 8 facets around them.
-      if ((i + j) % 2 == 0) {
-        f.push_back({a, b, c});
-        f.push_back({a, c, d});
-      } else {
-        f.push_back({a, b, d});
-        f.push_back({b, c, d});
-      }
-    }
-  }
-  return f;
-}
 
 // A sphere of radius R about the origin: an icosahedron refined `levels` times, its new
 // vertices pushed out onto the sphere (a convex closed surface).
@@ -144,18 +113,12 @@ std::string binary_stl(const std::vector<Facet>& facets) {
   return s;
 }
 
-std::string test_replace(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  return s.replace(pos, from.size(), to);
-}
-
 }  // namespace
 
 TEST(Mesh, FindsTheFacetsNearASphereAsBruteForceDoes) {
   // A bumpy sheet of thin facets and a sphere's surface: every facet within reach, and no
   // other, in facet order, and the nearest of all.
-  std::vector<Facet> sheet = flat_grid(30, 0.01, 0.004, 3);
+  std::vector<Facet> sheet = test::facet_sheet(30, 30, 0.01, {}, 0.004, 3);
   for (Facet& f : sheet) {
     for (Vec3* p : {&f.a, &f.b, &f.c}) p->z = 0.01 * std::sin(40.0 * p->x) * std::cos(25.0 * p->y);
   }
@@ -233,8 +196,8 @@ TEST(Mesh, RefusesWhatIsNotASurface) {
 TEST(Mesh, ASphereOnAFlatSheetOfFacetsTouchesItOnce) {
   // Over a face, an edge, a vertex of 4, 6 or 8 facets, or thin facets of a jittered grid:
   // one contact, at the plane's distance and normal.
-  for (const double jitter : {0.0, 0.0045}) {
-    const TriangleMesh m = TriangleMesh::make(flat_grid(10, 0.01, jitter, 7));
+  for (const double jitter : {0.0, 0.002}) {
+    const TriangleMesh m = TriangleMesh::make(test::facet_sheet(10, 10, 0.01, {}, jitter, 7));
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> u(0.02, 0.08);
     std::vector<Vec3> xs = {
@@ -348,79 +311,4 @@ TEST(Mesh, RefusesAMalformedStlNamingTheLine) {
   } catch (const core::InputError& e) {
     EXPECT_EQ(std::string(e.what()), "walls.file = /nonexistent/mesh.stl: cannot open the file");
   }
-}
-
-TEST(Mesh, ACaseFilePlacesAnStlWallAndNamesItsBadFacet) {
-  // The unit square in z = 0, scaled to 1 cm, turned 90 degrees about x (onto y = 0: the
-  // point (x, y, 0) goes to (x, 0, y)) and moved 2 cm along y and 5 cm down.
-  const std::vector<Facet> square = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}},
-                                     {{0, 0, 0}, {1, 1, 0}, {0, 1, 0}}};
-  temp_file("square.stl", io::ascii_stl(square, "square"));
-  const std::string base = R"([simulation]
-time_step = 1e-6
-end_time = 0.001
-gravity = [0.0, 0.0, -9.81]
-
-[[materials]]
-name = "glass"
-density = 2500.0
-youngs_modulus = 5e6
-poisson_ratio = 0.45
-
-[[contacts]]
-between = ["glass", "glass"]
-restitution = 0.9
-friction = 0.3
-
-[[particles]]
-material = "glass"
-diameter = 0.002
-position = [0.0, 0.0, 0.0]
-
-[[walls]]
-type = "mesh"
-file = "square.stl"
-scale = 0.01
-rotate = { axis = [1.0, 0.0, 0.0], angle_deg = 90.0 }
-translate = [0.0, 0.02, -0.05]
-material = "glass"
-name = "plate"
-)";
-  const std::string path = temp_file("mesh-case.toml", base);
-  const config::Case c = config::load_case(path);
-  ASSERT_EQ(c.walls.size(), 1u);
-  EXPECT_EQ(c.walls[0].name, "plate");
-  const auto& mesh = std::get<TriangleMesh>(c.walls[0].shape);
-  ASSERT_EQ(mesh.primitive_count(), 2u);
-  const Facet& f = mesh.facets()[0];
-  for (const auto& [got, want] :
-       {std::pair{f.a, Vec3{0, 0.02, -0.05}}, std::pair{f.b, Vec3{0.01, 0.02, -0.05}},
-        std::pair{f.c, Vec3{0.01, 0.02, -0.04}}}) {
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], want[k], 1e-17);
-  }
-  EXPECT_TRUE(c.warnings.empty());
-
-  // A facet of no area, named with its line; corners a hair off merged, with a warning.
-  std::vector<Facet> bad = square;
-  bad.push_back({{2, 0, 0}, {3, 0, 0}, {4, 0, 0}});
-  temp_file("bad.stl", io::ascii_stl(bad, "bad"));
-  try {
-    config::load_case(temp_file("bad-case.toml", test_replace(base, "square.stl", "bad.stl")));
-    ADD_FAILURE();
-  } catch (const core::InputError& e) {
-    EXPECT_EQ(e.key(), "walls[0].file");
-    EXPECT_NE(std::string(e.what()).find("bad.stl: facet 3, line 16: has no area: its corners are "
-                                         "on one line"),
-              std::string::npos)
-        << e.what();
-  }
-  std::vector<Facet> off = square;
-  off[1].b.x += 1e-9;
-  temp_file("off.stl", io::ascii_stl(off, "off"));
-  const config::Case w =
-      config::load_case(temp_file("off-case.toml", test_replace(base, "square.stl", "off.stl")));
-  ASSERT_EQ(w.warnings.size(), 1u);
-  EXPECT_NE(w.warnings[0].find("1 facet corners lay within 1.41e-09 m of a vertex"),
-            std::string::npos)
-      << w.warnings[0];
 }

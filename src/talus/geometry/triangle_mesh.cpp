@@ -217,6 +217,11 @@ TriangleMesh TriangleMesh::make(std::vector<Facet> facets, MeshRepairs* repairs)
         std::max({core::norm2(f.b - f.a), core::norm2(f.c - f.b), core::norm2(f.a - f.c)});
     if (!(area2 > 1e-12 * longest)) throw MeshError(k, "has no area: its corners are on one line");
     data->normals[k] = n / area2;
+    // u: along b - a, zero along c - a; v the other way round; both in the plane.
+    const Vec3 ab = f.b - f.a, ac = f.c - f.a, un = n / area2;
+    const Vec3 pb = core::cross(ac, un), pc = core::cross(ab, un);
+    data->dual_b.push_back(pb / core::dot(ab, pb));
+    data->dual_c.push_back(pc / core::dot(ac, pc));
     std::array<std::uint32_t, 3> corners{v[0], v[1], v[2]};
     std::sort(corners.begin(), corners.end());
     const auto [it, fresh] = seen.emplace(corners, k);

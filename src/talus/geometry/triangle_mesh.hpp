@@ -96,7 +96,10 @@ struct FacetGrid {
 
 struct MeshData {
   std::vector<Facet> facets;
-  std::vector<Vec3> normals;                // per facet, unit, (b - a) x (c - a)
+  std::vector<Vec3> normals;  // per facet, unit, (b - a) x (c - a)
+  // Per facet, the in-plane vectors whose products with x - a are x's barycentric coordinates
+  // u, v along b - a and c - a (of its foot on the plane): the face test in three products.
+  std::vector<Vec3> dual_b, dual_c;
   std::vector<std::uint32_t> vertex;        // 3 per facet: its corners' vertex numbers
   std::vector<std::uint32_t> across;        // 3 per facet: the facet across edge 0, 1, 2, or kNone
   std::vector<std::uint32_t> around_first;  // per vertex, into `around`; one more at the end
@@ -121,16 +124,28 @@ struct TriangleMesh {
   std::uint32_t primitive_count() const { return static_cast<std::uint32_t>(data->facets.size()); }
   const std::vector<Facet>& facets() const { return data->facets; }
 
+  // Whether x's foot on the facet's plane is well inside the face: a hair (1e-9 of the facet)
+  // from its edges, where closest_on_triangle decides, as its neighbour's does.
+  bool over_face(const Vec3& x, std::uint32_t facet) const {
+    const Vec3 d = x - data->facets[facet].a;
+    const double u = core::dot(d, data->dual_b[facet]), v = core::dot(d, data->dual_c[facet]);
+    constexpr double kHair = 1e-9;
+    return u > kHair && v > kHair && u + v < 1.0 - kHair;
+  }
   SurfacePoint nearest(const Vec3& x, std::uint32_t facet) const {
     const Facet& f = data->facets[facet];
     const Vec3& n = data->normals[facet];
-    const TrianglePoint cp = closest_on_triangle(x, f.a, f.b, f.c);
     const double h = core::dot(x - f.a, n);
+    // Most spheres near a facet are over its face: the plane's distance, without the search
+    // of the edges and corners.
+    if (over_face(x, facet)) return {std::fabs(h), h < 0.0 ? -n : n, facet};
+    const TrianglePoint cp = closest_on_triangle(x, f.a, f.b, f.c);
     if (cp.feature == Feature::kFace) return {std::fabs(h), h < 0.0 ? -n : n, facet};
     // Off the face, the normal's side for x on the edge or corner itself.
     return from_closest(x, cp.point, h < 0.0 ? -n : n, facet);
   }
   Feature feature(const Vec3& x, std::uint32_t facet) const {
+    if (over_face(x, facet)) return Feature::kFace;
     const Facet& f = data->facets[facet];
     return closest_on_triangle(x, f.a, f.b, f.c).feature;
   }

@@ -218,14 +218,25 @@ std::string chute_vtp(const geometry::Chute& chute, int sections) {
   const std::size_t m = outline.size();
   std::string pts, polys, offsets;
   std::size_t n_points = 0, n_polys = 0;
-  for (int k = 0; k <= sections; ++k) {
+  if (spec.mesh) {
+    // A chute of a mesh is drawn as its facets, not its section at the gate swept along.
+    for (const geometry::Facet& f : spec.mesh->facets()) {
+      for (const core::Vec3& p : {f.a, f.b, f.c}) {
+        pts += fmt::format("{:.6g} {:.6g} {:.6g}\n", p.x, p.y, p.z);
+        ++n_points;
+      }
+      polys += fmt::format("{} {} {}\n", n_points - 3, n_points - 2, n_points - 1);
+      offsets += fmt::format("{}\n", 3 * ++n_polys);
+    }
+  }
+  for (int k = 0; !spec.mesh && k <= sections; ++k) {
     const double s = spec.length * k / sections, b = spec.base->elevation(s);
     for (const auto& q : outline) {
       pts += fmt::format("{:.6g} {:.6g} {:.6g}\n", s, q.t, q.n + b);
       ++n_points;
     }
   }
-  for (int k = 0; k < sections; ++k)
+  for (int k = 0; !spec.mesh && k < sections; ++k)
     for (std::size_t j = 0; j + 1 < m; ++j) {
       const std::size_t a = k * m + j;
       polys += fmt::format("{} {} {} {}\n", a, a + 1, a + 1 + m, a + m);

@@ -44,7 +44,7 @@ struct WallCandidates {
   // were found: the particles' own moves, and the walls' since then.
   bool needs_rebuild(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
                      const std::vector<char>& wall_active, double t) const {
-    if (p.size() != at_build.size()) return true;
+    if (p.size() != at_build.size() || pivot_radius.size() != walls.size()) return true;
     double walls_moved = 0.0;
     for (std::size_t w = 0; w < walls.size(); ++w) {
       if (wall_active[w] && walls[w].motion.moves())

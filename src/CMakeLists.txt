@@ -34,6 +34,9 @@ add_library(talus_lib STATIC
   # insert
   talus/insert/composition.cpp
   talus/insert/random_fill.cpp
+  talus/insert/size_distribution.cpp
+  talus/insert/insertion.cpp
+  talus/insert/outlet.cpp
   # output
   talus/output/progress.cpp
   talus/output/segregation_writer.cpp
@@ -41,6 +44,7 @@ add_library(talus_lib STATIC
   talus/output/trajectory_writer.cpp
   talus/output/vtk_writer.cpp
   talus/output/wall_load_writer.cpp
+  talus/output/sensor_writer.cpp
   # chute
   talus/chute/chute_output.cpp
   talus/chute/chute_run.cpp
@@ -55,8 +59,10 @@ add_library(talus_lib STATIC
   talus/config/case_file.cpp
   talus/config/chute_case.cpp
   talus/config/outputs.cpp
+  talus/config/insert_case.cpp
   # run
   talus/run/check_report.cpp
+  talus/run/bead_flow.cpp
   talus/run/checkpointer.cpp
   talus/run/figures.cpp
   talus/run/results_folder.cpp

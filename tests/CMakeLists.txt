@@ -31,6 +31,7 @@ talus_test(unit_tests
   unit/test_periodic_chute.cpp
   unit/test_fields.cpp
   unit/test_statistics.cpp
+  unit/test_insert.cpp
 )
 talus_test(physics_tests
   physics/test_normal_impact.cpp

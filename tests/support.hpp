@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -27,6 +28,16 @@ inline std::string replace_once(std::string s, const std::string& from, const st
   const auto pos = s.find(from);
   EXPECT_NE(pos, std::string::npos) << from;
   return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
+}
+
+// A file of these bytes in the tests' temporary folder `folder`; its path.
+inline std::string temp_file(const std::string& folder, const std::string& name,
+                             const std::string& bytes) {
+  const auto dir = std::filesystem::temp_directory_path() / folder;
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path.string();
 }
 
 inline state::Material glass() { return {"glass", 2500.0, 5e6, 0.45}; }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "support.hpp"
 #include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
 #include "talus/io/stl_file.hpp"
@@ -79,13 +80,8 @@ void expect_error(const std::string& text, std::initializer_list<std::string> pa
   }
 }
 
-// A file of these bytes in a temporary folder of the tests'; its path.
 std::string temp_file(const std::string& name, const std::string& bytes) {
-  const auto dir = std::filesystem::temp_directory_path() / "talus_test_case_file";
-  std::filesystem::create_directories(dir);
-  const auto path = dir / name;
-  std::ofstream(path, std::ios::binary) << bytes;
-  return path.string();
+  return test::temp_file("talus_test_case_file", name, bytes);
 }
 
 }  // namespace

@@ -88,11 +88,7 @@ Touching touching(const TriangleMesh& m, const Vec3& x, double r) {
 }
 
 std::string temp_file(const std::string& name, const std::string& bytes) {
-  const auto dir = std::filesystem::temp_directory_path() / "talus_test_mesh";
-  std::filesystem::create_directories(dir);
-  const auto path = dir / name;
-  std::ofstream(path, std::ios::binary) << bytes;
-  return path.string();
+  return test::temp_file("talus_test_mesh", name, bytes);
 }
 
 std::string binary_stl(const std::vector<Facet>& facets) {

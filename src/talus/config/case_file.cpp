@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -47,7 +48,7 @@ std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t 
                             double diameter, bool fixed) {
   for (std::size_t s = 0; s < species.size(); ++s) {
     if (species[s].material == material && species[s].diameter == diameter &&
-        species[s].fixed == fixed)
+        species[s].fixed == fixed && species[s].min_diameter == 0.0)
       return static_cast<std::uint16_t>(s);
   }
   species.push_back({material, diameter, fixed});
@@ -277,31 +278,108 @@ geometry::Wall read_wall(io::TableReader& r, const std::vector<state::Material>&
   return w;
 }
 
-void check_particles(const Case& c, std::vector<io::TableReader>& entries) {
+// Overlaps in the initial state, through periodic images too. A [[particles]] entry may
+// overlap nothing. A dump is often a state saved mid-run, whose contacts overlap a little
+// under the beads' weight: an overlap there is refused when the elastic energy it holds would
+// send the pair apart faster than the typical speed the time step was checked for, which the
+// run could not resolve (an overlap of hand-made positions; of a dump of other units).
+void check_particles(const Case& c, std::vector<io::TableReader>& entries,
+                     const std::string& dump_key, int dump_line) {
   state::ParticleStore store;
-  // The explicit [[particles]] only: a state read from a dump is mid-run and may overlap.
-  for (std::size_t i = 0; i < entries.size(); ++i) store.add(c.particles[i], 1.0);
+  for (const state::ParticleInit& p : c.particles)
+    store.add(p, c.table.materials()[p.material].density);
   neighbor::VerletList list;
-  list.build(store, 0.0);
+  list.build(store, 0.0, c.settings.box);
+  const std::array<Vec3, 27> shifts = c.settings.box.shifts();
+  const double speed = analyse_timing(c).typical_speed;
+  auto name = [&](std::size_t i) {
+    return i < entries.size()
+               ? fmt::format("particle {} ({}, line {})", i, entries[i].path(), entries[i].line())
+               : fmt::format("atom {} of the dump", i - entries.size() + 1);
+  };
+  // The speed the overlap's energy gives the pair, and whether it is refused.
+  auto too_fast = [&](std::size_t i, double launch) {
+    return i < entries.size() || launch > speed;
+  };
+  auto refuse = [&](std::size_t i, const std::string& message) {
+    if (i < entries.size()) entries[i].fail("position", message);
+    throw core::InputError(dump_key, dump_line, fmt::format("{}: {}", dump_key, message));
+  };
   for (std::size_t i = 0; i < store.size(); ++i) {
     for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
       const std::uint32_t j = list.second[k];
-      entries[j].fail(
-          "position",
-          fmt::format("particle {} overlaps particle {} ({}, line {}): centres {:.6g} m "
-                      "apart, radii add to {:.6g} m",
-                      j, i, entries[i].path(), entries[i].line(),
-                      core::norm(store.x[j] - store.x[i]), store.radius[i] + store.radius[j]));
+      const Vec3 shift = c.settings.box.any() ? shifts[list.image[k]] : Vec3{};
+      const double gap = core::norm(store.x[j] + shift - store.x[i]);
+      const double overlap = store.radius[i] + store.radius[j] - gap;
+      if (!(overlap > 0.0)) continue;
+      const double mi = store.is_fixed(i) ? 0.0 : store.mass[i];
+      const double mj = store.is_fixed(j) ? 0.0 : store.mass[j];
+      const double m_eff = mi > 0.0 && mj > 0.0 ? mi * mj / (mi + mj) : std::max(mi, mj);
+      const double r_eff = store.radius[i] * store.radius[j] / (store.radius[i] + store.radius[j]);
+      if (m_eff <= 0.0) continue;  // two glued beads never move
+      const double energy = contact::overlap_energy(c.table, store.material[i], store.material[j],
+                                                    m_eff, r_eff, overlap);
+      const double launch = std::sqrt(2.0 * energy / m_eff);
+      if (!too_fast(std::max<std::size_t>(i, j), launch)) continue;
+      refuse(
+          std::max<std::size_t>(i, j),
+          fmt::format("{} overlaps {}{} by {:.4g} m ({:.3g} % of the smaller diameter; centres "
+                      "{:.6g} m apart, radii add to {:.6g} m){}",
+                      name(std::max<std::size_t>(i, j)), name(std::min<std::size_t>(i, j)),
+                      c.settings.box.any() && list.image[k] != neighbor::kNoShift
+                          ? " through the periodic boundary"
+                          : "",
+                      overlap, 100.0 * overlap / (2.0 * std::min(store.radius[i], store.radius[j])),
+                      gap, store.radius[i] + store.radius[j],
+                      i < entries.size() && j < entries.size()
+                          ? ""
+                          : fmt::format(": its elastic energy would part them at {:.3g} m/s, "
+                                        "beyond the {:.3g} m/s the time step is checked for",
+                                        launch, speed)));
     }
   }
   for (std::size_t i = 0; i < store.size(); ++i) {
+    if (store.is_fixed(i)) continue;
     for (const geometry::Wall& w : c.walls) {
       const double d = geometry::nearest_at(w, store.x[i], 0.0).distance;
-      if (d < store.radius[i])
-        entries[i].fail("position",
-                        fmt::format("particle {} overlaps wall '{}' (centre {:.6g} m from it, "
-                                    "radius {:.6g} m)",
-                                    i, w.name, d, store.radius[i]));
+      if (!(d < store.radius[i])) continue;
+      const double overlap = store.radius[i] - d;
+      const double launch =
+          std::sqrt(2.0 *
+                    contact::overlap_energy(c.table, store.material[i], w.material, store.mass[i],
+                                            store.radius[i], overlap) /
+                    store.mass[i]);
+      if (!too_fast(i, launch)) continue;
+      refuse(i, fmt::format("{} overlaps wall '{}' (centre {:.6g} m from it, radius {:.6g} m){}",
+                            name(i), w.name, d, store.radius[i],
+                            i < entries.size()
+                                ? ""
+                                : fmt::format(": its elastic energy would push it off at {:.3g} "
+                                              "m/s, beyond the {:.3g} m/s the time step is "
+                                              "checked for",
+                                              launch, speed)));
+    }
+  }
+}
+
+// Sizes that look like millimetres read as metres.
+void add_unit_warnings(Case& c) {
+  for (const state::Species& sp : c.species) {
+    if (sp.diameter > 0.1)
+      c.warnings.push_back(fmt::format(
+          "a bead {:.4g} m across ({} species): Talus takes SI units, so this is {:.4g} mm; did "
+          "you mean mm?",
+          sp.diameter, state::species_label(sp, c.table.materials()[sp.material].name),
+          1e3 * sp.diameter));
+  }
+  const bool domain = !(c.settings.domain_lo == c.settings.domain_hi);
+  for (int a = 0; domain && a < 3; ++a) {
+    const double size = c.settings.domain_hi[a] - c.settings.domain_lo[a];
+    if (size > 1000.0) {
+      c.warnings.push_back(fmt::format(
+          "the domain is {:.4g} m along {}, over 1 km: Talus takes SI units; did you mean mm?",
+          size, "xyz"[a]));
+      break;
     }
   }
 }
@@ -422,6 +500,9 @@ void check_pairs_defined(io::TableReader& root, const Case& c) {
   const std::vector<state::Material>& materials = c.table.materials();
   std::vector<char> used(materials.size(), 0);
   for (const auto& p : c.particles) used[p.material] = 1;
+  for (const auto& in : c.inserts) {
+    for (const auto& s : in.species) used[s.material] = 1;
+  }
   for (std::size_t a = 0; a < materials.size(); ++a) {
     if (!used[a]) continue;
     for (std::size_t b = 0; b < materials.size(); ++b) {
@@ -526,21 +607,32 @@ geometry::TriangleMesh read_mesh(io::TableReader& r, Case& c) {
   }
 }
 
-// Without simulation.domain, a box around the initial particles with a margin of 1 m or twice
-// their largest extent on every side, whichever is more: wide enough for any flow the case
-// sets up, narrow enough to stop a particle flung off before its numbers overflow. With one,
-// every initial particle must lie inside.
+// Without simulation.domain, a box around the initial particles and the insertion regions with
+// a margin of 1 m or twice their largest extent on every side, whichever is more: wide enough
+// for any flow the case sets up, narrow enough to stop a particle flung off before its numbers
+// overflow. With one, every initial particle and insertion region must lie inside.
 void check_domain(Case& c, std::optional<io::TableReader>& domain,
                   const std::vector<io::TableReader>& entries) {
-  if (c.particles.empty()) return;
+  // What must be inside: each point, with who it is.
+  std::vector<std::pair<Vec3, std::string>> points;
+  for (std::size_t i = 0; i < c.particles.size(); ++i)
+    points.emplace_back(c.particles[i].position, "");
+  for (const insert::InsertSpec& in : c.inserts) {
+    points.emplace_back(in.region.lo, in.key + ".region");
+    points.emplace_back(in.region.hi, in.key + ".region");
+  }
+  if (points.empty()) return;
   if (domain) {
-    for (std::size_t i = 0; i < c.particles.size(); ++i) {
-      const Vec3 x = c.particles[i].position;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Vec3 x = points[i].first;
       for (int a = 0; a < 3; ++a) {
         if (c.settings.box.periodic[a]) continue;
         if (x[a] < c.settings.domain_lo[a] || x[a] > c.settings.domain_hi[a]) {
           const std::string what =
-              fmt::format("particle {} at ({}, {}, {}) m is outside it", i, x.x, x.y, x.z);
+              points[i].second.empty()
+                  ? fmt::format("particle {} at ({}, {}, {}) m is outside it", i, x.x, x.y, x.z)
+                  : fmt::format("{} reaches ({}, {}, {}) m, outside it", points[i].second, x.x, x.y,
+                                x.z);
           if (i < entries.size()) entries[i].fail("position", "outside simulation.domain: " + what);
           domain->fail("lo", what);
         }
@@ -548,11 +640,11 @@ void check_domain(Case& c, std::optional<io::TableReader>& domain,
     }
     return;
   }
-  Vec3 lo = c.particles[0].position, hi = lo;
-  for (const auto& p : c.particles) {
+  Vec3 lo = points[0].first, hi = lo;
+  for (const auto& [x, who] : points) {
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], p.position[a]);
-      hi[a] = std::max(hi[a], p.position[a]);
+      lo[a] = std::min(lo[a], x[a]);
+      hi[a] = std::max(hi[a], x[a]);
     }
   }
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
@@ -587,7 +679,11 @@ Case parse_case(std::string_view text, const std::string& name,
   double d_max = 0.0;
   std::vector<io::TableReader> particle_entries = read_particles(root, materials, c, d_max);
   if (auto per = sim->table("periodic")) read_periodic(*per, c.settings.box);
-  if (auto init = root.table("initial_state")) read_initial_state(*init, c, materials, d_max);
+  int dump_line = 0;
+  if (auto init = root.table("initial_state")) {
+    dump_line = init->line_of("file");
+    read_initial_state(*init, c, materials, d_max);
+  }
   for (io::TableReader& e : root.tables("walls")) c.walls.push_back(read_wall(e, materials, c));
   if (chute) {
     if (!c.walls.empty()) root.fail("walls", "a chute case builds its own walls from [chute]");
@@ -595,6 +691,9 @@ Case parse_case(std::string_view text, const std::string& name,
     for (const state::Species& sp : c.species) d_max = std::max(d_max, sp.diameter);
   }
   if (c.walls.size() > 0xffff) root.fail("walls", "at most 65535 walls");
+  read_inserts(root, c, materials);
+  for (const insert::InsertSpec& in : c.inserts) d_max = std::max(d_max, in.largest_diameter());
+  read_outlets(root, c);
 
   check_pairs_defined(root, c);
   read_neighbor_settings(*sim, d_max, c);
@@ -604,12 +703,14 @@ Case parse_case(std::string_view text, const std::string& name,
 
   if (auto out = root.table("output")) read_outputs(*out, c);
   read_fields(root, c);
+  read_sensors(root, c);
   add_default_outputs(c);
   if (auto ck = root.table("checkpoint")) read_checkpoint(*ck, c.checkpoint);
   root.finish();
 
-  check_particles(c, particle_entries);
   if (!chute) check_domain(c, domain, particle_entries);
+  check_particles(c, particle_entries, "initial_state.file", dump_line);
+  add_unit_warnings(c);
   check_time_step(c, *sim);
   add_warnings(c);
   return c;
@@ -624,16 +725,18 @@ TimingReport analyse_timing(const Case& c) {
   r.typical_speed = 1.0;
   for (const auto& p : c.particles)
     r.typical_speed = std::max(r.typical_speed, core::norm(p.velocity));
+  for (const auto& in : c.inserts)
+    r.typical_speed = std::max(r.typical_speed, core::norm(in.velocity));
   for (const auto& w : c.walls)
     r.typical_speed = std::max(r.typical_speed, geometry::fastest_speed(w));
   const auto& mats = c.table.materials();
   for (const state::Species& sp : c.species) {
     SpeciesTiming s;
     const state::Material& m = mats[sp.material];
-    const double radius = 0.5 * sp.diameter;
+    const double radius = 0.5 * sp.smallest();
     s.material = m.name;
     s.label = state::species_label(sp, m.name);
-    s.diameter = sp.diameter;
+    s.diameter = sp.smallest();
     s.count = static_cast<std::size_t>(
         std::count_if(c.particles.begin(), c.particles.end(),
                       [&](const auto& p) { return &c.species[p.species] == &sp; }));

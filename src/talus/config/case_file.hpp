@@ -15,6 +15,8 @@
 #include "talus/engine/checkpoints.hpp"
 #include "talus/engine/simulation.hpp"
 #include "talus/geometry/wall.hpp"
+#include "talus/insert/insertion.hpp"
+#include "talus/insert/outlet.hpp"
 #include "talus/state/particle_store.hpp"
 #include "talus/state/species.hpp"
 
@@ -28,7 +30,9 @@ struct Case {
   std::vector<state::Species> species;
   std::vector<state::ParticleInit> particles;
   std::vector<geometry::Wall> walls;
-  std::optional<chute::ChuteCase> chute;  // a chute case: [chute] and the tables around it
+  std::optional<chute::ChuteCase> chute;    // a chute case: [chute] and the tables around it
+  std::vector<insert::InsertSpec> inserts;  // [[insert]], in order
+  std::vector<insert::OutletSpec> outlets;  // [[outlets]], in order
   std::vector<Output> outputs;  // [output.NAME] tables, in the order of config/outputs.cpp
   engine::CheckpointSpec checkpoint;
   toml::table resolved;  // the case as run: overrides applied, defaults filled in
@@ -57,8 +61,8 @@ struct SpeciesTiming {
 };
 
 struct TimingReport {
-  // m/s: the largest of 1 m/s, the fastest initial particle and the fastest moving wall
-  // surface (geometry::fastest_speed). Impacts (normal approach speeds) in a chute flow are
+  // m/s: the largest of 1 m/s, the fastest initial or inserted particle and the fastest moving
+  // wall surface (geometry::fastest_speed). Impacts (normal approach speeds) in a chute flow are
   // far slower than its down-slope speed, so 1 m/s covers them.
   double typical_speed = 0.0;
   std::vector<SpeciesTiming> species;

@@ -21,4 +21,10 @@ geometry::TriangleMesh read_mesh(io::TableReader& r, Case& c);
 std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t material,
                             double diameter, bool fixed = false);
 
+// [[insert]] into c.inserts (their species into c.species); [[outlets]] into c.outlets;
+// [[sensors]] into c.outputs (after every species is known: they count per species).
+void read_inserts(io::TableReader& root, Case& c, const std::vector<state::Material>& materials);
+void read_outlets(io::TableReader& root, Case& c);
+void read_sensors(io::TableReader& root, Case& c);
+
 }  // namespace talus::config

@@ -56,4 +56,27 @@ double rest_overlap(const PairTable& table, std::size_t a, std::size_t b, double
   });
 }
 
+double overlap_energy(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
+                      double r_eff, double overlap) {
+  return with_model(table(a, b).index(), [&](auto model) {
+    using M = decltype(model);
+    const typename M::Params& c = table.params<M>(a, b);
+    auto normal_force = [&](double d) {
+      Kinematics k;
+      k.overlap = d;
+      k.normal = {0.0, 0.0, 1.0};
+      k.r_eff = r_eff;
+      k.m_eff = m_eff;
+      Vec3 xi;
+      return M::force(c, k, 1.0, xi).normal_force;
+    };
+    // Simpson's rule; the force is smooth in the overlap (Hertz: a 3/2 power, linear: exact).
+    constexpr int kIntervals = 64;
+    const double h = overlap / kIntervals;
+    double sum = normal_force(0.0) + normal_force(overlap);
+    for (int k = 1; k < kIntervals; ++k) sum += (k % 2 ? 4.0 : 2.0) * normal_force(k * h);
+    return sum * h / 3.0;
+  });
+}
+
 }  // namespace talus::contact

@@ -52,4 +52,9 @@ double contact_time(const PairTable& table, std::size_t a, std::size_t b, double
 double rest_overlap(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
                     double r_eff, double load);
 
+// The elastic energy a pair of this table holds at rest at `overlap` (J): the work of its
+// model's normal force at zero approach speed, from touching to that overlap.
+double overlap_energy(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
+                      double r_eff, double overlap);
+
 }  // namespace talus::contact

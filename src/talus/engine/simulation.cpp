@@ -263,7 +263,8 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
         throw core::SimulationError(fmt::format(
             "t = {:.9g} s: particle {} left the domain at {} ({} outside [{:.6g}, {:.6g}] m, "
             "simulation.domain), velocity ({:.3g}, {:.3g}, {:.3g}) m/s: it passed through a "
-            "wall or was flung off",
+            "wall or was flung off (beads meant to leave need an [[outlets]] entry, which "
+            "takes them out and records them)",
             t, p.id[i], where(p.x[i]), "xyz"[a], lo[a], hi[a], p.v[i].x, p.v[i].y, p.v[i].z));
     }
   }

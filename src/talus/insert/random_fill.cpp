@@ -9,8 +9,6 @@
 
 namespace talus::insert {
 
-namespace {
-
 // A dense grid over the region's box holding the spheres placed so far (and the existing
 // ones that reach into the box), for O(1) overlap checks.
 class OccupancyGrid {
@@ -60,7 +58,33 @@ class OccupancyGrid {
   std::vector<Item> items_;
 };
 
-}  // namespace
+Placer::Placer(const Region& region, const state::ParticleStore& existing, double r_max)
+    : region_(region) {
+  for (std::size_t i = 0; i < existing.size(); ++i) r_max = std::max(r_max, existing.radius[i]);
+  grid_ = std::make_unique<OccupancyGrid>(region.lo, region.hi, 2.0 * r_max);
+  for (std::size_t i = 0; i < existing.size(); ++i) {
+    bool near = true;
+    for (int a = 0; a < 3; ++a)
+      near = near && existing.x[i][a] > region.lo[a] - 2.0 * r_max &&
+             existing.x[i][a] < region.hi[a] + 2.0 * r_max;
+    if (near) grid_->add(existing.x[i], existing.radius[i]);
+  }
+}
+
+Placer::~Placer() = default;
+
+bool Placer::place(double r, core::Rng& rng, int max_tries, core::Vec3& at) {
+  for (int attempt = 0; attempt < max_tries; ++attempt) {
+    const core::Vec3 x{rng.uniform(region_.lo.x, region_.hi.x),
+                       rng.uniform(region_.lo.y, region_.hi.y),
+                       rng.uniform(region_.lo.z, region_.hi.z)};
+    if (!region_.contains(x, r) || !grid_->free(x, r)) continue;
+    grid_->add(x, r);
+    at = x;
+    return true;
+  }
+  return false;
+}
 
 std::vector<state::ParticleInit> random_fill(const std::vector<MixSpecies>& mix,
                                              const std::vector<std::size_t>& counts,
@@ -73,44 +97,24 @@ std::vector<state::ParticleInit> random_fill(const std::vector<MixSpecies>& mix,
     order.insert(order.end(), counts[k], k);
     r_max = std::max(r_max, 0.5 * mix[k].diameter);
   }
-  for (std::size_t i = 0; i < existing.size(); ++i) r_max = std::max(r_max, existing.radius[i]);
   // Fisher-Yates with our own generator, so the order is the same on every platform.
   for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
 
-  OccupancyGrid grid(region.lo, region.hi, 2.0 * r_max);
-  for (std::size_t i = 0; i < existing.size(); ++i) {
-    bool near = true;
-    for (int a = 0; a < 3; ++a)
-      near = near && existing.x[i][a] > region.lo[a] - 2.0 * r_max &&
-             existing.x[i][a] < region.hi[a] + 2.0 * r_max;
-    if (near) grid.add(existing.x[i], existing.radius[i]);
-  }
-
+  Placer placer(region, existing, r_max);
   std::vector<state::ParticleInit> out;
   out.reserve(order.size());
   for (std::size_t k : order) {
     if ((out.size() & 0xfff) == 0) core::stop_if_requested("placing the fill");
-    const double r = 0.5 * mix[k].diameter;
-    bool placed = false;
-    for (int attempt = 0; attempt < max_tries && !placed; ++attempt) {
-      const core::Vec3 x{rng.uniform(region.lo.x, region.hi.x),
-                         rng.uniform(region.lo.y, region.hi.y),
-                         rng.uniform(region.lo.z, region.hi.z)};
-      if (!region.contains(x, r) || !grid.free(x, r)) continue;
-      grid.add(x, r);
-      state::ParticleInit p;
-      p.species = mix[k].species;
-      p.material = mix[k].material;
-      p.radius = r;
-      p.position = x;
-      out.push_back(p);
-      placed = true;
-    }
-    if (!placed)
+    state::ParticleInit p;
+    p.species = mix[k].species;
+    p.material = mix[k].material;
+    p.radius = 0.5 * mix[k].diameter;
+    if (!placer.place(p.radius, rng, max_tries, p.position))
       throw FillError(
           fmt::format("no free place for particle {} of {} after {} tries: the region "
                       "is too full for a random fill",
                       out.size() + 1, order.size(), max_tries));
+    out.push_back(p);
   }
   return out;
 }

@@ -3,6 +3,7 @@
 // composition in a region, clear of the particles already there.
 
 #include <functional>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <vector>
@@ -22,6 +23,26 @@ struct Region {
 class FillError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+class OccupancyGrid;
+
+// Places spheres one by one at random positions in a region, clear of each other and of the
+// particles there before: a grid over the region's box holds them for O(1) overlap tests.
+// Build one per batch of insertions; r_max is the largest radius it will be asked to place.
+class Placer {
+ public:
+  Placer(const Region& region, const state::ParticleStore& existing, double r_max);
+  ~Placer();
+  Placer(const Placer&) = delete;
+  Placer& operator=(const Placer&) = delete;
+  // A free place for a sphere of radius r, found in at most max_tries random draws, and taken;
+  // false when none was found.
+  bool place(double r, core::Rng& rng, int max_tries, core::Vec3& at);
+
+ private:
+  const Region& region_;
+  std::unique_ptr<OccupancyGrid> grid_;
 };
 
 // Places counts[k] spheres of mix[k] in a random order (so the species are mixed) at random

@@ -12,6 +12,7 @@
 #include "talus/core/constants.hpp"
 #include "talus/core/error.hpp"
 #include "talus/core/memory.hpp"
+#include "talus/run/bead_flow.hpp"
 #include "talus/run/run_case.hpp"
 
 namespace talus::run {
@@ -192,10 +193,7 @@ std::string check_report(const config::Case& c) {
   if (!t.species.empty()) out += species_table(c, t, chute ? &chute->placed : nullptr);
   if (chute) out += chute->text;
 
-  const double particles = chute ? chute->particles : static_cast<double>(c.particles.size());
-  out += fmt::format("\nmemory: about {:.3g} MB for {:.0f} particles ({:.3g} GB available)\n",
-                     core::estimated_memory(particles) / 1e6, particles,
-                     core::available_memory() / 1e9);
+  double particles = chute ? chute->particles : static_cast<double>(c.particles.size());
   // The cost: timed on the case's own start where it has particles (the fill as placed), the
   // flow counted as if every particle stayed to the end; settling is not counted.
   std::optional<double> speed;
@@ -206,9 +204,20 @@ std::string check_report(const config::Case& c) {
     speed = dense_bed_speed(c, mix.front().diameter, mix.front().material, failure);
     how = "timed on a dense bed of its beads; a dilute flow steps faster";
   } else {
+    // The insertions at the start placed as the run will (one that does not fit is refused
+    // here as by the run).
     engine::Simulation sim = build_simulation(c);
+    BeadFlow flow(c);
+    flow.start(sim);
+    if (!c.inserts.empty())
+      out += fmt::format("inserted at the start: {} beads ({} [[insert]] entries), {} outlets\n",
+                         flow.inserted(), c.inserts.size(), c.outlets.size());
+    particles = static_cast<double>(sim.particles().size());
     speed = measured_speed(sim, 300, failure);
   }
+  out += fmt::format("\nmemory: about {:.3g} MB for {:.0f} particles ({:.3g} GB available)\n",
+                     core::estimated_memory(particles) / 1e6, particles,
+                     core::available_memory() / 1e9);
   const double rate = speed.value_or(kEstimateParticleStepsPerSecond);
   const double ps = steps * particles;
   out += fmt::format(

@@ -19,11 +19,11 @@ namespace {
 
 // What the writers of run/, chute/ and output/ and the figure script (tools/plot_chute.py)
 // write into a run's folder.
-constexpr std::array<std::string_view, 18> kNames = {
+constexpr std::array<std::string_view, 19> kNames = {
     "summary.json",    "summary.toml", "trajectory.csv", "particles.pvd",   "vtk",
     "checkpoint",      "bins.csv",     "exit.csv",       "discharge.csv",   "chute.vtp",
     "bins.png",        "monitors.png", "discharge.png",  "segregation.csv", "energy.csv",
-    "segregation.png", "walls.pvd",    "walls.csv"};
+    "segregation.png", "walls.pvd",    "walls.csv",      "sensors.csv"};
 
 // Whether n is head + middle + tail, the middle of characters `allowed` accepts.
 bool has_form(std::string_view n, std::string_view head, std::string_view tail,
@@ -37,9 +37,10 @@ bool has_form(std::string_view n, std::string_view head, std::string_view tail,
 
 int is_name_char(int c) { return std::isalnum(c) || c == '_' || c == '-'; }
 
-// monitor_<k>.csv, and fields_<name>.csv and .png ([[fields]] names).
+// monitor_<k>.csv, outlet_<k>.csv, and fields_<name>.csv and .png ([[fields]] names).
 bool is_per_output_file(std::string_view n) {
   return has_form(n, "monitor_", ".csv", [](int c) { return std::isdigit(c); }) ||
+         has_form(n, "outlet_", ".csv", [](int c) { return std::isdigit(c); }) ||
          has_form(n, "fields_", ".csv", is_name_char) ||
          has_form(n, "fields_", ".png", is_name_char);
 }

@@ -15,6 +15,7 @@
 #include "talus/io/checkpoint_file.hpp"
 #include "talus/io/folder_lock.hpp"
 #include "talus/output/progress.hpp"
+#include "talus/run/bead_flow.hpp"
 #include "talus/run/checkpointer.hpp"
 #include "talus/run/figures.hpp"
 #include "talus/run/summary.hpp"
@@ -143,21 +144,24 @@ CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int 
   return out;
 }
 
-// The state of a plain run for a checkpoint: the simulation, the writers and the run so far.
-void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim,
+// The state of a plain run for a checkpoint: the simulation, the insertions and outlets, the
+// writers and the run so far.
+void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim, const BeadFlow& flow,
                 std::span<engine::Observer* const> view, const engine::RunResult& so_far) {
   a.section("plain-run");
   a.put(so_far);
   sim.save(a);
+  flow.save(a);
   engine::save_observers(a, {view.begin(), view.end()});
 }
 
-engine::RunResult restore_plain(std::string_view state, engine::Simulation& sim,
+engine::RunResult restore_plain(std::string_view state, engine::Simulation& sim, BeadFlow& flow,
                                 std::span<engine::Observer* const> view) {
   core::ArchiveReader a(state);
   a.expect_section("plain-run");
   const auto before = a.get<engine::RunResult>();
   sim.restore(a);
+  flow.restore(a);
   engine::restore_observers(a, view);
   if (!a.at_end()) throw core::ArchiveError("trailing data after the run's state");
   return before;
@@ -199,6 +203,7 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
 
   struct Plain {
     engine::Simulation sim;
+    BeadFlow flow;
     std::vector<std::unique_ptr<engine::Observer>> owned;
     std::vector<engine::Observer*> view;  // the writers, which checkpoints keep by name
     engine::RunResult before;
@@ -208,7 +213,7 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
   };
   auto start = [&](const io::Checkpoint* ck) {
     auto p = std::make_unique<Plain>(
-        Plain{build_simulation(c), writers(c, options, ck), {}, {}, {}, {}, {}});
+        Plain{build_simulation(c), BeadFlow(c), writers(c, options, ck), {}, {}, {}, {}, {}});
     for (auto& o : p->owned) p->view.push_back(o.get());
     p->observers = p->view;
     if (options.progress) {
@@ -216,8 +221,10 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
       p->observers.push_back(p->progress.get());
     }
     if (ck) {
-      p->before = restore_plain(ck->state, p->sim, p->view);
+      p->before = restore_plain(ck->state, p->sim, p->flow, p->view);
       p->from = ck->file.string();
+    } else {
+      p->flow.start(p->sim);
     }
     return p;
   };
@@ -228,11 +235,12 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
   checkpoint.set_save([&](core::ArchiveWriter& a, const engine::RunResult& so_far) {
     engine::RunResult all = p->before;
     all += so_far;
-    save_plain(a, sim, p->view, all);
+    save_plain(a, sim, p->flow, p->view, all);
     return sim.step_count();
   });
   CaseResult r;
-  r.run = engine::run_until(sim, c.end_time, engine::Loop{{}, p->observers, {}, true, &checkpoint});
+  r.run = engine::run_until(sim, c.end_time,
+                            engine::Loop{p->flow.updaters, p->observers, {}, true, &checkpoint});
   r.run += p->before;
   r.resumed_from = p->from;
   run::RunFacts f;
@@ -246,6 +254,12 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
   f.neighbor_builds = sim.neighbor_builds();
   f.phase_times = sim.phase_times();
   r.summary = run::make_summary(c, f);
+  if (auto* count = r.summary["particle_count"].as_table()) {
+    count->insert_or_assign("inserted", static_cast<std::int64_t>(p->flow.inserted()));
+    count->insert_or_assign("taken_out", static_cast<std::int64_t>(p->flow.taken_out()));
+  }
+  add_bead_flow(r.summary, c, p->flow);
+  write_outlet_files(options.out_dir, c, p->flow);
   add_writer_summaries(r.summary, p->view);
   r.interrupted = r.run.interrupted;
   if (!r.resumed_from.empty()) r.summary.insert_or_assign("resumed_from", r.resumed_from);

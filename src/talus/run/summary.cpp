@@ -8,6 +8,7 @@
 #include "talus/core/version.hpp"
 #include "talus/measure/segregation.hpp"
 #include "talus/output/segregation_writer.hpp"
+#include "talus/output/sensor_writer.hpp"
 #include "talus/output/wall_load_writer.hpp"
 
 namespace talus::run {
@@ -22,6 +23,28 @@ std::int64_t peak_memory_kb() {
 
 void add_writer_summaries(toml::table& summary, std::span<engine::Observer* const> writers) {
   for (const engine::Observer* o : writers) {
+    if (const auto* sensors = dynamic_cast<const output::SensorWriter*>(o)) {
+      toml::array list;
+      const std::size_t n = sensors->labels().size();
+      for (std::size_t s = 0; s < sensors->sensors().size(); ++s) {
+        toml::table mass, count;
+        double total = 0.0;
+        for (std::size_t k = 0; k < n; ++k) {
+          mass.insert(sensors->labels()[k], sensors->mass()[s * n + k]);
+          count.insert(sensors->labels()[k], sensors->count()[s * n + k]);
+          total += sensors->mass()[s * n + k];
+        }
+        const double span = sensors->last()[s] - sensors->first()[s];
+        list.push_back(toml::table{{"name", sensors->sensors()[s].name},
+                                   {"net_mass", mass},
+                                   {"net_count", count},
+                                   {"first_crossing", sensors->first()[s]},
+                                   {"last_crossing", sensors->last()[s]},
+                                   {"mean_rate", span > 0.0 ? total / span : 0.0}});
+      }
+      summary.insert_or_assign("sensors", list);
+      continue;
+    }
     if (const auto* loads = dynamic_cast<const output::WallLoadWriter*>(o)) {
       if (loads->rows().empty()) continue;
       auto vec = [](const core::Vec3& v) { return toml::array{v.x, v.y, v.z}; };

@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""A silo's discharge rate against Beverloo's law, from a run's folder (examples/silo.toml).
+
+    tools/silo_report.py RUN_FOLDER [--orifice 0.024] [--json] [--no-figure]
+
+Beverloo, Leniger & van de Velde (1961): W = C rho_b sqrt(g) (D - k d)^2.5 for an orifice of
+diameter D and beads of diameter d, with C 0.55 to 0.65 and k 1.3 to 1.6 (Nedderman's review,
+"Statics and kinematics of granular materials", 1992, gives the same ranges). Here:
+  - W: the outlet's steady rate from summary.json (the slope of the cumulative mass between
+    20 % and 80 % of what came out);
+  - rho_b: the bed's bulk density as the gate opens (the case's `remove_at` of the wall named
+    "gate"): the solid volume of the beads centred in a measuring cylinder, two diameters in
+    from the silo's wall and floor and two below the height under which 90 % of the beads lie,
+    over its volume, times the beads' density;
+  - d: the beads' diameter, from the snapshot.
+Prints the band and the C that the measured rate gives for k = 1.5; with --json one line of
+JSON for the test suite. Draws RUN_FOLDER/silo.png (cumulative mass out against time, with
+the fitted line and the band) when matplotlib is there.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+
+G = 9.81
+
+
+def snapshot_at(folder, time):
+    """The last snapshot at or before `time` (s)."""
+    best = None
+    for ds in ET.parse(os.path.join(folder, "particles.pvd")).getroot().iter("DataSet"):
+        t = float(ds.get("timestep"))
+        if t <= time + 1e-9:
+            best = (t, os.path.join(folder, ds.get("file")))
+    if best is None:
+        sys.exit(f"{folder}: no snapshot at or before t = {time} s")
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(best[1])
+    r.Update()
+    out = r.GetOutput()
+    x = vtk_to_numpy(out.GetPoints().GetData())
+    radius = vtk_to_numpy(out.GetPointData().GetArray("radius"))
+    return best[0], x, radius
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("folder")
+    ap.add_argument("--orifice", type=float, default=0.024, help="orifice diameter D, m")
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--no-figure", action="store_true")
+    a = ap.parse_args()
+    with open(os.path.join(a.folder, "summary.json")) as f:
+        summary = json.load(f)
+    case = summary["case"]
+    walls = case.get("walls", [])
+    silo = next(w for w in walls if w.get("type") == "cylinder")
+    gate = next((w for w in walls if w.get("name") == "gate"), {})
+    opens = float(gate.get("remove_at", 0.0))
+    density = float(case["materials"][0]["density"])
+    outlet = summary["outlets"][0]
+
+    t0, x, radius = snapshot_at(a.folder, opens)
+    d = 2.0 * float(np.median(radius))
+    R = float(silo["radius"])
+    # The measuring cylinder, clear of the wall, the floor and the free surface.
+    z90 = float(np.percentile(x[:, 2], 90))
+    r_in, z_lo, z_hi = R - 2 * d, 2 * d, z90 - 2 * d
+    rr = np.hypot(x[:, 0], x[:, 1])
+    inside = (rr < r_in) & (x[:, 2] > z_lo) & (x[:, 2] < z_hi)
+    solid = float(np.sum(4.0 / 3.0 * math.pi * radius[inside] ** 3))
+    phi = solid / (math.pi * r_in**2 * (z_hi - z_lo))
+    rho_b = phi * density
+
+    D = a.orifice
+    W = float(outlet["steady_rate"])
+    unit = rho_b * math.sqrt(G)
+    low = 0.55 * unit * (D - 1.6 * d) ** 2.5
+    high = 0.65 * unit * (D - 1.3 * d) ** 2.5
+    C = W / (unit * (D - 1.5 * d) ** 2.5)
+    out = {"rate": W, "beverloo_low": low, "beverloo_high": high, "C_at_k_1.5": C,
+           "packing_fraction": phi, "bulk_density": rho_b, "bed_height": z90, "d": d, "D": D,
+           "snapshot_time": t0, "beads_out": outlet["count"], "mass_out": outlet["mass"]}
+    if a.json:
+        print(json.dumps(out))
+    else:
+        print(f"bed at t = {t0:.3g} s: packing fraction {phi:.3f}, bulk density {rho_b:.0f} "
+              f"kg/m^3, 90 % of the beads below {1e3 * z90:.1f} mm")
+        print(f"D = {1e3 * D:.1f} mm = {D / d:.2f} d, d = {1e3 * d:.2f} mm")
+        print(f"steady rate W = {W:.4g} kg/s ({outlet['count']} beads, {outlet['mass']:.4g} kg out)")
+        print(f"Beverloo band (C 0.55-0.65, k 1.3-1.6): {low:.4g} to {high:.4g} kg/s: "
+              f"{'inside' if low <= W <= high else 'OUTSIDE'}")
+        print(f"C for k = 1.5: {C:.3f}")
+    if a.no_figure:
+        return
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib missing: no silo.png", file=sys.stderr)
+        return
+    with open(os.path.join(a.folder, outlet["file"])) as f:
+        rows = list(csv.DictReader(f))
+    t = np.array([float(r["time"]) for r in rows])
+    m = np.cumsum([float(r["mass"]) for r in rows])
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(t, 1e3 * m, "k.", ms=2, label="outlet: cumulative mass")
+    mid = (m > 0.2 * m[-1]) & (m < 0.8 * m[-1])
+    if mid.any():
+        tm = t[mid].mean()
+        mm = m[mid].mean()
+        span = np.array([t[0], t[-1]])
+        ax.plot(span, 1e3 * (mm + W * (span - tm)), "C0-", label=f"steady rate {W * 1e3:.1f} g/s")
+        ax.fill_between(span, 1e3 * (mm + low * (span - tm)), 1e3 * (mm + high * (span - tm)),
+                        color="C1", alpha=0.3, label="Beverloo band")
+    ax.set_xlabel("time / s")
+    ax.set_ylabel("mass out / g")
+    ax.set_title(f"silo: D = {D / d:.1f} d, C = {C:.2f} at k = 1.5")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.folder, "silo.png"), dpi=120)
+    print(f"{os.path.join(a.folder, 'silo.png')}")
+
+
+if __name__ == "__main__":
+    main()

@@ -9,9 +9,12 @@ diameter D and beads of diameter d, with C 0.55 to 0.65 and k 1.3 to 1.6 (Nedder
   - W: the outlet's steady rate from summary.json (the slope of the cumulative mass between
     20 % and 80 % of what came out);
   - rho_b: the bed's bulk density as the gate opens (the case's `remove_at` of the wall named
-    "gate"): the solid volume of the beads centred in a measuring cylinder, two diameters in
-    from the silo's wall and floor and two below the height under which 90 % of the beads lie,
-    over its volume, times the beads' density;
+    "gate"), as an experimenter weighs a filled container: the beads' mass over the volume of
+    the silo up to the bed's free surface (its mean height: the highest bead top in each cell
+    of two diameters across the section, the cells within a diameter of the wall left out).
+    The packing fraction of the bed's core (the beads centred two diameters in from the wall
+    and the floor and below the surface) is printed beside it: the wall and the surface loosen
+    the bed as a whole by some 8 %;
   - d: the beads' diameter, from the snapshot.
 Prints the band and the C that the measured rate gives for k = 1.5; with --json one line of
 JSON for the test suite. Draws RUN_FOLDER/silo.png (cumulative mass out against time, with
@@ -71,14 +74,25 @@ def main():
     t0, x, radius = snapshot_at(a.folder, opens)
     d = 2.0 * float(np.median(radius))
     R = float(silo["radius"])
-    # The measuring cylinder, clear of the wall, the floor and the free surface.
-    z90 = float(np.percentile(x[:, 2], 90))
-    r_in, z_lo, z_hi = R - 2 * d, 2 * d, z90 - 2 * d
-    rr = np.hypot(x[:, 0], x[:, 1])
-    inside = (rr < r_in) & (x[:, 2] > z_lo) & (x[:, 2] < z_hi)
-    solid = float(np.sum(4.0 / 3.0 * math.pi * radius[inside] ** 3))
-    phi = solid / (math.pi * r_in**2 * (z_hi - z_lo))
+    # The free surface: the highest bead top in each cell of 2 d across, clear of the wall.
+    tops = []
+    cell = 2 * d
+    for i in np.arange(-R, R, cell):
+        for j in np.arange(-R, R, cell):
+            if math.hypot(i + cell / 2, j + cell / 2) > R - d:
+                continue
+            m = (x[:, 0] >= i) & (x[:, 0] < i + cell) & (x[:, 1] >= j) & (x[:, 1] < j + cell)
+            if m.any():
+                tops.append(float((x[m, 2] + radius[m]).max()))
+    H = float(np.mean(tops))
+    volumes = 4.0 / 3.0 * math.pi * radius**3
+    phi = float(np.sum(volumes)) / (math.pi * R**2 * H)
     rho_b = phi * density
+    # The core: clear of the wall, the floor and the surface.
+    rr = np.hypot(x[:, 0], x[:, 1])
+    r_in, z_lo, z_hi = R - 2 * d, 2 * d, H - 2 * d
+    inside = (rr < r_in) & (x[:, 2] > z_lo) & (x[:, 2] < z_hi)
+    phi_core = float(np.sum(volumes[inside])) / (math.pi * r_in**2 * (z_hi - z_lo))
 
     D = a.orifice
     W = float(outlet["steady_rate"])
@@ -87,13 +101,14 @@ def main():
     high = 0.65 * unit * (D - 1.3 * d) ** 2.5
     C = W / (unit * (D - 1.5 * d) ** 2.5)
     out = {"rate": W, "beverloo_low": low, "beverloo_high": high, "C_at_k_1.5": C,
-           "packing_fraction": phi, "bulk_density": rho_b, "bed_height": z90, "d": d, "D": D,
+           "packing_fraction": phi, "core_packing_fraction": phi_core, "bulk_density": rho_b,
+           "bed_height": H, "d": d, "D": D,
            "snapshot_time": t0, "beads_out": outlet["count"], "mass_out": outlet["mass"]}
     if a.json:
         print(json.dumps(out))
     else:
-        print(f"bed at t = {t0:.3g} s: packing fraction {phi:.3f}, bulk density {rho_b:.0f} "
-              f"kg/m^3, 90 % of the beads below {1e3 * z90:.1f} mm")
+        print(f"bed at t = {t0:.3g} s: {1e3 * H:.1f} mm deep, packing fraction {phi:.3f} "
+              f"(its core {phi_core:.3f}), bulk density {rho_b:.0f} kg/m^3")
         print(f"D = {1e3 * D:.1f} mm = {D / d:.2f} d, d = {1e3 * d:.2f} mm")
         print(f"steady rate W = {W:.4g} kg/s ({outlet['count']} beads, {outlet['mass']:.4g} kg out)")
         print(f"Beverloo band (C 0.55-0.65, k 1.3-1.6): {low:.4g} to {high:.4g} kg/s: "

@@ -63,7 +63,10 @@ CLI::App* add_run(CLI::App& app, Options& o) {
       "walls in walls.pvd, drawn at every snapshot while a wall moves; vtk/) when [output.vtk]\n"
       "is set. Walls may be STL meshes ([[walls]] type = \"mesh\", file = ...) and may move\n"
       "([walls.motion]: translate, rotate, oscillate); a chute may take its wall from a mesh\n"
-      "([chute] mesh = { file = ... }). A chute case ([chute]) also writes bins.csv, exit.csv,\n"
+      "([chute] mesh = { file = ... }). [[insert]] puts beads in (a count, mass, volume\n"
+      "fraction or rate, of single sizes or size distributions); [[outlets]] take them out and\n"
+      "write outlet_K.csv; [[sensors]] count the mass through planes (sensors.csv).\n"
+      "A chute case ([chute]) also writes bins.csv, exit.csv,\n"
       "discharge.csv, monitor_K.csv, chute.vtp and the figures bins.png, monitors.png and\n"
       "discharge.png, and prints the bin table and the segregation intensity S (a periodic\n"
       "chute, chute.periodic = true, has no exit: no bins, exit or discharge). A case of two\n"
@@ -96,7 +99,9 @@ CLI::App* add_check(CLI::App& app, Options& o) {
   cmd->footer(
       "Prints the Rayleigh time per species, dt / T_R, the contact time (Hertz's at a typical\n"
       "speed, or the linear spring's, the same at any speed) and the steps per contact, the\n"
-      "particle count and the estimated cost.");
+      "particle count (with the [[insert]] beads placed at the start: a region that cannot\n"
+      "hold them is refused here) and the estimated cost. An initial state whose beads overlap\n"
+      "(a dump's, by more than a state saved mid-run) is refused, naming both.");
   return cmd;
 }
 

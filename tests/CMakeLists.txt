@@ -100,12 +100,12 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_stl_chute.py ${TALUS_BIN}
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stl_chute)
   set_tests_properties(physics.stl_chute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
-  # A silo discharges at Beverloo's rate; a poured stream is accounted for and resumes bit for
-  # bit (three quarters of a minute).
-  add_test(NAME physics.silo_beverloo
+  # A silo and an STL hopper discharge at Beverloo's rate; a poured stream is accounted for and
+  # resumes bit for bit (a minute and a half).
+  add_test(NAME physics.silo_hopper_beverloo
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_silo.py ${TALUS_BIN}
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/silo)
-  set_tests_properties(physics.silo_beverloo PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  set_tests_properties(physics.silo_hopper_beverloo PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   foreach(check bagnold sieving)
     add_test(NAME physics.incline_${check}
       COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_incline.py ${TALUS_BIN}

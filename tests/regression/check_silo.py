@@ -9,7 +9,11 @@
    accounted for (initial + inserted = final + taken out), the outlet's file holds a record for
    each bead taken out, and the sensor at the orifice counts at least as many as the outlet
    took out (the rest are in flight between them).
-2. A stream poured at a rate (tests/data/pour.toml: two species, one a lognormal size
+2. A conical hopper from an STL file (tools/hopper_stl.py, the cone of half-angle 60 degrees
+   from the vertical, the same orifice, silo and beads) discharges at the silo's rate to within
+   10 %, inside the same band: Rose and Tanaka (1956) find a cone raises the rate only when
+   steeper than the stagnant zone's boundary, about 35 degrees from the horizontal.
+3. A stream poured at a rate (tests/data/pour.toml: two species, one a lognormal size
    distribution) puts in the mass due, each species to within half a bead; a sensor and an
    outlet below it count every bead; and a run taken to 0.15 s and then resumed to its end
    writes the same outlet_1.csv and sensors.csv, bit for bit, as a run never stopped.
@@ -42,11 +46,22 @@ def accounted(summary):
     return n
 
 
+# The test's silo and hopper: 60 mm across, 3,600 beads, 0.5 s of discharge.
+SMALL = ["simulation.end_time=0.9", "insert.0.count=3600", "insert.0.region.radius=0.028"]
+
+
+def report(source, out, *extra):
+    r = subprocess.run(["/usr/bin/python3", os.path.join(source, "tools", "silo_report.py"), out,
+                        "--json", "--no-figure", *extra], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    return json.loads(r.stdout)
+
+
 def silo(talus, source, work):
     out = os.path.join(work, "silo")
-    s = run(talus, os.path.join(source, "examples", "silo.toml"), out,
-            "simulation.end_time=0.9", "insert.0.count=3600", "walls.0.radius=0.03",
-            "insert.0.region.radius=0.028", "output.vtk.every=4000")
+    s = run(talus, os.path.join(source, "examples", "silo.toml"), out, *SMALL,
+            "walls.0.radius=0.03")
     n = accounted(s)
     assert n["inserted"] == 3600, n
     with open(os.path.join(out, "outlet_1.csv")) as f:
@@ -56,15 +71,28 @@ def silo(talus, source, work):
     assert all(float(r["time"]) > 0.4 for r in rows), "a bead came through the closed gate"
     sensor = s["sensors"][0]["net_count"]["glass_4mm"]
     assert n["taken_out"] <= sensor <= n["taken_out"] + 100, (sensor, n)
-    r = subprocess.run(["/usr/bin/python3", os.path.join(source, "tools", "silo_report.py"), out,
-                        "--json", "--no-figure"], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, (r.stdout, r.stderr)
-    rep = json.loads(r.stdout)
+    rep = report(source, out)
     print(f"silo: W = {rep['rate']:.4g} kg/s, Beverloo band {rep['beverloo_low']:.4g} to "
           f"{rep['beverloo_high']:.4g} kg/s, C = {rep['C_at_k_1.5']:.3f} at k = 1.5, packing "
           f"fraction {rep['packing_fraction']:.3f}")
     assert 0.55 < rep["packing_fraction"] < 0.64, rep
     assert rep["beverloo_low"] <= rep["rate"] <= rep["beverloo_high"], rep
+    return out
+
+
+def hopper(talus, source, work, silo_out):
+    stl = os.path.join(work, "hopper-60mm.stl")
+    subprocess.run(["/usr/bin/python3", os.path.join(source, "tools", "hopper_stl.py"), stl,
+                    "--radius", "0.03"], check=True, capture_output=True)
+    out = os.path.join(work, "hopper")
+    accounted(run(talus, os.path.join(source, "examples", "hopper.toml"), out, *SMALL,
+                  f"walls.0.file={json.dumps(stl)}"))
+    rep = report(source, out, "--bulk-from", silo_out)
+    ratio = rep["rate"] / rep["silo_rate"]
+    print(f"hopper: W = {rep['rate']:.4g} kg/s, {ratio:.3f} of the silo's; C = "
+          f"{rep['C_at_k_1.5']:.3f} at k = 1.5")
+    assert rep["beverloo_low"] <= rep["rate"] <= rep["beverloo_high"], rep
+    assert 0.9 < ratio < 1.1, rep
 
 
 def pour(talus, source, work):
@@ -101,7 +129,7 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     pour(talus, source, work)
-    silo(talus, source, work)
+    hopper(talus, source, work, silo(talus, source, work))
 
 
 if __name__ == "__main__":

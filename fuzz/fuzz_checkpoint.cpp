@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const talus::config::Case& c = fuzz_case();
   talus::engine::Simulation sim(c.table, c.walls, c.settings);
   talus::chute::ExitRemoval exit(fuzz_chute());
-  talus::chute::SectionMonitor monitor(fuzz_chute(), talus::chute::MonitorSpec{}, 2, 0, "monitor-0");
+  talus::chute::SectionMonitor monitor(fuzz_chute(), talus::chute::MonitorSpec{}, 2, talus::measure::SmallRule{}, "monitor-0");
   talus::output::VtkWriter vtk(std::filesystem::temp_directory_path() / "talus-fuzz-vtk", 1000);
   try {
     talus::core::ArchiveReader in(bytes);

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   talus::engine::Simulation sim(c.table, c.walls, c.settings);
   for (const auto& p : c.particles) sim.add_particle(p);
   talus::chute::ExitRemoval exit(talus_fuzz::fuzz_chute());
-  talus::chute::SectionMonitor monitor(talus_fuzz::fuzz_chute(), talus::chute::MonitorSpec{0.1, 0.02, 0.001}, 2, 0,
+  talus::chute::SectionMonitor monitor(talus_fuzz::fuzz_chute(), talus::chute::MonitorSpec{0.1, 0.02, 0.001}, 2, talus::measure::SmallRule{},
                                        "monitor-0");
   monitor.set_release_time(0.0);
   talus::output::VtkWriter vtk(std::filesystem::temp_directory_path() / "talus-fuzz-vtk", 1000);

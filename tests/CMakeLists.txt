@@ -106,6 +106,12 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_silo.py ${TALUS_BIN}
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/silo)
   set_tests_properties(physics.silo_hopper_beverloo PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # A chute filled and fed with a lognormal size distribution, phi below a cut size (a quarter
+  # of a minute).
+  add_test(NAME physics.psd_chute
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_psd_chute.py ${TALUS_BIN}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/psd_chute)
+  set_tests_properties(physics.psd_chute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   foreach(check bagnold sieving)
     add_test(NAME physics.incline_${check}
       COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_incline.py ${TALUS_BIN}

@@ -13,7 +13,8 @@ the circle, so the facets are inside it by at most R (1 - cos(pi / (2 around))).
 
 import argparse
 import math
-import struct
+
+from stl_write import write_binary_stl
 
 
 def main():
@@ -38,15 +39,8 @@ def main():
             p10, p11 = (x1, y0, z0), (x1, y1, z1)
             facets.append((p00, p10, p11))
             facets.append((p00, p11, p01))
-    with open(a.out, "wb") as f:
-        header = f"half pipe R = {r} m, L = {a.length} m, {len(facets)} facets".encode()
-        f.write(header.ljust(80, b" ")[:80])
-        f.write(struct.pack("<I", len(facets)))
-        for tri in facets:
-            f.write(struct.pack("<3f", 0.0, 0.0, 0.0))
-            for p in tri:
-                f.write(struct.pack("<3f", *p))
-            f.write(b"\0\0")
+    header = f"half pipe R = {r} m, L = {a.length} m, {len(facets)} facets"
+    write_binary_stl(a.out, header, facets)
     print(f"{a.out}: {len(facets)} facets")
 
 

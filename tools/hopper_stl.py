@@ -13,7 +13,8 @@ degrees, `height` the top of the cylinder; `around` segments round, the cylinder
 
 import argparse
 import math
-import struct
+
+from stl_write import write_binary_stl
 
 
 def main():
@@ -45,16 +46,9 @@ def main():
             p10, p11 = (r1 * c0, r1 * s0, z1), (r1 * c1, r1 * s1, z1)
             facets.append((p00, p01, p11))
             facets.append((p00, p11, p10))
-    with open(a.out, "wb") as f:
-        header = (f"conical hopper, orifice r = {a.orifice} m, half-angle {a.half_angle} deg, "
-                  f"r = {a.radius} m").encode()
-        f.write(header.ljust(80, b" ")[:80])
-        f.write(struct.pack("<I", len(facets)))
-        for tri in facets:
-            f.write(struct.pack("<3f", 0.0, 0.0, 0.0))
-            for p in tri:
-                f.write(struct.pack("<3f", *p))
-            f.write(b"\0\0")
+    header = (f"conical hopper, orifice r = {a.orifice} m, half-angle {a.half_angle} deg, "
+              f"r = {a.radius} m")
+    write_binary_stl(a.out, header, facets)
     print(f"{a.out}: {len(facets)} facets, the cone up to z = {cone_top:.4g} m")
 
 

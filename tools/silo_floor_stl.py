@@ -12,7 +12,8 @@ circle, so the polygonal orifice is smaller than the circle by a share of its ar
 
 import argparse
 import math
-import struct
+
+from stl_write import write_binary_stl
 
 
 def main():
@@ -33,15 +34,8 @@ def main():
         o0, o1 = (a.outer * c0, a.outer * s0, 0.0), (a.outer * c1, a.outer * s1, 0.0)
         facets.append((i0, o0, o1))
         facets.append((i0, o1, i1))
-    with open(a.out, "wb") as f:
-        header = f"silo floor, orifice r = {a.orifice} m, outer r = {a.outer} m".encode()
-        f.write(header.ljust(80, b" ")[:80])
-        f.write(struct.pack("<I", len(facets)))
-        for tri in facets:
-            f.write(struct.pack("<3f", 0.0, 0.0, 1.0))
-            for p in tri:
-                f.write(struct.pack("<3f", *p))
-            f.write(b"\0\0")
+    header = f"silo floor, orifice r = {a.orifice} m, outer r = {a.outer} m"
+    write_binary_stl(a.out, header, facets)
     print(f"{a.out}: {len(facets)} facets")
 
 

@@ -29,8 +29,10 @@ def main():
                                   text=True).stdout.split("time step ")[1].split(" s")[0])
         with open(case, "rb") as f:
             spec = tomllib.load(f)
-        # An inflow needs a few hundred steps before its first whole particle is due.
-        steps = 300 if "inflow" in spec else 20
+        # An inflow, or an insertion at a rate, needs a few hundred steps before its first
+        # whole particle is due.
+        rate = "inflow" in spec or any("rate" in i for i in spec.get("insert", []))
+        steps = 300 if rate else 20
         extra = []
         if "fill" in spec:  # settle for a few steps only
             extra = ["--set", f"fill.settle.time={5 * dt!r}"]

@@ -19,7 +19,7 @@ using core::Vec3;
 
 namespace {
 std::vector<insert::MixSpecies> paper_mix() {
-  return {{0, 0, 0.002, 2500.0, 0.3}, {1, 0, 0.003, 2500.0, 0.7}};
+  return {{0, 0, 0.002, 2500.0, 0.3, nullptr}, {1, 0, 0.003, 2500.0, 0.7, nullptr}};
 }
 }  // namespace
 
@@ -103,7 +103,7 @@ TEST(Collection, TallyGivesPhiAndS) {
   // Bin 1: 2 small + 1 large; bin 2: 1 large; bin 3: 1 small.
   const std::vector<chute::ExitRecord> recs = {record(0, 0, 0), record(0, 0, 0), record(0, 1, 0),
                                                record(0, 1, 0), record(0, 0, 0)};
-  const auto c = chute::tally("test", recs, {0, 0, 0, 1, 2}, 3, 2, 0, 0.3);
+  const auto c = chute::tally("test", recs, {0, 0, 0, 1, 2}, 3, 2, measure::SmallRule{}, 0.3);
   const double v1 = core::sphere_volume(0.001), v2 = core::sphere_volume(0.0015);
   EXPECT_NEAR(c.bins[0].phi, 2 * v1 / (2 * v1 + v2), 1e-14);
   EXPECT_EQ(c.bins[1].phi, 0.0);
@@ -118,11 +118,12 @@ TEST(Collection, NothingCollectedIsNoDataNotZero) {
   // S = 0 would read as perfectly mixed, phi = 0 as a bin of large beads only.
   EXPECT_TRUE(std::isnan(measure::small_fraction(0.0, 0.0)));
   EXPECT_TRUE(std::isnan(measure::segregation_intensity({}, 0.3)));
-  const auto none = chute::tally("test", {}, {}, 3, 2, 0, 0.3);
+  const auto none = chute::tally("test", {}, {}, 3, 2, measure::SmallRule{}, 0.3);
   for (const auto& b : none.bins) EXPECT_TRUE(std::isnan(b.phi));
   EXPECT_TRUE(std::isnan(none.segregation_intensity));
   // One bin empty: its phi is no data, S is over the others.
-  const auto some = chute::tally("test", {record(0, 0, 0), record(0, 1, 0)}, {0, 2}, 3, 2, 0, 0.3);
+  const auto some = chute::tally("test", {record(0, 0, 0), record(0, 1, 0)}, {0, 2}, 3, 2,
+                                 measure::SmallRule{}, 0.3);
   EXPECT_TRUE(std::isnan(some.bins[1].phi));
   EXPECT_NEAR(some.segregation_intensity, std::sqrt((0.7 * 0.7 + 0.3 * 0.3) / 2.0), 1e-15);
   // The report shows a dash, not a number.
@@ -163,7 +164,7 @@ TEST(Collection, LayersAreSizeNeutralForGrainsOnTheWall) {
     recs.push_back(k % 2 ? record(0.1, 0, 0.001) : record(0.1, 1, 0.0015));
   const auto bins = chute::layer_bins(recs, 3);
   for (int b : bins) EXPECT_EQ(b, 0);
-  const auto c = chute::tally("layers", recs, bins, 3, 2, 0, 0.3);
+  const auto c = chute::tally("layers", recs, bins, 3, 2, measure::SmallRule{}, 0.3);
   EXPECT_EQ(c.segregation_intensity, std::fabs(c.bins[0].phi - 0.3));  // empty bins left out
   EXPECT_EQ(c.bins[1].counts[0] + c.bins[1].counts[1], 0u);
 }

@@ -207,8 +207,8 @@ TEST(FlowRegime, ALatticeBedGivesItsExactDepthPackingAndFroudeNumber) {
         p.velocity = {u, 0.0, 0.0};
         sim.add_particle(p);
       }
-  chute::SectionMonitor m(chute, chute::regime_slab(chute, "bed"), c.species.size(), 0,
-                          "regime-bed");
+  chute::SectionMonitor m(chute, chute::regime_slab(chute, "bed"), c.species.size(),
+                          measure::SmallRule{}, "regime-bed");
   m.set_release_time(0.0);
   m.observe(sim);
   const chute::FlowRegime r = chute::flow_regime(m, chute, "bed");

@@ -12,6 +12,7 @@
 #include "talus/engine/simulation.hpp"
 #include "talus/geometry/chute.hpp"
 #include "talus/insert/composition.hpp"
+#include "talus/measure/small_rule.hpp"
 #include "talus/state/species.hpp"
 
 namespace talus::chute {
@@ -55,6 +56,9 @@ struct CollectionSpec {
   std::vector<double> walls;      // m from the lip, ballistic; empty: split the mass equally
   double empty_fraction = 0.005;  // the chute counts as empty below this share of the inserted
   bool stop_when_empty = true;    // false: run to end_time whatever (fixed-step benchmarks)
+  // m; > 0: phi is the share of the volume in beads below this diameter, whatever their
+  // species (a mixture with a size distribution needs it); 0: the smallest species' share.
+  double cut_size = 0.0;
 };
 
 struct MonitorSpec {
@@ -72,6 +76,12 @@ struct ChuteCase {
   std::vector<MonitorSpec> monitors;
   std::uint16_t small_species = 0;  // the species phi counts (the smallest by volume)
   std::size_t small_mix = 0;        // its index in the fill's or inflow's species list
+  // Which beads phi counts: small_species, or those below collection.cut_size (a mixture with
+  // a size distribution).
+  measure::SmallRule small;
+  // Whether phi_bar and phi must be measured bead by bead (a cut size, or a size distribution
+  // in the mixture), not from the species' counts.
+  bool by_bead() const { return small.cut_diameter > 0.0; }
 };
 
 // A chute case as a run sees it: the engine's settings and materials, the species, the chute's

@@ -194,7 +194,10 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
                                   {"diameter", c.species[k].diameter},
                                   {"fixed", c.species[k].fixed}});
   t.insert("species", species);
-  t.insert("small_species", labels[c.chute.small_species]);
+  if (c.chute.by_bead())
+    t.insert("small_species", fmt::format("below {:g} mm", 1e3 * c.chute.small.cut_diameter));
+  else
+    t.insert("small_species", labels[c.chute.small_species]);
   toml::table regime;
   for (const FlowRegime& g : r.regimes)
     regime.insert(g.where, toml::table{{"position", g.position},

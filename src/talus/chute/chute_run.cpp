@@ -68,7 +68,7 @@ engine::Simulation empty_chute(const ChuteInput& c, const geometry::Chute& chute
 double solid_volume(const std::vector<insert::MixSpecies>& mix, const std::vector<std::size_t>& n) {
   double v = 0.0;
   for (std::size_t k = 0; k < mix.size(); ++k)
-    v += static_cast<double>(n[k]) * core::sphere_volume(0.5 * mix[k].diameter);
+    v += static_cast<double>(n[k]) * insert::bead_volume(mix[k]);
   return v;
 }
 
@@ -247,7 +247,9 @@ class ChuteRun {
   void start_attempt();
   bool settle();  // settles the current fill; true when it must be filled again
   void measure_fill();
-  void finish_fill();
+  // beads: the fill is in the simulation as placed (not a restored run, whose beads have
+  // moved on: its fill's figures are the saved ones).
+  void finish_fill(bool beads = true);
   void start_flow(double release_time);
   void flow();
   ChuteResult result();
@@ -357,8 +359,9 @@ void ChuteRun::measure_fill() {
 }
 
 // What was filled in: counts, mass and mixture (also for a run stopped while settling).
-void ChuteRun::finish_fill() {
+void ChuteRun::finish_fill(bool beads) {
   const FillSpec& fill = *cc_.fill;
+  const double saved_phi_bar = out_.fill.phi_bar, saved_mass = out_.fill.mass;
   out_.fill.count = 0;
   out_.fill.mass = 0.0;
   for (std::size_t k = 0; k < fill.mix.size(); ++k) {
@@ -367,6 +370,23 @@ void ChuteRun::finish_fill() {
                       core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
   }
   out_.fill.phi_bar = insert::volume_fraction(fill.mix, counts_, cc_.small_mix);
+  if (cc_.by_bead() && !beads) {
+    out_.fill.phi_bar = saved_phi_bar;
+    out_.fill.mass = saved_mass;
+  } else if (cc_.by_bead()) {
+    // Bead by bead: the small beads' share of the fill's volume, as placed.
+    const state::ParticleStore& p = sim_->particles();
+    double small = 0.0, all = 0.0;
+    out_.fill.mass = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.is_fixed(i)) continue;
+      const double v = core::sphere_volume(p.radius[i]);
+      all += v;
+      if (cc_.small(p.species[i], 2.0 * p.radius[i])) small += v;
+      out_.fill.mass += p.mass[i];
+    }
+    out_.fill.phi_bar = all > 0.0 ? small / all : 0.0;
+  }
   out_.particles.inserted = out_.fill.count;
 }
 
@@ -378,17 +398,17 @@ void ChuteRun::start_flow(double release_time) {
   exit_->set_release_time(release_time);
   out_.monitors.clear();
   for (std::size_t k = 0; k < cc_.monitors.size(); ++k)
-    out_.monitors.emplace_back(chute_, cc_.monitors[k], c_.species.size(), cc_.small_species,
+    out_.monitors.emplace_back(chute_, cc_.monitors[k], c_.species.size(), cc_.small,
                                fmt::format("monitor-{}", k));
   regime_.clear();
   for (const std::string& where : regime_places())
-    regime_.emplace_back(chute_, regime_slab(chute_, where), c_.species.size(), cc_.small_species,
+    regime_.emplace_back(chute_, regime_slab(chute_, where), c_.species.size(), cc_.small,
                          "regime-" + where);
   for (auto& m : out_.monitors) m.set_release_time(release_time);
   for (auto& m : regime_) m.set_release_time(release_time);
   // Every file of the run counts time from the release (the writers' too).
   for (engine::Observer* o : opt_.observers) o->restart_at(release_time);
-  if (cc_.inflow) inflow_ = std::make_unique<Inflow>(chute_, *cc_.inflow);
+  if (cc_.inflow) inflow_ = std::make_unique<Inflow>(chute_, *cc_.inflow, cc_.small);
 }
 
 void ChuteRun::flow() {
@@ -488,13 +508,15 @@ ChuteResult ChuteRun::result() {
   double phi_bar = out.fill.phi_bar;
   if (inflow_) {
     // The mixture as fed: the small species' share of the inserted volume.
-    phi_bar = insert::volume_fraction(cc_.inflow->mix, inflow_->inserted_counts(), cc_.small_mix);
+    phi_bar = cc_.by_bead() ? inflow_->small_share()
+                            : insert::volume_fraction(cc_.inflow->mix, inflow_->inserted_counts(),
+                                                      cc_.small_mix);
     out.fill.phi_bar = phi_bar;
   }
   out.layers = collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kLayers,
-                       n_species, cc_.small_species, phi_bar);
+                       n_species, cc_.small, phi_bar);
   out.ballistic = collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kBallistic,
-                          n_species, cc_.small_species, phi_bar);
+                          n_species, cc_.small, phi_bar);
   // A periodic bed's regime is that of its last fifth (it has had time to develop); a finite
   // chute's, that of the flow passing.
   const std::vector<std::string> places = regime_places();
@@ -567,7 +589,7 @@ void ChuteRun::restore(std::string_view state) {
     sim_->set_gravity(chute_.normal_gravity());
   exit_ = std::make_unique<ExitRemoval>(chute_);
   if (stage_ == Stage::kFlow) {
-    if (cc_.fill) finish_fill();
+    if (cc_.fill) finish_fill(false);
     start_flow(release_time);
   }
   exit_->restore(a);

@@ -101,7 +101,7 @@ std::vector<double> equal_mass_walls(const std::vector<chute::ExitRecord>& recor
 
 Collection tally(std::string method, const std::vector<chute::ExitRecord>& records,
                  const std::vector<int>& bin_of, int partitions, std::size_t species_count,
-                 std::size_t small_species, double phi_bar) {
+                 const measure::SmallRule& small_rule, double phi_bar) {
   Collection c;
   c.method = std::move(method);
   c.bins.assign(static_cast<std::size_t>(partitions),
@@ -114,7 +114,7 @@ Collection tally(std::string method, const std::vector<chute::ExitRecord>& recor
     ++c.bins[b].counts[r.species];
     const double v = core::sphere_volume(r.radius);
     all[b] += v;
-    if (r.species == small_species) small[b] += v;
+    if (small_rule(r.species, 2.0 * r.radius)) small[b] += v;
   }
   // S over the bins that hold anything: an empty bin has no composition.
   std::vector<double> phi;
@@ -128,16 +128,17 @@ Collection tally(std::string method, const std::vector<chute::ExitRecord>& recor
 
 Collection collect(const std::vector<chute::ExitRecord>& records, const geometry::Chute& chute,
                    const chute::CollectionSpec& spec, chute::CollectionSpec::Method method,
-                   std::size_t species_count, std::size_t small_species, double phi_bar) {
+                   std::size_t species_count, const measure::SmallRule& small_rule,
+                   double phi_bar) {
   if (method == chute::CollectionSpec::Method::kLayers)
     return tally("layers", records, layer_bins(records, spec.partitions), spec.partitions,
-                 species_count, small_species, phi_bar);
+                 species_count, small_rule, phi_bar);
   const std::vector<double> landing = landing_distances(records, chute, spec.drop);
   const bool split = spec.walls.empty();
   const std::vector<double> walls =
       split ? equal_mass_walls(records, landing, spec.partitions) : spec.walls;
   Collection c = tally("ballistic", records, ballistic_bins(landing, walls), spec.partitions,
-                       species_count, small_species, phi_bar);
+                       species_count, small_rule, phi_bar);
   c.walls = walls;
   c.walls_from_mass_split = split;
   return c;

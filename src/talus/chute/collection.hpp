@@ -17,6 +17,7 @@
 #include "talus/chute/exit_removal.hpp"
 #include "talus/geometry/chute.hpp"
 #include "talus/measure/segregation.hpp"
+#include "talus/measure/small_rule.hpp"
 
 namespace talus::chute {
 
@@ -49,14 +50,14 @@ std::vector<int> ballistic_bins(const std::vector<double>& landing,
 std::vector<double> equal_mass_walls(const std::vector<chute::ExitRecord>& records,
                                      const std::vector<double>& landing, int partitions);
 
-// Tallies per bin, phi of the small species (volume of a species from its records' radii)
-// and S against phi_bar over the bins that are not empty (an empty bin reports phi = 0).
+// Tallies per bin, phi of the small beads (by the rule; volumes from the records' radii) and
+// S against phi_bar over the bins that are not empty (an empty bin has no phi).
 Collection tally(std::string method, const std::vector<chute::ExitRecord>& records,
                  const std::vector<int>& bin_of, int partitions, std::size_t species_count,
-                 std::size_t small_species, double phi_bar);
+                 const measure::SmallRule& small_rule, double phi_bar);
 
 Collection collect(const std::vector<chute::ExitRecord>& records, const geometry::Chute& chute,
                    const chute::CollectionSpec& spec, chute::CollectionSpec::Method method,
-                   std::size_t species_count, std::size_t small_species, double phi_bar);
+                   std::size_t species_count, const measure::SmallRule& small_rule, double phi_bar);
 
 }  // namespace talus::chute

@@ -9,19 +9,59 @@
 
 namespace talus::chute {
 
-Inflow::Inflow(const geometry::Chute& chute, chute::InflowSpec spec, double batch_interval)
+Inflow::Inflow(const geometry::Chute& chute, chute::InflowSpec spec, measure::SmallRule small,
+               double batch_interval)
     : chute_(chute),
       spec_(std::move(spec)),
       interval_(batch_interval),
       owed_(spec_.mix.size(), 0.0),
       rng_(spec_.seed),
-      inserted_counts_(spec_.mix.size(), 0) {}
+      inserted_counts_(spec_.mix.size(), 0),
+      small_(small),
+      sizes_(spec_.mix.size()) {
+  for (std::size_t k = 0; k < spec_.mix.size(); ++k) {
+    if (spec_.mix[k].sizes)
+      sizes_[k] = insert::SizeSampler(*spec_.mix[k].sizes, spec_.seed * 0x9e3779b97f4a7c15ULL + k);
+  }
+}
 
 bool Inflow::backlog_empty() const {
   for (std::size_t k = 0; k < owed_.size(); ++k) {
-    if (owed_[k] >= core::sphere_mass(0.5 * spec_.mix[k].diameter, spec_.mix[k].density))
-      return false;
+    const insert::MixSpecies& s = spec_.mix[k];
+    // A distribution's next bead is owed from half its mass on (see update).
+    const double m = s.sizes ? 0.5 * core::sphere_mass(0.5 * sizes_[k].peek(), s.density)
+                             : core::sphere_mass(0.5 * s.diameter, s.density);
+    if (owed_[k] >= m) return false;
   }
+  return true;
+}
+
+bool Inflow::place_one(engine::Simulation& sim, const insert::Region& region, std::size_t k,
+                       double d) {
+  std::vector<std::size_t> one(spec_.mix.size(), 0);
+  one[k] = 1;
+  // A distribution's bead as a species of its one size.
+  std::vector<insert::MixSpecies> sized;
+  if (spec_.mix[k].sizes) {
+    sized = spec_.mix;
+    sized[k].diameter = d;
+    sized[k].sizes = nullptr;
+  }
+  try {
+    const auto placed = insert::random_fill(sized.empty() ? spec_.mix : sized, one, region,
+                                            sim.particles(), rng_, 200);
+    sim.add_particle(placed.front());
+  } catch (const insert::FillError&) {
+    return false;
+  }
+  const double m = core::sphere_mass(0.5 * d, spec_.mix[k].density);
+  const double v = core::sphere_volume(0.5 * d);
+  owed_[k] -= m;
+  inserted_mass_ += m;
+  ++inserted_;
+  ++inserted_counts_[k];
+  inserted_volume_ += v;
+  if (small_(spec_.mix[k].species, d)) small_volume_ += v;
   return true;
 }
 
@@ -33,12 +73,19 @@ void Inflow::update(engine::Simulation& sim) {
   last_batch_ = t;
   next_batch_ = t + interval_;
   std::vector<std::size_t> counts(spec_.mix.size(), 0);
+  bool any = false;
   for (std::size_t k = 0; k < spec_.mix.size(); ++k) {
-    const double m = core::sphere_mass(0.5 * spec_.mix[k].diameter, spec_.mix[k].density);
-    owed_[k] += window * spec_.rate * spec_.mix[k].fraction;
-    counts[k] = static_cast<std::size_t>(std::floor(owed_[k] / m));
+    const insert::MixSpecies& s = spec_.mix[k];
+    owed_[k] += window * spec_.rate * s.fraction;
+    if (s.sizes) {
+      any = any || owed_[k] >= 0.5 * core::sphere_mass(0.5 * sizes_[k].peek(), s.density);
+    } else {
+      counts[k] = static_cast<std::size_t>(
+          std::floor(owed_[k] / core::sphere_mass(0.5 * s.diameter, s.density)));
+      any = any || counts[k] > 0;
+    }
   }
-  if (std::all_of(counts.begin(), counts.end(), [](std::size_t c) { return c == 0; })) return;
+  if (!any) return;
 
   // The inlet: a slab 4 large diameters long around s, the upper two thirds of the section.
   const auto& c = *chute_.spec().section;
@@ -51,22 +98,21 @@ void Inflow::update(engine::Simulation& sim) {
   region.contains = [&](const core::Vec3& x, double r) {
     return c.contains(x.y, x.z - chute_.spec().base->elevation(x.x), r);
   };
-  // Place what fits now; what does not stays owed for the next batch.
+  // Place what fits now; what does not stays owed for the next batch. A distribution's beads
+  // go in while half a bead or more is owed, so that its mass ends within half a bead.
   for (std::size_t k = 0; k < spec_.mix.size(); ++k) {
-    const double m = core::sphere_mass(0.5 * spec_.mix[k].diameter, spec_.mix[k].density);
-    for (std::size_t n = 0; n < counts[k]; ++n) {
-      std::vector<std::size_t> one(spec_.mix.size(), 0);
-      one[k] = 1;
-      try {
-        const auto placed = insert::random_fill(spec_.mix, one, region, sim.particles(), rng_, 200);
-        sim.add_particle(placed.front());
-        owed_[k] -= m;
-        inserted_mass_ += m;
-        ++inserted_;
-        ++inserted_counts_[k];
-      } catch (const insert::FillError&) {
-        break;
+    const insert::MixSpecies& s = spec_.mix[k];
+    if (!s.sizes) {
+      for (std::size_t n = 0; n < counts[k]; ++n) {
+        if (!place_one(sim, region, k, s.diameter)) break;
       }
+      continue;
+    }
+    for (;;) {
+      const double d = sizes_[k].peek();
+      const double m = core::sphere_mass(0.5 * d, s.density);
+      if (owed_[k] < 0.5 * m || !place_one(sim, region, k, d)) break;
+      sizes_[k].commit(m);
     }
   }
 }
@@ -81,6 +127,9 @@ void Inflow::save(core::ArchiveWriter& out) const {
   out.put(static_cast<std::uint64_t>(inserted_));
   std::vector<std::uint64_t> counts(inserted_counts_.begin(), inserted_counts_.end());
   out.put_vector(counts);
+  out.put(inserted_volume_);
+  out.put(small_volume_);
+  for (const insert::SizeSampler& s : sizes_) s.save(out);
 }
 
 void Inflow::restore(core::ArchiveReader& in) {
@@ -96,6 +145,9 @@ void Inflow::restore(core::ArchiveReader& in) {
   if (owed_.size() != species || counts.size() != species)
     throw core::ArchiveError("inflow saved for a different mixture");
   inserted_counts_.assign(counts.begin(), counts.end());
+  in.get(inserted_volume_);
+  in.get(small_volume_);
+  for (insert::SizeSampler& s : sizes_) s.restore(in);
 }
 
 }  // namespace talus::chute

@@ -33,13 +33,14 @@ void SectionMonitor::observe(const engine::Simulation& sim) {
     square[p.species[i]] += core::Vec3{u.x * u.x, u.y * u.y, u.z * u.z};
     const double v = core::sphere_volume(p.radius[i]);
     all += v;
-    if (p.species[i] == small_) small += v;
+    const bool is_small = small_(p.species[i], 2.0 * p.radius[i]);
+    if (is_small) small += v;
     mass += p.mass[i];
     momentum += p.mass[i] * u.x;
     diameters += 2.0 * p.radius[i];
     const double n = p.x[i].z - chute_.spec().base->elevation(s);
     tops_.push_back(n + p.radius[i]);
-    grains_.push_back({n, v, p.species[i] == small_});
+    grains_.push_back({n, v, is_small});
   }
   regime(m, all, mass, momentum, diameters);
   m.velocity_sd.assign(species_, {});

@@ -18,6 +18,7 @@
 #include "talus/chute/chute_case.hpp"
 #include "talus/engine/observer.hpp"
 #include "talus/geometry/chute.hpp"
+#include "talus/measure/small_rule.hpp"
 
 namespace talus::chute {
 
@@ -41,12 +42,12 @@ class SectionMonitor : public engine::Observer {
  public:
   // Monitor `index` of the case (its name is monitor-<index>).
   SectionMonitor(const geometry::Chute& chute, chute::MonitorSpec spec, std::size_t species_count,
-                 std::size_t small_species, std::string name)
+                 const measure::SmallRule& small, std::string name)
       : Observer(engine::Trigger::interval(spec.interval)),
         chute_(chute),
         spec_(spec),
         species_(species_count),
-        small_(small_species),
+        small_(small),
         name_(std::move(name)) {}
   std::string name() const override { return name_; }
   // Samples from the release on, at the first step at or after each multiple of the interval.
@@ -65,7 +66,7 @@ class SectionMonitor : public engine::Observer {
   geometry::Chute chute_;
   chute::MonitorSpec spec_;
   std::size_t species_;
-  std::size_t small_;
+  measure::SmallRule small_;
   std::string name_;
   double release_ = 0.0;
   std::vector<MonitorSample> samples_;

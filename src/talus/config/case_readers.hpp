@@ -21,6 +21,9 @@ geometry::TriangleMesh read_mesh(io::TableReader& r, Case& c);
 std::uint16_t species_index(std::vector<state::Species>& species, std::uint16_t material,
                             double diameter, bool fixed = false);
 
+// A species entry's sizes: its `diameter`, or a size distribution (`distribution` =
+// "lognormal", "normal", "uniform" or "table", with their keys), as [[insert]] gives them.
+insert::SizeDistribution read_sizes(io::TableReader& e);
 // [[insert]] into c.inserts (their species into c.species); [[outlets]] into c.outlets;
 // [[sensors]] into c.outputs (after every species is known: they count per species).
 void read_inserts(io::TableReader& root, Case& c, const std::vector<state::Material>& materials);

@@ -103,12 +103,19 @@ std::vector<insert::MixSpecies> read_mix(io::TableReader& parent, std::string_vi
   for (io::TableReader& e : entries) {
     insert::MixSpecies m;
     m.material = material_index(e, "material", materials);
-    m.diameter = positive(e, "diameter");
+    const insert::SizeDistribution sizes = read_sizes(e);
+    m.diameter = sizes.max();
+    if (!sizes.is_single()) m.sizes = std::make_shared<const insert::SizeDistribution>(sizes);
     m.fraction = e.number(fraction_key);
     if (!(m.fraction > 0.0 && m.fraction <= 1.0))
       e.fail(fraction_key, fmt::format("must be in (0, 1], got {}", m.fraction));
     m.density = materials[m.material].density;
-    m.species = species_index(c.species, m.material, m.diameter);
+    if (m.sizes) {
+      c.species.push_back({m.material, sizes.max(), false, sizes.min()});
+      m.species = static_cast<std::uint16_t>(c.species.size() - 1);
+    } else {
+      m.species = species_index(c.species, m.material, m.diameter);
+    }
     for (const auto& other : mix) {
       if (other.species == m.species)
         e.fail("diameter", "this species (material and diameter) is listed twice");
@@ -303,6 +310,10 @@ chute::CollectionSpec read_collection(io::TableReader& col) {
   if (!(s.empty_fraction >= 0.0 && s.empty_fraction < 1.0))
     col.fail("empty_fraction", "must be in [0, 1)");
   s.stop_when_empty = col.boolean_or("stop_when_empty", true);
+  s.cut_size = col.number_or("cut_size", 0.0);
+  if (!(s.cut_size >= 0.0 && std::isfinite(s.cut_size)))
+    col.fail("cut_size",
+             fmt::format("must be >= 0 m (0: phi of the smallest species), got {}", s.cut_size));
   col.finish();
   return s;
 }
@@ -393,6 +404,13 @@ void read_chute_case(io::TableReader& root, Case& c,
   cc.small_species = (*mix)[cc.small_mix].species;
 
   if (auto col = root.table("collection")) cc.collection = read_collection(*col);
+  cc.small.species = cc.small_species;
+  cc.small.cut_diameter = cc.collection.cut_size;
+  const bool psd = std::any_of(mix->begin(), mix->end(), [](const auto& m) { return m.sizes; });
+  if (psd && cc.collection.cut_size <= 0.0)
+    root.fail("collection",
+              "a mixture with a size distribution needs collection.cut_size (m): "
+              "phi is then the share of the volume in beads below it");
   for (io::TableReader& m : root.tables("monitors"))
     cc.monitors.push_back(read_monitor(m, spec, c.settings.time_step));
 

@@ -71,49 +71,6 @@ insert::Shape read_shape(io::TableReader& r, bool plane_allowed, insert::OutletS
   return s;
 }
 
-insert::SizeDistribution read_sizes(io::TableReader& e) {
-  using insert::SizeDistribution;
-  if (!e.has("distribution")) return SizeDistribution::single(positive(e, "diameter", "m"));
-  const std::string kind = e.string("distribution");
-  const std::string basis_name = e.string_or("basis", "mass");
-  if (basis_name != "mass" && basis_name != "number")
-    e.fail("basis", fmt::format("'{}': give \"mass\" (the default: a sieve's or a laser "
-                                "sizer's volume shares) or \"number\"",
-                                basis_name));
-  const auto basis =
-      basis_name == "mass" ? SizeDistribution::Basis::kMass : SizeDistribution::Basis::kNumber;
-  try {
-    if (kind == "lognormal") {
-      const double median = positive(e, "median", "m");
-      const double gsd = e.number("geometric_sd");
-      if (!(gsd > 1.0 && std::isfinite(gsd)))
-        e.fail("geometric_sd", fmt::format("must be > 1 (the ratio d84/d50), got {}", gsd));
-      const double lo = e.number_or("min", median / (gsd * gsd * gsd));
-      const double hi = e.number_or("max", median * gsd * gsd * gsd);
-      return SizeDistribution::lognormal(median, gsd, lo, hi, basis);
-    }
-    if (kind == "normal") {
-      const double mean = positive(e, "mean", "m");
-      const double sd = positive(e, "sd", "m");
-      const double lo = e.number_or("min", std::max(mean - 3.0 * sd, 0.1 * mean));
-      const double hi = e.number_or("max", mean + 3.0 * sd);
-      return SizeDistribution::normal(mean, sd, lo, hi, basis);
-    }
-    if (kind == "uniform")
-      return SizeDistribution::uniform(e.number("min"), e.number("max"), basis);
-    if (kind == "table") {
-      if (e.has("basis") && basis_name != "mass")
-        e.fail("basis", "a sieve table gives the share of the mass below each size");
-      return SizeDistribution::table(e.pair_list("sieve"));
-    }
-  } catch (const std::invalid_argument& err) {
-    e.fail(kind == "table" ? "sieve" : "distribution", err.what());
-  }
-  e.fail(
-      "distribution",
-      fmt::format("unknown distribution '{}'; allowed: lognormal, normal, uniform, table", kind));
-}
-
 std::vector<insert::InsertSpecies> read_insert_species(io::TableReader& r, Case& c,
                                                        const std::vector<state::Material>& mats) {
   std::vector<io::TableReader> entries = r.tables("species");
@@ -211,6 +168,49 @@ insert::InsertSpec read_insert(io::TableReader& r, Case& c, const std::vector<st
 }
 
 }  // namespace
+
+insert::SizeDistribution read_sizes(io::TableReader& e) {
+  using insert::SizeDistribution;
+  if (!e.has("distribution")) return SizeDistribution::single(positive(e, "diameter", "m"));
+  const std::string kind = e.string("distribution");
+  const std::string basis_name = e.string_or("basis", "mass");
+  if (basis_name != "mass" && basis_name != "number")
+    e.fail("basis", fmt::format("'{}': give \"mass\" (the default: a sieve's or a laser "
+                                "sizer's volume shares) or \"number\"",
+                                basis_name));
+  const auto basis =
+      basis_name == "mass" ? SizeDistribution::Basis::kMass : SizeDistribution::Basis::kNumber;
+  try {
+    if (kind == "lognormal") {
+      const double median = positive(e, "median", "m");
+      const double gsd = e.number("geometric_sd");
+      if (!(gsd > 1.0 && std::isfinite(gsd)))
+        e.fail("geometric_sd", fmt::format("must be > 1 (the ratio d84/d50), got {}", gsd));
+      const double lo = e.number_or("min", median / (gsd * gsd * gsd));
+      const double hi = e.number_or("max", median * gsd * gsd * gsd);
+      return SizeDistribution::lognormal(median, gsd, lo, hi, basis);
+    }
+    if (kind == "normal") {
+      const double mean = positive(e, "mean", "m");
+      const double sd = positive(e, "sd", "m");
+      const double lo = e.number_or("min", std::max(mean - 3.0 * sd, 0.1 * mean));
+      const double hi = e.number_or("max", mean + 3.0 * sd);
+      return SizeDistribution::normal(mean, sd, lo, hi, basis);
+    }
+    if (kind == "uniform")
+      return SizeDistribution::uniform(e.number("min"), e.number("max"), basis);
+    if (kind == "table") {
+      if (e.has("basis") && basis_name != "mass")
+        e.fail("basis", "a sieve table gives the share of the mass below each size");
+      return SizeDistribution::table(e.pair_list("sieve"));
+    }
+  } catch (const std::invalid_argument& err) {
+    e.fail(kind == "table" ? "sieve" : "distribution", err.what());
+  }
+  e.fail(
+      "distribution",
+      fmt::format("unknown distribution '{}'; allowed: lognormal, normal, uniform, table", kind));
+}
 
 void read_inserts(io::TableReader& root, Case& c, const std::vector<state::Material>& materials) {
   std::vector<io::TableReader> entries = root.tables("insert");

@@ -188,6 +188,10 @@ void read_fields(io::TableReader& root, Case& c) {
     if (!c.chute)
       f.fail("name",
              "[[fields]] are resolved in a chute's frame (s, t, n): the case needs [chute]");
+    if (c.chute->by_bead())
+      f.fail("name",
+             "[[fields]] resolve phi and the mean diameter by species, not yet bead by bead: "
+             "not with collection.cut_size or a size distribution");
     const std::vector<std::string> axes =
         f.has("axes") ? f.string_list("axes") : std::vector<std::string>{"n"};
     if (axes != std::vector<std::string>{"n"} && axes != std::vector<std::string>{"t", "n"})

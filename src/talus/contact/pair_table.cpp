@@ -31,12 +31,16 @@ double contact_time(const PairTable& table, std::size_t a, std::size_t b, double
   });
 }
 
-double rest_overlap(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
-                    double r_eff, double load) {
+namespace {
+
+// f(F_n) with F_n(overlap) the pair's normal force by its model at rest (no approach speed).
+template <class F>
+double with_normal_force(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
+                         double r_eff, F&& f) {
   return with_model(table(a, b).index(), [&](auto model) {
     using M = decltype(model);
     const typename M::Params& c = table.params<M>(a, b);
-    auto normal_force = [&](double overlap) {
+    return f([&](double overlap) {
       Kinematics k;
       k.overlap = overlap;
       k.normal = {0.0, 0.0, 1.0};
@@ -44,7 +48,15 @@ double rest_overlap(const PairTable& table, std::size_t a, std::size_t b, double
       k.m_eff = m_eff;
       Vec3 xi;
       return M::force(c, k, 1.0, xi).normal_force;
-    };
+    });
+  });
+}
+
+}  // namespace
+
+double rest_overlap(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
+                    double r_eff, double load) {
+  return with_normal_force(table, a, b, m_eff, r_eff, [&](auto normal_force) {
     // The elastic force grows with the overlap: bisection, in the logarithm of the overlap.
     double lo = 1e-12 * r_eff, hi = 10.0 * r_eff;
     if (normal_force(hi) < load) return hi;
@@ -58,18 +70,7 @@ double rest_overlap(const PairTable& table, std::size_t a, std::size_t b, double
 
 double overlap_energy(const PairTable& table, std::size_t a, std::size_t b, double m_eff,
                       double r_eff, double overlap) {
-  return with_model(table(a, b).index(), [&](auto model) {
-    using M = decltype(model);
-    const typename M::Params& c = table.params<M>(a, b);
-    auto normal_force = [&](double d) {
-      Kinematics k;
-      k.overlap = d;
-      k.normal = {0.0, 0.0, 1.0};
-      k.r_eff = r_eff;
-      k.m_eff = m_eff;
-      Vec3 xi;
-      return M::force(c, k, 1.0, xi).normal_force;
-    };
+  return with_normal_force(table, a, b, m_eff, r_eff, [&](auto normal_force) {
     // Simpson's rule; the force is smooth in the overlap (Hertz: a 3/2 power, linear: exact).
     constexpr int kIntervals = 64;
     const double h = overlap / kIntervals;

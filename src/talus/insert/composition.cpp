@@ -6,8 +6,12 @@
 
 namespace talus::insert {
 
+double bead_volume(const MixSpecies& s) {
+  return s.sizes ? s.sizes->mean_volume() : core::sphere_volume(0.5 * s.diameter);
+}
+
 namespace {
-double volume_of(const MixSpecies& s) { return core::sphere_volume(0.5 * s.diameter); }
+double volume_of(const MixSpecies& s) { return bead_volume(s); }
 }  // namespace
 
 std::vector<std::size_t> counts_for_volume(const std::vector<MixSpecies>& mix, double volume) {

@@ -25,6 +25,13 @@ double InsertSpec::fraction_mass() const {
   return target * region.volume() / volume_per_kg;
 }
 
+double InsertSpec::expected_beads(double mass) const {
+  double n = 0.0;
+  for (const InsertSpecies& s : species)
+    n += s.fraction * mass / (s.density * s.sizes.mean_volume());
+  return n;
+}
+
 Insertion::Insertion(InsertSpec spec)
     : spec_(std::move(spec)), inserted_(spec_.species.size()), rng_(spec_.seed) {
   // The sizes from a stream of their own, so that they do not depend on how many draws the
@@ -145,7 +152,9 @@ void Insertion::insert_once(engine::Simulation& sim) {
 }
 
 void Insertion::insert_rate(engine::Simulation& sim) {
-  const double t = std::min(sim.time(), spec_.stop);
+  // Each batch puts in the mass due by the next one (the first, at the start, that of the
+  // first interval), so the stream begins at once and its last batch ends it at the stop.
+  const double t = std::min(sim.time() + spec_.interval, spec_.stop);
   due_ = spec_.target * std::max(0.0, t - spec_.start);
   // What is due now, one bead at a time; a species whose bead finds no place waits for the
   // next batch with that same bead.

@@ -49,6 +49,9 @@ struct InsertSpec {
   double largest_diameter() const;
   // The solid mass a volume fraction of the region is: phi V / sum(f_k / rho_k).
   double fraction_mass() const;
+  // The beads `mass` kg of the mixture makes: sum over the species of f_k M / (rho_k <V>_k),
+  // <V>_k the mean bead volume of species k by number.
+  double expected_beads(double mass) const;
 };
 
 // The mass and number of beads inserted of one species, and its classes' masses.
@@ -71,7 +74,7 @@ class Insertion : public engine::Updater {
   const InsertSpec& spec() const { return spec_; }
   const std::vector<Inserted>& inserted() const { return inserted_; }
   const std::vector<SizeSampler>& samplers() const { return samplers_; }
-  // The mass due so far (a rate's, to the time of its last batch; all of a mass or fraction
+  // The mass due so far (a rate's, to the time of its next batch; all of a mass or fraction
   // once inserted; for a count, what was inserted).
   double due_mass() const { return due_; }
   // Whether everything due has gone in and nothing more will come.

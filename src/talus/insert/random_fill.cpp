@@ -1,5 +1,6 @@
 #include "talus/insert/random_fill.hpp"
 
+#include "talus/core/constants.hpp"
 #include "talus/core/stop_signal.hpp"
 
 #include <fmt/format.h>
@@ -101,6 +102,12 @@ std::vector<state::ParticleInit> random_fill(const std::vector<MixSpecies>& mix,
   for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
 
   Placer placer(region, existing, r_max);
+  // A species of a size distribution draws its sizes from a sampler of its own, seeded from
+  // the fill's generator (only then, so that a fill of single sizes draws as it always did).
+  std::vector<SizeSampler> sizes(mix.size());
+  for (std::size_t k = 0; k < mix.size(); ++k) {
+    if (mix[k].sizes) sizes[k] = SizeSampler(*mix[k].sizes, rng.next());
+  }
   std::vector<state::ParticleInit> out;
   out.reserve(order.size());
   for (std::size_t k : order) {
@@ -108,12 +115,13 @@ std::vector<state::ParticleInit> random_fill(const std::vector<MixSpecies>& mix,
     state::ParticleInit p;
     p.species = mix[k].species;
     p.material = mix[k].material;
-    p.radius = 0.5 * mix[k].diameter;
+    p.radius = 0.5 * (mix[k].sizes ? sizes[k].peek() : mix[k].diameter);
     if (!placer.place(p.radius, rng, max_tries, p.position))
       throw FillError(
           fmt::format("no free place for particle {} of {} after {} tries: the region "
                       "is too full for a random fill",
                       out.size() + 1, order.size(), max_tries));
+    if (mix[k].sizes) sizes[k].commit(core::sphere_mass(p.radius, mix[k].density));
     out.push_back(p);
   }
   return out;

@@ -154,25 +154,26 @@ SizeDistribution SizeDistribution::table(const std::vector<std::pair<double, dou
   return s;
 }
 
-double SizeDistribution::mass_below(double d) const {
+template <class Within>
+double SizeDistribution::share_below(const std::vector<double>& cdf, double d,
+                                     Within within) const {
   if (is_single()) return d >= d_[0] ? 1.0 : 0.0;
   if (d <= min()) return 0.0;
   if (d >= max()) return 1.0;
   const std::size_t i =
       static_cast<std::size_t>(std::upper_bound(d_.begin(), d_.end(), d) - d_.begin()) - 1;
-  return mass_[i] + (mass_[i + 1] - mass_[i]) * (d - d_[i]) / (d_[i + 1] - d_[i]);
+  return cdf[i] + (cdf[i + 1] - cdf[i]) * within(d_[i], d_[i + 1]);
+}
+
+double SizeDistribution::mass_below(double d) const {
+  return share_below(mass_, d, [d](double a, double b) { return (d - a) / (b - a); });
 }
 
 double SizeDistribution::number_below(double d) const {
-  if (is_single()) return d >= d_[0] ? 1.0 : 0.0;
-  if (d <= min()) return 0.0;
-  if (d >= max()) return 1.0;
-  const std::size_t i =
-      static_cast<std::size_t>(std::upper_bound(d_.begin(), d_.end(), d) - d_.begin()) - 1;
-  const double a = d_[i], b = d_[i + 1];
   // The even spread of volume over [a, b]: beads below d go as a^-2 - d^-2.
-  const double part = (1.0 / (a * a) - 1.0 / (d * d)) / (1.0 / (a * a) - 1.0 / (b * b));
-  return number_[i] + (number_[i + 1] - number_[i]) * part;
+  return share_below(number_, d, [d](double a, double b) {
+    return (1.0 / (a * a) - 1.0 / (d * d)) / (1.0 / (a * a) - 1.0 / (b * b));
+  });
 }
 
 double SizeDistribution::quantile_of(const std::vector<double>& d, const std::vector<double>& cdf,

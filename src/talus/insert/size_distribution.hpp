@@ -51,6 +51,9 @@ class SizeDistribution {
 
  private:
   static SizeDistribution tabulate(std::vector<double> d, std::vector<double> density, Basis basis);
+  // The share of cdf below d, within(a, b) the part of d's grid interval [a, b] below d.
+  template <class Within>
+  double share_below(const std::vector<double>& cdf, double d, Within within) const;
   static double quantile_of(const std::vector<double>& d, const std::vector<double>& cdf, double u,
                             bool cubic);
   std::vector<double> d_;       // grid, increasing

@@ -213,6 +213,22 @@ std::string check_report(const config::Case& c) {
       out += fmt::format("inserted at the start: {} beads ({} [[insert]] entries), {} outlets\n",
                          flow.inserted(), c.inserts.size(), c.outlets.size());
     particles = static_cast<double>(sim.particles().size());
+    // The beads inserted later, counted for the memory and the cost as if all stayed.
+    for (const auto& in : flow.inserts) {
+      const insert::InsertSpec& s = in->spec();
+      if (in->finished()) continue;
+      const bool rate = s.amount == insert::InsertSpec::Amount::kRate;
+      const double mass = rate ? s.target * (s.stop - s.start)
+                          : s.amount == insert::InsertSpec::Amount::kMass ? s.target
+                                                                          : s.fraction_mass();
+      const double beads =
+          s.amount == insert::InsertSpec::Amount::kCount ? s.target : s.expected_beads(mass);
+      particles += beads;
+      out += fmt::format("{}: {} from t = {:.4g} s: about {:.0f} beads, {:.4g} kg\n", s.key,
+                         rate ? fmt::format("{:.4g} kg/s to t = {:.4g} s", s.target, s.stop)
+                              : std::string("at once"),
+                         s.start, beads, mass);
+    }
     speed = measured_speed(sim, 300, failure);
   }
   out += fmt::format("\nmemory: about {:.3g} MB for {:.0f} particles ({:.3g} GB available)\n",

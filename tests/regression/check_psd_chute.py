@@ -1,0 +1,93 @@
+#!/usr/bin/python3
+"""A chute of a size distribution (issue 24), end to end.
+
+1. tests/data/tiny-chute.toml filled with one species of glass beads whose sizes follow a
+   lognormal by mass (median 2.5 mm, geometric standard deviation 1.2, cut at 1.6 and 3.6
+   mm), phi counted below collection.cut_size = 2.5 mm: the fill's phi_bar is the law's share
+   of the mass below 2.5 mm (0.508 for the lognormal renormalised between its cut-offs) to
+   within 0.03, the summary names the small beads "below 2.5 mm", and the bins' phi,
+   weighted by their volume, is the share below the cut of the beads in exit.csv (their
+   diameters from their masses).
+2. The paper's inflow (examples/paper-inflow.toml) fed with the same distribution for 0.1 s
+   puts in its mass due to within half a bead, and a run stopped at 0.06 s and resumed ends
+   with the same exit.csv, bit for bit.
+3. A mixture with a size distribution and no cut size is refused, naming collection.
+
+Usage: check_psd_chute.py TALUS SOURCE_DIR WORKDIR"""
+
+import csv
+import filecmp
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+LAW = ('{material="glass", distribution="lognormal", median=0.0025, geometric_sd=1.2, '
+       'min=0.0016, max=0.0036, FRACTION=1.0}')
+
+
+def run(talus, case, out, *sets, resume=False, expect=0):
+    args = [talus, "run", case, "--quiet", "--no-figures"]
+    args += ["--resume", out] if resume else ["--out", out]
+    for s in sets:
+        args += ["--set", s]
+    r = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    assert r.returncode == expect, (args, r.returncode, r.stdout, r.stderr)
+    if expect:
+        return r.stderr
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def share_below(cut, lo=0.0016, hi=0.0036, median=0.0025, gsd=1.2):
+    F = lambda d: 0.5 * math.erfc(-math.log(d / median) / math.log(gsd) / math.sqrt(2))
+    return (F(cut) - F(lo)) / (F(hi) - F(lo))
+
+
+def main():
+    talus, source, work = sys.argv[1:4]
+    shutil.rmtree(work, ignore_errors=True)
+    tiny = os.path.join(source, "tests", "data", "tiny-chute.toml")
+    fill = [f"fill.species=[{LAW.replace('FRACTION', 'volume_fraction')}]",
+            "collection.cut_size=0.0025"]
+    out = os.path.join(work, "fill")
+    s = run(talus, tiny, out, *fill)
+    want = share_below(0.0025)
+    phi_bar = s["fill"]["phi_bar"]
+    print(f"fill: phi_bar {phi_bar:.4f} against the law's {want:.4f}; S = "
+          f"{s['segregation_intensity']:.4f}")
+    assert abs(phi_bar - want) < 0.03, (phi_bar, want)
+    assert s["small_species"] == "below 2.5 mm", s["small_species"]
+    assert s["particles"]["balanced"], s["particles"]
+    with open(os.path.join(out, "exit.csv")) as f:
+        exits = list(csv.DictReader(f))
+    d = [(6 * float(r["mass"]) / (math.pi * 2500.0)) ** (1 / 3) for r in exits]
+    assert min(d) >= 0.0016 - 1e-9 and max(d) <= 0.0036 + 1e-9, (min(d), max(d))
+    small = sum(x**3 for x in d if x < 0.0025) / sum(x**3 for x in d)
+    bins = [b for b in s["bins"] if b["mass"] > 0]
+    weighted = sum(b["phi"] * b["mass"] for b in bins) / sum(b["mass"] for b in bins)
+    assert abs(weighted - small) < 1e-6, (weighted, small)  # exit.csv holds 9 digits
+
+    inflow = os.path.join(source, "examples", "paper-inflow.toml")
+    feed = [f"inflow.species=[{LAW.replace('FRACTION', 'mass_fraction')}]",
+            "collection.cut_size=0.0025", "inflow.duration=0.1", "simulation.end_time=0.2"]
+    whole = os.path.join(work, "inflow")
+    s = run(talus, inflow, whole, *feed)
+    bead = 2500.0 * math.pi / 6 * 0.0036**3
+    assert abs(s["fill"]["mass"] - 0.1 * 0.1) <= 0.5 * bead, s["fill"]
+    part = os.path.join(work, "inflow-resumed")
+    run(talus, inflow, part, *feed[:-1], "simulation.end_time=0.06")
+    s2 = run(talus, inflow, part, "simulation.end_time=0.2", resume=True)
+    assert s2.get("resumed_from"), s2
+    assert filecmp.cmp(os.path.join(whole, "exit.csv"), os.path.join(part, "exit.csv"),
+                       shallow=False)
+    print(f"inflow: {s['fill']['mass'] * 1e3:.3f} g of 10 g due; resumed, the same exit.csv")
+
+    err = run(talus, tiny, os.path.join(work, "no-cut"), fill[0], expect=2)
+    assert "collection" in err and "cut_size" in err, err
+
+
+if __name__ == "__main__":
+    main()

@@ -112,6 +112,11 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_psd_chute.py ${TALUS_BIN}
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/psd_chute)
   set_tests_properties(physics.psd_chute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # A poured heap holds its small beads near the pouring point (forty seconds).
+  add_test(NAME physics.heap_segregation
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_heap.py ${TALUS_BIN}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/heap)
+  set_tests_properties(physics.heap_segregation PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   foreach(check bagnold sieving)
     add_test(NAME physics.incline_${check}
       COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_incline.py ${TALUS_BIN}

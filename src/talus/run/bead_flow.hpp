@@ -34,8 +34,9 @@ struct BeadFlow {
 // `insertion` (per [[insert]]: what was due and what went in per species, with a size
 // distribution's classes against their shares) and `outlets` (per outlet: beads and mass per
 // species, and the steady discharge rate, insert::steady_rate) into the summary; each
-// outlet's records into outlet_K.csv (K from 1).
-void add_bead_flow(toml::table& summary, const config::Case& c, const BeadFlow& flow);
+// outlet's records into outlet_K.csv (K from 1). A rate still owing beads after its stop (at
+// the simulation's `time`) adds a warning.
+void add_bead_flow(toml::table& summary, const config::Case& c, const BeadFlow& flow, double time);
 void write_outlet_files(const std::filesystem::path& dir, const config::Case& c,
                         const BeadFlow& flow);
 

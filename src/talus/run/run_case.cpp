@@ -258,7 +258,7 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
     count->insert_or_assign("inserted", static_cast<std::int64_t>(p->flow.inserted()));
     count->insert_or_assign("taken_out", static_cast<std::int64_t>(p->flow.taken_out()));
   }
-  add_bead_flow(r.summary, c, p->flow);
+  add_bead_flow(r.summary, c, p->flow, sim.time());
   write_outlet_files(options.out_dir, c, p->flow);
   add_writer_summaries(r.summary, p->view);
   r.interrupted = r.run.interrupted;

@@ -59,6 +59,11 @@ int run_command(const RunRequest& q) {
   opt.overwrite = q.overwrite;
   opt.record = {q.case_file, sets};
   const CaseResult r = run_case(c, opt);
+  // What the run found wrong as it went (the case's own warnings came first).
+  if (const auto* all = r.summary["warnings"].as_array()) {
+    for (std::size_t k = c.warnings.size(); k < all->size(); ++k)
+      fmt::print(stderr, "warning: {}\n", (*all)[k].value_or(std::string()));
+  }
   if (!q.quiet) print_report(c, q, opt, r);
   if (r.interrupted) {
     fmt::print(stderr,

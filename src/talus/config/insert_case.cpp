@@ -149,7 +149,9 @@ insert::InsertSpec read_insert(io::TableReader& r, Case& c, const std::vector<st
     r.fail("start", fmt::format("must be >= 0 s, got {}", s.start));
   if (s.amount == Amount::kRate) {
     if (r.has("mass") == r.has("stop"))
-      r.fail("stop", "a rate needs its end: give stop (s) or the mass (kg) it inserts");
+      r.fail("stop", r.has("stop") ? "give stop (s) or the mass (kg) the rate inserts, not both"
+                                   : "a rate needs its end: give stop (s) or the mass (kg) it "
+                                     "inserts");
     s.stop = r.has("stop") ? r.number("stop") : s.start + positive(r, "mass", "kg") / s.target;
     if (!(s.stop > s.start && std::isfinite(s.stop)))
       r.fail("stop", fmt::format("must be after start ({} s), got {}", s.start, s.stop));

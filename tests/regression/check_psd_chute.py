@@ -8,8 +8,9 @@
    within 0.03, the summary names the small beads "below 2.5 mm", and the bins' phi,
    weighted by their volume, is the share below the cut of the beads in exit.csv (their
    diameters from their masses).
-2. The paper's inflow (examples/paper-inflow.toml) fed with the same distribution for 0.1 s
-   puts in its mass due to within half a bead, and a run stopped at 0.06 s and resumed ends
+2. The paper's inflow (examples/paper-inflow.toml) fed for 0.1 s with the same distribution,
+   with it beside 3 mm beads, and with the example's own two sizes, puts in its mass due to
+   within a bead (half a bead of each species), and a run stopped at 0.06 s and resumed ends
    with the same exit.csv, bit for bit.
 3. A mixture with a size distribution and no cut size is refused, naming collection.
 
@@ -71,19 +72,29 @@ def main():
     assert abs(weighted - small) < 1e-6, (weighted, small)  # exit.csv holds 9 digits
 
     inflow = os.path.join(source, "examples", "paper-inflow.toml")
-    feed = [f"inflow.species=[{LAW.replace('FRACTION', 'mass_fraction')}]",
-            "collection.cut_size=0.0025", "inflow.duration=0.1", "simulation.end_time=0.2"]
-    whole = os.path.join(work, "inflow")
-    s = run(talus, inflow, whole, *feed)
-    bead = 2500.0 * math.pi / 6 * 0.0036**3
-    assert abs(s["fill"]["mass"] - 0.1 * 0.1) <= 0.5 * bead, s["fill"]
-    part = os.path.join(work, "inflow-resumed")
-    run(talus, inflow, part, *feed[:-1], "simulation.end_time=0.06")
-    s2 = run(talus, inflow, part, "simulation.end_time=0.2", resume=True)
-    assert s2.get("resumed_from"), s2
-    assert filecmp.cmp(os.path.join(whole, "exit.csv"), os.path.join(part, "exit.csv"),
-                       shallow=False)
-    print(f"inflow: {s['fill']['mass'] * 1e3:.3f} g of 10 g due; resumed, the same exit.csv")
+    short = ["inflow.duration=0.1", "simulation.end_time=0.2"]
+    law = LAW.replace("FRACTION", "mass_fraction")
+    one = '{material="glass", diameter=0.003, mass_fraction=MASS}'
+    feeds = {
+        "psd": [f"inflow.species=[{law}]", "collection.cut_size=0.0025"],
+        # A species of one size beside the distribution, and the example's two sizes as they are.
+        "mixed": [f"inflow.species=[{one.replace('MASS', '0.4')}, "
+                  f"{law.replace('1.0}', '0.6}')}]", "collection.cut_size=0.0025"],
+        "sizes": [],
+    }
+    for name, feed in feeds.items():
+        whole = os.path.join(work, f"inflow-{name}")
+        s = run(talus, inflow, whole, *feed, *short)
+        bead = 2500.0 * math.pi / 6 * 0.0036**3
+        assert abs(s["fill"]["mass"] - 0.1 * 0.1) <= bead, (name, s["fill"])
+        part = os.path.join(work, f"inflow-{name}-resumed")
+        run(talus, inflow, part, *feed, short[0], "simulation.end_time=0.06")
+        s2 = run(talus, inflow, part, "simulation.end_time=0.2", resume=True)
+        assert s2.get("resumed_from"), s2
+        assert filecmp.cmp(os.path.join(whole, "exit.csv"), os.path.join(part, "exit.csv"),
+                           shallow=False), name
+        print(f"inflow ({name}): {s['fill']['mass'] * 1e3:.3f} g of 10 g due; resumed, the same "
+              "exit.csv")
 
     err = run(talus, tiny, os.path.join(work, "no-cut"), fill[0], expect=2)
     assert "collection" in err and "cut_size" in err, err

@@ -261,7 +261,9 @@ void SizeSampler::restore(core::ArchiveReader& in) {
   rng_ = core::Rng::from_state(in.get<std::uint64_t>());
   in.get(pending_);
   pending_class_ = in.get<std::uint64_t>();
-  if (pending_class_ >= classes) throw core::ArchiveError("a size class out of range");
+  // (A sampler never used, of a species of one size beside a distribution, has no classes.)
+  if (classes > 0 && pending_class_ >= classes)
+    throw core::ArchiveError("a size class out of range");
 }
 
 }  // namespace talus::insert

@@ -83,6 +83,14 @@ add_test(NAME docs.chute_factors_report
 if(CMAKE_CXX_FLAGS MATCHES "sanitize")
   set(TALUS_RESUME_SIZE --small)
 endif()
+# physics.NAME: tests/regression/SCRIPT TALUS SOURCE_DIR WORKDIR, on one OpenMP thread.
+function(physics_check name script)
+  add_test(NAME physics.${name}
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/${script} ${TALUS_BIN}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  set_tests_properties(physics.${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+endfunction()
+
 # The README's demo output, from the demo itself (a minute's run: not under the sanitizers).
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME docs.readme_demo_output
@@ -91,32 +99,17 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   set_tests_properties(docs.readme_demo_output PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   # Dense incline flow against the literature: seconds of flow (tens of seconds of run).
   # A rotating drum segregates radially: 1.5 turns of a small drum (half a minute).
-  add_test(NAME physics.rotating_drum
-    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_rotating_drum.py ${TALUS_BIN}
-            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rotating_drum)
-  set_tests_properties(physics.rotating_drum PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  physics_check(rotating_drum check_rotating_drum.py)
   # A chute of an STL half pipe against the analytic one (a quarter of a minute).
-  add_test(NAME physics.stl_chute
-    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_stl_chute.py ${TALUS_BIN}
-            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stl_chute)
-  set_tests_properties(physics.stl_chute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  physics_check(stl_chute check_stl_chute.py)
   # A silo and an STL hopper discharge at Beverloo's rate; a poured stream is accounted for and
   # resumes bit for bit (a minute and a half).
-  add_test(NAME physics.silo_hopper_beverloo
-    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_silo.py ${TALUS_BIN}
-            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/silo)
-  set_tests_properties(physics.silo_hopper_beverloo PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
-  # A chute filled and fed with a lognormal size distribution, phi below a cut size (a quarter
-  # of a minute).
-  add_test(NAME physics.psd_chute
-    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_psd_chute.py ${TALUS_BIN}
-            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/psd_chute)
-  set_tests_properties(physics.psd_chute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
-  # A poured heap holds its small beads near the pouring point (forty seconds).
-  add_test(NAME physics.heap_segregation
-    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_heap.py ${TALUS_BIN}
-            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/heap)
-  set_tests_properties(physics.heap_segregation PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  physics_check(silo_hopper_beverloo check_silo.py)
+  # A chute filled and fed with a lognormal size distribution, phi below a cut size (half a
+  # minute).
+  physics_check(psd_chute check_psd_chute.py)
+  # A poured heap holds its small beads near the pouring point (half a minute).
+  physics_check(heap_segregation check_heap.py)
   foreach(check bagnold sieving)
     add_test(NAME physics.incline_${check}
       COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_incline.py ${TALUS_BIN}

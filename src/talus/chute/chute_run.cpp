@@ -361,33 +361,31 @@ void ChuteRun::measure_fill() {
 // What was filled in: counts, mass and mixture (also for a run stopped while settling).
 void ChuteRun::finish_fill(bool beads) {
   const FillSpec& fill = *cc_.fill;
-  const double saved_phi_bar = out_.fill.phi_bar, saved_mass = out_.fill.mass;
   out_.fill.count = 0;
-  out_.fill.mass = 0.0;
-  for (std::size_t k = 0; k < fill.mix.size(); ++k) {
-    out_.fill.count += counts_[k];
-    out_.fill.mass += static_cast<double>(counts_[k]) *
-                      core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
-  }
-  out_.fill.phi_bar = insert::volume_fraction(fill.mix, counts_, cc_.small_mix);
-  if (cc_.by_bead() && !beads) {
-    out_.fill.phi_bar = saved_phi_bar;
-    out_.fill.mass = saved_mass;
-  } else if (cc_.by_bead()) {
-    // Bead by bead: the small beads' share of the fill's volume, as placed.
-    const state::ParticleStore& p = sim_->particles();
-    double small = 0.0, all = 0.0;
-    out_.fill.mass = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.is_fixed(i)) continue;
-      const double v = core::sphere_volume(p.radius[i]);
-      all += v;
-      if (cc_.small(p.species[i], 2.0 * p.radius[i])) small += v;
-      out_.fill.mass += p.mass[i];
-    }
-    out_.fill.phi_bar = all > 0.0 ? small / all : 0.0;
-  }
+  for (std::size_t k = 0; k < fill.mix.size(); ++k) out_.fill.count += counts_[k];
   out_.particles.inserted = out_.fill.count;
+  if (!cc_.by_bead()) {
+    out_.fill.mass = 0.0;
+    for (std::size_t k = 0; k < fill.mix.size(); ++k)
+      out_.fill.mass += static_cast<double>(counts_[k]) *
+                        core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
+    out_.fill.phi_bar = insert::volume_fraction(fill.mix, counts_, cc_.small_mix);
+    return;
+  }
+  // Bead by bead: the small beads' share of the fill's volume, as placed (a restored run keeps
+  // the saved figures: its beads have moved on).
+  if (!beads) return;
+  const state::ParticleStore& p = sim_->particles();
+  double small = 0.0, all = 0.0;
+  out_.fill.mass = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fixed(i)) continue;
+    const double v = core::sphere_volume(p.radius[i]);
+    all += v;
+    if (cc_.small(p.species[i], 2.0 * p.radius[i])) small += v;
+    out_.fill.mass += p.mass[i];
+  }
+  out_.fill.phi_bar = all > 0.0 ? small / all : 0.0;
 }
 
 // t = 0: the gate opens (or the inflow starts).

@@ -109,21 +109,17 @@ void add_bead_flow(toml::table& summary, const config::Case& c, const BeadFlow& 
                                   {"count", count},
                                   {"finished", in->finished()},
                                   {"species", species}});
-  }
-  if (!inserts.empty()) summary.insert_or_assign("insertion", inserts);
-  // A rate whose stop has passed with beads still owed: its region could not take them.
-  for (const auto& in : flow.inserts) {
-    const insert::InsertSpec& s = in->spec();
-    if (in->finished() || s.amount != insert::InsertSpec::Amount::kRate || time < s.stop) continue;
-    double mass = 0.0;
-    for (const insert::Inserted& i : in->inserted()) mass += i.mass;
-    if (auto* w = summary["warnings"].as_array())
+    // A rate whose stop has passed with beads still owed: its region could not take them.
+    const bool behind =
+        !in->finished() && s.amount == insert::InsertSpec::Amount::kRate && time >= s.stop;
+    if (auto* w = summary["warnings"].as_array(); w && behind)
       w->push_back(fmt::format(
           "{}: {:.4g} kg of the {:.4g} kg due found no place in its region by the end (the "
           "beads wait there for room): the region is too small for the rate, or buried; widen "
           "or raise it, or give the beads a faster start",
           s.key, in->due_mass() - mass, in->due_mass()));
   }
+  if (!inserts.empty()) summary.insert_or_assign("insertion", inserts);
   toml::array outlets;
   for (std::size_t k = 0; k < flow.outlets.size(); ++k) {
     const insert::Outlet& o = *flow.outlets[k];

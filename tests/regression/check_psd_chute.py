@@ -13,6 +13,11 @@
    within a bead (half a bead of each species), and a run stopped at 0.06 s and resumed ends
    with the same exit.csv, bit for bit.
 3. A mixture with a size distribution and no cut size is refused, naming collection.
+4. The tiny chute's fill fed after the release by an [[insert]] into a stretch of its
+   section (s from 0.02 to 0.08 m, the upper half) at 0.05 kg/s for 0.1 s of 2.5 mm beads:
+   5 g due, put in to within half a bead; every bead accounted for; phi_bar the small beads'
+   share of the fill and the feed together, as exit.csv has them; stopped mid-feed and
+   resumed, the same exit.csv.
 
 Usage: check_psd_chute.py TALUS SOURCE_DIR WORKDIR"""
 
@@ -98,6 +103,52 @@ def main():
 
     err = run(talus, tiny, os.path.join(work, "no-cut"), fill[0], expect=2)
     assert "collection" in err and "cut_size" in err, err
+
+    fed_case(talus, tiny, work)
+
+
+FEED = """
+[[insert]]
+region = { type = "section", s = [0.02, 0.08], n = [0.02, 0.04] }
+rate = 0.05
+stop = 0.1
+interval = 0.005
+velocity = [0.2, 0.0, 0.0]
+species = [ { material = "glass", diameter = 0.0025 } ]
+"""
+
+
+def fed_case(talus, tiny, work):
+    case = os.path.join(work, "tiny-fed.toml")
+    with open(tiny) as f, open(case, "w") as out:
+        out.write(f.read() + FEED)
+    every = "collection.empty_fraction=0.0"  # run until the last bead is out
+    whole = os.path.join(work, "fed")
+    s = run(talus, case, whole, every)
+    (entry,) = s["insertion"]
+    bead = 2500.0 * math.pi / 6 * 0.0025**3
+    assert abs(entry["mass"] - 0.005) <= 0.5 * bead, entry
+    assert entry["finished"] and abs(entry["mass_due"] - 0.005) < 1e-12, entry
+    p = s["particles"]
+    assert p["balanced"] and p["in_chute"] == 0, p
+    assert p["inserted"] == s["fill"]["count"] + entry["count"], (p, entry)
+    with open(os.path.join(whole, "exit.csv")) as f:
+        exits = list(csv.DictReader(f))
+    assert len(exits) == p["inserted"], (len(exits), p)
+    d = [(6 * float(r["mass"]) / (math.pi * 2500.0)) ** (1 / 3) for r in exits]
+    fed = sum(1 for x in d if abs(x - 0.0025) < 1e-7)
+    assert fed == entry["count"], (fed, entry["count"])
+    small = sum(x**3 for x in d if x < 0.00225) / sum(x**3 for x in d)
+    assert abs(s["phi_bar"] - small) < 1e-6, (s["phi_bar"], small)
+    assert s["phi_bar"] < s["fill"]["phi_bar"], (s["phi_bar"], s["fill"]["phi_bar"])
+    part = os.path.join(work, "fed-resumed")
+    run(talus, case, part, every, "simulation.end_time=0.05")
+    run(talus, case, part, "simulation.end_time=1.5", resume=True)
+    assert filecmp.cmp(os.path.join(whole, "exit.csv"), os.path.join(part, "exit.csv"),
+                       shallow=False)
+    print(f"fed from the section: {entry['mass'] * 1e3:.3f} g of 5 g due in {entry['count']} "
+          f"beads; phi_bar {s['phi_bar']:.4f} (the fill's {s['fill']['phi_bar']:.4f}); resumed, "
+          "the same exit.csv")
 
 
 if __name__ == "__main__":

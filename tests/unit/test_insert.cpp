@@ -13,6 +13,7 @@
 #include "talus/core/constants.hpp"
 #include "talus/core/error.hpp"
 #include "talus/engine/runner.hpp"
+#include "talus/geometry/chute.hpp"
 #include "talus/insert/insertion.hpp"
 #include "talus/insert/outlet.hpp"
 #include "talus/output/sensor_writer.hpp"
@@ -255,6 +256,49 @@ TEST(Insertion, ARateInsertsWhatIsDueAndResumesExactly) {
   }
 }
 
+TEST(Insertion, AChuteSectionOnACurvedBaseHoldsItsBeadsAndItsVolume) {
+  // A half pipe of radius R on a concave arc of 0.5 m (so n is measured from a base that
+  // bends), filled to a solid fraction of 0.2 between n = 10 mm and the rim over 0.1 m of it.
+  constexpr double kR = 0.04, kN0 = 0.01, kS0 = 0.05, kS1 = 0.15;
+  geometry::ChuteSpec c;
+  c.length = 0.3;
+  c.inclination_deg = 30.0;
+  c.section =
+      std::make_shared<const geometry::CrossSection>(geometry::CrossSection::semicircle(kR));
+  c.base =
+      std::make_shared<const geometry::BaseProfile>(geometry::BaseProfile::arc(0.5, true, 0.3));
+  const geometry::Chute chute(c);
+  const insert::Shape region = insert::Shape::chute_section(c.section, c.base, kS0, kS1, kN0, kR);
+  // The circular segment between n = kN0 and the centre: R^2 acos(1 - n0 / R) less the
+  // triangle, subtracted from the half disc.
+  const double h = kR - kN0;
+  const double below = kR * kR * std::acos(h / kR) - h * std::sqrt(kR * kR - h * h);
+  EXPECT_NEAR(region.volume(), (kS1 - kS0) * (0.5 * std::numbers::pi * kR * kR - below),
+              1e-4 * region.volume());
+  engine::Simulation sim =
+      test::make_sim(test::glass_table(0.5, 0.3), chute.walls(), 2e-5, chute.gravity());
+  insert::InsertSpec spec = box_insert(insert::InsertSpec::Amount::kVolumeFraction, 0.2);
+  spec.region = region;
+  insert::Insertion in(spec);
+  in.update(sim);
+  const auto& p = sim.particles();
+  ASSERT_GT(p.size(), 500u);
+  double solid = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    // Inside the pipe about its axis at the local base's elevation, and in the stretch.
+    const double n = p.x[i].z - c.base->elevation(p.x[i].x);
+    EXPECT_LE(std::hypot(p.x[i].y, n - kR), kR - p.radius[i] + 1e-12) << i;
+    EXPECT_GE(n - p.radius[i], kN0) << i;
+    EXPECT_LE(n + p.radius[i], kR) << i;
+    EXPECT_GE(p.x[i].x - p.radius[i], kS0) << i;
+    EXPECT_LE(p.x[i].x + p.radius[i], kS1) << i;
+    solid += core::sphere_volume(p.radius[i]);
+  }
+  expect_clear(sim, region);
+  // The fraction asked for, to within the largest bead.
+  EXPECT_NEAR(solid / region.volume(), 0.2, core::sphere_volume(1.5e-3) / region.volume() + 2e-3);
+}
+
 TEST(Outlet, TakesOutAndRecordsEveryBeadAndSensorsCountThem) {
   // Beads dropped in a column with no floor: a sensor plane at z = 0 counts them going down,
   // an outlet below it takes them out.
@@ -380,6 +424,44 @@ normal = [0.0, 0.0, -1.0]
   EXPECT_EQ(config::parse_case(sieve, "case.toml").species[1].min_diameter, 0.001);
   expect_refused(test::replace_once(sieve, "[0.003, 1.0]", "[0.003, 0.9]"),
                  "insert[0].species[1].sieve", "from 0");
+  // A chute's section is a region of a chute case only.
+  expect_refused(
+      test::replace_once(
+          insert,
+          "type = \"cylinder\", start = [0.0, 0.0, 0.0], end = [0.0, 0.0, 0.05], radius = 0.02",
+          "type = \"section\", s = [0.1, 0.2]"),
+      "insert[0].region.type", "unknown region 'section'; allowed: box, cylinder");
+}
+
+TEST(CaseFile, AChuteSectionIsARegionOfAChuteCase) {
+  const std::string paper =
+      test::read_text(std::string(TALUS_SOURCE_DIR) + "/examples/paper-chute.toml") + R"(
+[[insert]]
+region = { type = "section", s = [0.05, 0.25], n = [0.02, 0.075] }
+mass = 0.01
+start = 0.5
+species = [ { material = "glass", diameter = 0.0025 } ]
+)";
+  const config::Case c = config::parse_case(paper, "case.toml");
+  ASSERT_EQ(c.inserts.size(), 1u);
+  const insert::Shape& r = c.inserts[0].region;
+  EXPECT_EQ(r.kind, insert::Shape::Kind::kSection);
+  EXPECT_EQ(r.lo.x, 0.05);
+  EXPECT_EQ(r.hi.x, 0.25);
+  EXPECT_EQ(r.n_lo, 0.02);
+  EXPECT_EQ(r.n_hi, 0.075);
+  EXPECT_EQ(c.chute_input().inserts.size(), 1u);
+  // Without n, from the base to the rim.
+  const config::Case whole =
+      config::parse_case(test::replace_once(paper, ", n = [0.02, 0.075]", ""), "case.toml");
+  EXPECT_EQ(whole.inserts[0].region.n_lo, 0.0);
+  EXPECT_EQ(whole.inserts[0].region.n_hi, 0.075);
+  expect_refused(test::replace_once(paper, "s = [0.05, 0.25]", "s = [0.05, 1.5]"),
+                 "insert[0].region.s", "must lie in the chute, in [0, 1.3] m");
+  expect_refused(test::replace_once(paper, "n = [0.02, 0.075]", "n = [0.02, 0.09]"),
+                 "insert[0].region.n", "between the base and the rim");
+  expect_refused(test::replace_once(paper, "s = [0.05, 0.25]", "s = [0.25, 0.05]"),
+                 "insert[0].region.s", "from < to");
 }
 
 TEST(CaseFile, OverlapsInTheInitialStateAreRefusedAndMetresChecked) {

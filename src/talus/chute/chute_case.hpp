@@ -12,6 +12,7 @@
 #include "talus/engine/simulation.hpp"
 #include "talus/geometry/chute.hpp"
 #include "talus/insert/composition.hpp"
+#include "talus/insert/insertion.hpp"
 #include "talus/measure/small_rule.hpp"
 #include "talus/state/species.hpp"
 
@@ -94,6 +95,8 @@ struct ChuteInput {
   std::span<const state::Species> species;
   const ChuteCase& chute;
   double end_time = 0.0;  // s
+  // [[insert]] entries: their times count from the release, their regions in the chute frame.
+  std::span<const insert::InsertSpec> inserts = {};
 };
 
 }  // namespace talus::chute

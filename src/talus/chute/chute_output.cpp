@@ -162,13 +162,16 @@ toml::table chute_summary(const ChuteInput& c, const ChuteResult& r) {
     fill.insert("settled", r.fill.settled);
   } else {
     fill.insert_or_assign("mass", r.inflow_mass);
-    fill.insert_or_assign("count", static_cast<std::int64_t>(r.particles.inserted));
+    fill.insert_or_assign("count", static_cast<std::int64_t>(r.inflow_count));
   }
   const auto& a = r.particles;
   const auto moving = moving_species(c);
   toml::table t = periodic ? toml::table{} : collection_table(chosen, labels, moving);
   t.insert("periodic", periodic);
   t.insert("fill", fill);
+  // With [[insert]] entries besides the fill or inflow, S is measured against the mixture of
+  // everything put in.
+  if (!c.inserts.empty()) t.insert("phi_bar", r.phi_bar);
   t.insert("particles",
            toml::table{
                {"inserted", static_cast<std::int64_t>(a.inserted)},

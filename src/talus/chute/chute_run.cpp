@@ -256,6 +256,12 @@ class ChuteRun {
   std::uint64_t save(core::ArchiveWriter& out, const engine::RunResult& so_far) const;
   void restore(std::string_view state);
   bool empty(const engine::Simulation& s) const;
+  std::size_t fed_count() const {
+    std::size_t n = 0;
+    for (const auto& f : feeds_)
+      for (const insert::Inserted& k : f->inserted()) n += k.count;
+    return n;
+  }
   // The observers a checkpoint keeps, by name: the writers and, once the flow has started,
   // the section monitors (the progress line keeps nothing).
   std::vector<engine::Observer*> checkpointed_observers() {
@@ -284,7 +290,8 @@ class ChuteRun {
   Stage stage_ = Stage::kSettle;
   std::optional<engine::Simulation> sim_;
   std::unique_ptr<ExitRemoval> exit_;
-  std::unique_ptr<Inflow> inflow_;
+  // The insertions during the flow: the inflow first, if any, then the [[insert]] entries.
+  std::vector<std::shared_ptr<insert::Insertion>> feeds_;
   std::vector<SectionMonitor> regime_;  // the slabs the regime is read in
   std::size_t roughness_ = 0;
   // The fill: attempt number, solid volume aimed at, particle counts, the settling test's
@@ -370,6 +377,7 @@ void ChuteRun::finish_fill(bool beads) {
       out_.fill.mass += static_cast<double>(counts_[k]) *
                         core::sphere_mass(0.5 * fill.mix[k].diameter, fill.mix[k].density);
     out_.fill.phi_bar = insert::volume_fraction(fill.mix, counts_, cc_.small_mix);
+    out_.fill.volume = solid_volume(fill.mix, counts_);
     return;
   }
   // Bead by bead: the small beads' share of the fill's volume, as placed (a restored run keeps
@@ -386,6 +394,7 @@ void ChuteRun::finish_fill(bool beads) {
     out_.fill.mass += p.mass[i];
   }
   out_.fill.phi_bar = all > 0.0 ? small / all : 0.0;
+  out_.fill.volume = all;
 }
 
 // t = 0: the gate opens (or the inflow starts).
@@ -406,12 +415,21 @@ void ChuteRun::start_flow(double release_time) {
   for (auto& m : regime_) m.set_release_time(release_time);
   // Every file of the run counts time from the release (the writers' too).
   for (engine::Observer* o : opt_.observers) o->restart_at(release_time);
-  if (cc_.inflow) inflow_ = std::make_unique<Inflow>(chute_, *cc_.inflow, cc_.small);
+  // The feeds' times count from the release.
+  feeds_.clear();
+  auto feed = [&](insert::InsertSpec in) {
+    in.start += release_time;
+    in.stop += release_time;
+    in.cut_size = cc_.small.cut_diameter;
+    feeds_.push_back(std::make_shared<insert::Insertion>(std::move(in)));
+  };
+  if (cc_.inflow) feed(inflow_insertion(chute_, *cc_.inflow, cc_.small.cut_diameter));
+  for (const insert::InsertSpec& in : c_.inserts) feed(in);
 }
 
 void ChuteRun::flow() {
   std::vector<engine::Updater*> updaters;
-  if (inflow_) updaters.push_back(inflow_.get());
+  for (const auto& f : feeds_) updaters.push_back(f.get());
   updaters.push_back(exit_.get());
   std::vector<engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
   for (auto& m : out_.monitors) observers.push_back(&m);
@@ -470,8 +488,10 @@ ChuteResult ChuteRun::run() {
 }
 
 bool ChuteRun::empty(const engine::Simulation& s) const {
-  if (inflow_ && !inflow_->finished(s.time() - out_.release_time)) return false;
-  const std::size_t inserted = inflow_ ? inflow_->inserted() : out_.particles.inserted;
+  for (const auto& f : feeds_) {
+    if (!f->finished()) return false;
+  }
+  const std::size_t inserted = out_.fill.count + fed_count();
   const std::size_t left = s.particles().mobile_count() - exit_->pending();
   return static_cast<double>(left) <= cc_.collection.empty_fraction * static_cast<double>(inserted);
 }
@@ -485,10 +505,8 @@ ChuteResult ChuteRun::result() {
 
   out.records = exit_->records();
   out.escapes = exit_->escapes();
-  if (inflow_) {
-    out.particles.inserted = inflow_->inserted();
-    out.inflow_mass = inflow_->inserted_mass();
-  }
+  out.particles.inserted = out.fill.count + fed_count();
+  out.feeds.assign(feeds_.begin(), feeds_.end());
   out.particles.roughness_spheres = roughness_;
   out.particles.in_chute = sim.particles().mobile_count() - exit_->pending();
   out.particles.collected = out.records.size();
@@ -503,14 +521,32 @@ ChuteResult ChuteRun::result() {
   }
   out.emptied = stage_ == Stage::kFlow && empty(sim);
 
-  double phi_bar = out.fill.phi_bar;
-  if (inflow_) {
-    // The mixture as fed: the small species' share of the inserted volume.
-    phi_bar = cc_.by_bead() ? inflow_->small_share()
-                            : insert::volume_fraction(cc_.inflow->mix, inflow_->inserted_counts(),
-                                                      cc_.small_mix);
-    out.fill.phi_bar = phi_bar;
+  // The mixture as put in, the fill and the feeds: the small beads' share of the volume.
+  double all = out.fill.volume, small = out.fill.phi_bar * out.fill.volume;
+  for (std::size_t f = 0; f < feeds_.size(); ++f) {
+    const insert::InsertSpec& spec = feeds_[f]->spec();
+    double fed = 0.0, fed_small = 0.0, mass = 0.0;
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < spec.species.size(); ++k) {
+      const insert::Inserted& got = feeds_[f]->inserted()[k];
+      fed += got.volume;
+      fed_small += cc_.by_bead()                                  ? got.below_cut
+                   : spec.species[k].species == cc_.small.species ? got.volume
+                                                                  : 0.0;
+      mass += got.mass;
+      count += got.count;
+    }
+    all += fed;
+    small += fed_small;
+    // The inflow stands for the fill in the summary's "fill".
+    if (f == 0 && cc_.inflow) {
+      out.inflow_mass = mass;
+      out.inflow_count = count;
+      out.fill.phi_bar = fed > 0.0 ? fed_small / fed : 0.0;
+    }
   }
+  const double phi_bar = feeds_.empty() ? out.fill.phi_bar : all > 0.0 ? small / all : 0.0;
+  out.phi_bar = phi_bar;
   out.layers = collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kLayers,
                        n_species, cc_.small, phi_bar);
   out.ballistic = collect(out.records, chute_, cc_.collection, CollectionSpec::Method::kBallistic,
@@ -523,8 +559,8 @@ ChuteResult ChuteRun::result() {
     out.regimes.push_back(flow_regime(regime_[k], chute_, places[k],
                                       chute_.spec().periodic ? 0.8 * out.flow_time : 0.0));
   if (chute_.spec().periodic && !regime_.empty()) {
-    out.layers_after_1m = layers_after(regime_[0], 1.0, out.fill.phi_bar);
-    out.layers_steady = layers_over(regime_[0], 0.8 * out.flow_time, out.fill.phi_bar);
+    out.layers_after_1m = layers_after(regime_[0], 1.0, phi_bar);
+    out.layers_steady = layers_over(regime_[0], 0.8 * out.flow_time, phi_bar);
   }
   out.max_overlap_ratio = sim.max_overlap_ratio();
   out.contacts_at_end = sim.contact_count();
@@ -550,8 +586,8 @@ std::uint64_t ChuteRun::save(core::ArchiveWriter& a, const engine::RunResult& so
   a.put(flow);
   sim_->save(a);
   exit_->save(a);
-  a.put<std::uint8_t>(inflow_ != nullptr);
-  if (inflow_) inflow_->save(a);
+  a.put<std::uint64_t>(feeds_.size());
+  for (const auto& f : feeds_) f->save(a);
   std::vector<const engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
   for (const auto& m : out_.monitors) observers.push_back(&m);
   for (const auto& m : regime_) observers.push_back(&m);
@@ -591,9 +627,9 @@ void ChuteRun::restore(std::string_view state) {
     start_flow(release_time);
   }
   exit_->restore(a);
-  const bool has_inflow = a.get<std::uint8_t>() != 0;
-  if (has_inflow != (inflow_ != nullptr)) throw core::ArchiveError("saved with a different inflow");
-  if (inflow_) inflow_->restore(a);
+  if (a.get<std::uint64_t>() != feeds_.size())
+    throw core::ArchiveError("saved with a different inflow or [[insert]] entries");
+  for (const auto& f : feeds_) f->restore(a);
   engine::restore_observers(a, checkpointed_observers());
   if (!a.at_end()) throw core::ArchiveError("trailing data after the chute run's state");
 }

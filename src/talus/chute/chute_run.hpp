@@ -3,6 +3,7 @@
 // reservoir behind the gate and let it settle (or feed an inflow), open the gate at t = 0,
 // record every particle that leaves, and stop when the chute is empty or at the end time.
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -29,6 +30,7 @@ struct FillReport {
   double settle_time = 0.0;  // s of settling before the release
   bool settled = false;      // the rest criterion was met (or a fixed time was asked for)
   double phi_bar = 0.0;      // the mixture's small-particle volume fraction as inserted
+  double volume = 0.0;       // m^3, solid
 };
 
 struct Accounting {
@@ -52,6 +54,12 @@ struct ChuteResult {
   bool interrupted = false;   // stopped by SIGINT or SIGTERM: partial results
   FillReport fill;
   double inflow_mass = 0.0;
+  std::size_t inflow_count = 0;
+  // The insertions during the flow: the inflow (first, "inflow") and the [[insert]] entries.
+  std::vector<std::shared_ptr<const insert::Insertion>> feeds;
+  // The small beads' share of the volume of everything inserted (the fill and the feeds): the
+  // phi_bar the bins' S is measured against.
+  double phi_bar = 0.0;
   std::vector<chute::ExitRecord> records;
   std::vector<chute::Escape> escapes;
   std::vector<chute::SectionMonitor> monitors;

@@ -503,11 +503,23 @@ void check_pairs_defined(io::TableReader& root, const Case& c) {
   for (const auto& in : c.inserts) {
     for (const auto& s : in.species) used[s.material] = 1;
   }
+  std::vector<char> wall(materials.size(), 0);
+  for (const auto& w : c.walls) wall[w.material] = 1;
+  if (c.chute) {
+    // The chute's wall and its roughness spheres (fixed particles, which meet only the
+    // moving beads), and its beads.
+    wall[c.chute->chute.material] = 1;
+    if (c.chute->roughness) wall[c.chute->roughness->material] = 1;
+    for (const auto* feed : {c.chute->fill ? &c.chute->fill->mix : nullptr,
+                             c.chute->inflow ? &c.chute->inflow->mix : nullptr}) {
+      if (feed)
+        for (const auto& m : *feed) used[m.material] = 1;
+    }
+  }
   for (std::size_t a = 0; a < materials.size(); ++a) {
     if (!used[a]) continue;
     for (std::size_t b = 0; b < materials.size(); ++b) {
-      const bool wall_material = std::any_of(c.walls.begin(), c.walls.end(),
-                                             [&](const auto& w) { return w.material == b; });
+      const bool wall_material = wall[b] != 0;
       if ((used[b] || wall_material) && !c.table.has(a, b))
         root.fail("contacts", fmt::format("no [[contacts]] entry between '{}' and '{}'",
                                           materials[a].name, materials[b].name));

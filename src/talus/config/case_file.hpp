@@ -40,7 +40,7 @@ struct Case {
 
   // The chute case as its run takes it (a view of this case; chute must be set).
   chute::ChuteInput chute_input() const {
-    return {file, settings, table, species, *chute, end_time};
+    return {file, settings, table, species, *chute, end_time, inserts};
   }
 };
 

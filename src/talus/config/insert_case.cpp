@@ -42,9 +42,35 @@ std::string read_name(io::TableReader& r, std::string_view fallback,
   return name;
 }
 
-// A region table: { type = "box", lo, hi } or { type = "cylinder", start, end, radius }; with
-// `plane` allowed, { type = "plane", point, normal } sets *plane instead.
-insert::Shape read_shape(io::TableReader& r, bool plane_allowed, insert::OutletSpec* plane) {
+// A range [a, b] with a < b at `key`.
+std::pair<double, double> read_range(io::TableReader& r, std::string_view key) {
+  const std::vector<double> v = r.number_list(key);
+  if (v.size() != 2 || !(v[0] < v[1]) || !std::isfinite(v[0]) || !std::isfinite(v[1]))
+    r.fail(key, "must be [from, to] (m) with from < to");
+  return {v[0], v[1]};
+}
+
+// A chute's section as a region: { type = "section", s = [from, to], n = [low, high] } (n
+// optional, from the base to the rim), inside the chute.
+insert::Shape read_section(io::TableReader& r, const geometry::ChuteSpec& chute) {
+  const auto [s0, s1] = read_range(r, "s");
+  if (s0 < 0.0 || s1 > chute.length)
+    r.fail("s", fmt::format("must lie in the chute, in [0, {}] m", chute.length));
+  const double depth = chute.section->depth();
+  std::pair<double, double> n{0.0, depth};
+  if (r.has("n")) n = read_range(r, "n");
+  if (n.first < 0.0 || (std::isfinite(depth) && n.second > depth))
+    r.fail("n", fmt::format("must lie between the base and the rim, in [0, {}] m", depth));
+  if (!std::isfinite(n.second))
+    r.fail("n", "a flat section has no rim: give n = [low, high] (m above the base)");
+  return insert::Shape::chute_section(chute.section, chute.base, s0, s1, n.first, n.second);
+}
+
+// A region table: { type = "box", lo, hi } or { type = "cylinder", start, end, radius }; in a
+// chute case also { type = "section", s, n }; with `plane` allowed, { type = "plane", point,
+// normal } sets *plane instead.
+insert::Shape read_shape(io::TableReader& r, bool plane_allowed, insert::OutletSpec* plane,
+                         const geometry::ChuteSpec* chute = nullptr) {
   const std::string type = r.string("type");
   insert::Shape s;
   if (type == "box") {
@@ -58,13 +84,16 @@ insert::Shape read_shape(io::TableReader& r, bool plane_allowed, insert::OutletS
     const Vec3 a = r.vec3("start"), b = r.vec3("end");
     if (!(core::norm(b - a) > 0.0)) r.fail("end", "must differ from start");
     s = insert::Shape::cylinder(a, b, positive(r, "radius", "m"));
+  } else if (type == "section" && chute) {
+    s = read_section(r, *chute);
   } else if (type == "plane" && plane_allowed) {
     plane->plane = true;
     plane->point = r.vec3("point");
     plane->normal = unit_vector(r, "normal");
   } else {
     r.fail("type",
-           fmt::format("unknown region '{}'; allowed: box, cylinder{}", type,
+           fmt::format("unknown region '{}'; allowed: box, cylinder{}{}", type,
+                       chute ? ", section (of the chute)" : "",
                        plane_allowed ? ", plane (beads beyond it, on its normal's side)" : ""));
   }
   r.finish();
@@ -115,10 +144,12 @@ insert::InsertSpec read_insert(io::TableReader& r, Case& c, const std::vector<st
   s.line = r.line();
   std::optional<io::TableReader> region = r.table("region");
   if (!region)
-    r.fail("region",
-           "required: { type = \"box\", lo, hi } or { type = \"cylinder\", "
-           "start, end, radius }");
-  s.region = read_shape(*region, false, nullptr);
+    r.fail(
+        "region",
+        fmt::format("required: {{ type = \"box\", lo, hi }} or {{ type = \"cylinder\", "
+                    "start, end, radius }}{}",
+                    c.chute ? " or { type = \"section\", s = [from, to], n = [low, high] }" : ""));
+  s.region = read_shape(*region, false, nullptr, c.chute ? &c.chute->chute : nullptr);
   const int amounts = r.has("count") + r.has("mass") + r.has("volume_fraction") + r.has("rate");
   if (amounts == 0 || (amounts > 1 && !(amounts == 2 && r.has("rate") && r.has("mass"))))
     r.fail("count",
@@ -216,8 +247,6 @@ insert::SizeDistribution read_sizes(io::TableReader& e) {
 
 void read_inserts(io::TableReader& root, Case& c, const std::vector<state::Material>& materials) {
   std::vector<io::TableReader> entries = root.tables("insert");
-  if (!entries.empty() && c.chute)
-    entries.front().fail("region", "a chute case inserts its beads by [fill] and [inflow]");
   for (std::size_t k = 0; k < entries.size(); ++k)
     c.inserts.push_back(read_insert(entries[k], c, materials, k));
 }

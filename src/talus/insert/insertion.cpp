@@ -25,6 +25,24 @@ double InsertSpec::fraction_mass() const {
   return target * region.volume() / volume_per_kg;
 }
 
+double InsertSpec::planned_mass() const {
+  switch (amount) {
+    case Amount::kRate:
+      return target * (stop - start);
+    case Amount::kMass:
+      return target;
+    case Amount::kVolumeFraction:
+      return fraction_mass();
+    case Amount::kCount:
+      break;
+  }
+  return 0.0;
+}
+
+double InsertSpec::planned_beads() const {
+  return amount == Amount::kCount ? target : expected_beads(planned_mass());
+}
+
 double InsertSpec::expected_beads(double mass) const {
   double n = 0.0;
   for (const InsertSpecies& s : species)
@@ -91,9 +109,13 @@ std::size_t Insertion::next_species(double due, const std::vector<char>& blocked
 }
 
 void Insertion::take(std::size_t k) {
-  const double m = core::sphere_mass(0.5 * samplers_[k].peek(), spec_.species[k].density);
+  const double d = samplers_[k].peek();
+  const double m = core::sphere_mass(0.5 * d, spec_.species[k].density);
+  const double v = core::sphere_volume(0.5 * d);
   samplers_[k].commit(m);
   inserted_[k].mass += m;
+  inserted_[k].volume += v;
+  if (d < spec_.cut_size) inserted_[k].below_cut += v;
   ++inserted_[k].count;
 }
 
@@ -108,9 +130,7 @@ state::ParticleInit Insertion::bead(std::size_t k, double diameter) const {
 
 void Insertion::insert_once(engine::Simulation& sim) {
   const bool count = spec_.amount == InsertSpec::Amount::kCount;
-  const double due = count                                       ? HUGE_VAL
-                     : spec_.amount == InsertSpec::Amount::kMass ? spec_.target
-                                                                 : spec_.fraction_mass();
+  const double due = count ? HUGE_VAL : spec_.planned_mass();
   const auto limit = count ? static_cast<std::size_t>(spec_.target) : ~std::size_t{0};
   // All the beads drawn first, then placed largest first: a random fill of mixed sizes packs
   // far denser so, the small beads finding room between the large ones.

@@ -45,6 +45,14 @@ struct InsertSpec {
   std::vector<InsertSpecies> species;
   std::uint64_t seed = 1;
   int max_tries = 2000;  // random draws per bead before its place counts as full
+  // m; > 0: the volume of the beads below this diameter is summed apart (Inserted::below_cut),
+  // for a chute's small-bead share of a size distribution (collection.cut_size).
+  double cut_size = 0.0;
+  // The mass it is to insert in all: a rate's over its start to stop, a mass, or a volume
+  // fraction's (fraction_mass); 0 for a count, which is of beads.
+  double planned_mass() const;
+  // The beads it is to insert: a count's, or about the planned mass's (expected_beads).
+  double planned_beads() const;
   // The largest diameter of all the species: the placement grid's cell.
   double largest_diameter() const;
   // The solid mass a volume fraction of the region is: phi V / sum(f_k / rho_k).
@@ -54,10 +62,13 @@ struct InsertSpec {
   double expected_beads(double mass) const;
 };
 
-// The mass and number of beads inserted of one species, and its classes' masses.
+// The number, mass and volume of the beads inserted of one species, and the volume of those
+// below the cut size.
 struct Inserted {
   std::size_t count = 0;
-  double mass = 0.0;  // kg
+  double mass = 0.0;       // kg
+  double volume = 0.0;     // m^3
+  double below_cut = 0.0;  // m^3
 };
 
 class Insertion : public engine::Updater {

@@ -19,7 +19,7 @@
 
 namespace talus::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 11;
+inline constexpr std::uint32_t kCheckpointVersion = 12;
 
 class CheckpointError : public std::runtime_error {
  public:

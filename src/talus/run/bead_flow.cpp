@@ -70,10 +70,11 @@ const char* amount_name(insert::InsertSpec::Amount a) {
 
 }  // namespace
 
-void add_bead_flow(toml::table& summary, const config::Case& c, const BeadFlow& flow, double time) {
+void add_insertions(toml::table& summary, const config::Case& c,
+                    std::span<const insert::Insertion* const> insertions, double time) {
   const std::vector<std::string> label = labels(c);
   toml::array inserts;
-  for (const auto& in : flow.inserts) {
+  for (const insert::Insertion* in : insertions) {
     const insert::InsertSpec& s = in->spec();
     toml::array species;
     double mass = 0.0;
@@ -120,6 +121,13 @@ void add_bead_flow(toml::table& summary, const config::Case& c, const BeadFlow& 
           s.key, in->due_mass() - mass, in->due_mass()));
   }
   if (!inserts.empty()) summary.insert_or_assign("insertion", inserts);
+}
+
+void add_bead_flow(toml::table& summary, const config::Case& c, const BeadFlow& flow, double time) {
+  std::vector<const insert::Insertion*> inserts;
+  for (const auto& in : flow.inserts) inserts.push_back(in.get());
+  add_insertions(summary, c, inserts, time);
+  const std::vector<std::string> label = labels(c);
   toml::array outlets;
   for (std::size_t k = 0; k < flow.outlets.size(); ++k) {
     const insert::Outlet& o = *flow.outlets[k];

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -36,6 +37,9 @@ struct BeadFlow {
 // species, and the steady discharge rate, insert::steady_rate) into the summary; each
 // outlet's records into outlet_K.csv (K from 1). A rate still owing beads after its stop (at
 // the simulation's `time`) adds a warning.
+// `insertion` alone, for the given insertions (a chute's inflow and [[insert]] entries).
+void add_insertions(toml::table& summary, const config::Case& c,
+                    std::span<const insert::Insertion* const> insertions, double time);
 void add_bead_flow(toml::table& summary, const config::Case& c, const BeadFlow& flow, double time);
 void write_outlet_files(const std::filesystem::path& dir, const config::Case& c,
                         const BeadFlow& flow);

@@ -159,6 +159,19 @@ ChuteLines chute_lines(const config::Case& c) {
   return r;
 }
 
+// An insertion after the start, told in `out`: the beads it is to insert (counted for the
+// memory and the cost as if all stayed).
+double later_insert(const insert::InsertSpec& s, std::string_view when, std::string& out) {
+  const bool rate = s.amount == insert::InsertSpec::Amount::kRate;
+  const double beads = s.planned_beads();
+  const double mass = s.amount == insert::InsertSpec::Amount::kCount ? 0.0 : s.planned_mass();
+  out += fmt::format(
+      "{}: {} from t = {:.4g} s{}: about {:.0f} beads{}\n", s.key,
+      rate ? fmt::format("{:.4g} kg/s to t = {:.4g} s", s.target, s.stop) : std::string("at once"),
+      s.start, when, beads, mass > 0.0 ? fmt::format(", {:.4g} kg", mass) : std::string());
+  return beads;
+}
+
 std::string periodic_line(const neighbor::PeriodicBox& box) {
   if (!box.any()) return "";
   std::string axes, extent;
@@ -200,6 +213,8 @@ std::string check_report(const config::Case& c) {
   std::string failure;
   const char* how = "timed over the first steps of this case";
   if (chute) {
+    for (const insert::InsertSpec& in : c.inserts)
+      particles += later_insert(in, " after the release", out);
     const auto& mix = c.chute->fill ? c.chute->fill->mix : c.chute->inflow->mix;
     speed = dense_bed_speed(c, mix.front().diameter, mix.front().material, failure);
     how = "timed on a dense bed of its beads; a dilute flow steps faster";
@@ -213,21 +228,8 @@ std::string check_report(const config::Case& c) {
       out += fmt::format("inserted at the start: {} beads ({} [[insert]] entries), {} outlets\n",
                          flow.inserted(), c.inserts.size(), c.outlets.size());
     particles = static_cast<double>(sim.particles().size());
-    // The beads inserted later, counted for the memory and the cost as if all stayed.
     for (const auto& in : flow.inserts) {
-      const insert::InsertSpec& s = in->spec();
-      if (in->finished()) continue;
-      const bool rate = s.amount == insert::InsertSpec::Amount::kRate;
-      const double mass = rate ? s.target * (s.stop - s.start)
-                          : s.amount == insert::InsertSpec::Amount::kMass ? s.target
-                                                                          : s.fraction_mass();
-      const double beads =
-          s.amount == insert::InsertSpec::Amount::kCount ? s.target : s.expected_beads(mass);
-      particles += beads;
-      out += fmt::format("{}: {} from t = {:.4g} s: about {:.0f} beads, {:.4g} kg\n", s.key,
-                         rate ? fmt::format("{:.4g} kg/s to t = {:.4g} s", s.target, s.stop)
-                              : std::string("at once"),
-                         s.start, beads, mass);
+      if (!in->finished()) particles += later_insert(in->spec(), "", out);
     }
     speed = measured_speed(sim, 300, failure);
   }

@@ -100,6 +100,9 @@ CaseResult chute_case_result(const config::Case& c, int threads, const chute::Ch
   out.run = f.run;
   out.summary = run::make_summary(c, f);
   for (auto&& [k, v] : chute::chute_summary(c.chute_input(), r)) out.summary.insert_or_assign(k, v);
+  std::vector<const insert::Insertion*> feeds;
+  for (const auto& feed : r.feeds) feeds.push_back(feed.get());
+  run::add_insertions(out.summary, c, feeds, r.release_time + r.flow_time);
   out.interrupted = r.interrupted;
   out.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
   out.summary.insert(

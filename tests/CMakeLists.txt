@@ -110,6 +110,8 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   physics_check(psd_chute check_psd_chute.py)
   # A poured heap holds its small beads near the pouring point (half a minute).
   physics_check(heap_segregation check_heap.py)
+  # A shaken bed lifts its large bead at Gamma = 3 and not at 0.6 (a minute and a quarter).
+  physics_check(brazil_nut check_brazil_nut.py)
   foreach(check bagnold sieving)
     add_test(NAME physics.incline_${check}
       COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_incline.py ${TALUS_BIN}

@@ -20,27 +20,11 @@ import argparse
 import math
 import os
 import sys
-import xml.etree.ElementTree as ET
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 
-
-def snapshots(folder):
-    tree = ET.parse(os.path.join(folder, "particles.pvd"))
-    for ds in tree.getroot().iter("DataSet"):
-        yield float(ds.get("timestep")), os.path.join(folder, ds.get("file"))
-
-
-def read(path):
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(path)
-    r.Update()
-    out = r.GetOutput()
-    x = vtk_to_numpy(out.GetPoints().GetData())
-    radius = vtk_to_numpy(out.GetPointData().GetArray("radius"))
-    return x, radius
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from vtk_snapshots import read, snapshots  # noqa: E402
 
 
 def surface_angle(u, v, radius):
@@ -96,7 +80,7 @@ def main():
     period = 2.0 * math.pi / a.omega
     rows, last = [], None
     for t, path in snapshots(a.run):
-        x, radius = read(path)
+        x, radius = read(path, "radius")
         m, last = measure(x, radius, axis)
         m["time"] = t
         m["turns"] = max(0.0, (t - a.start) / period)

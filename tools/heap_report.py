@@ -17,24 +17,19 @@ import json
 import math
 import os
 import sys
-import xml.etree.ElementTree as ET
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from vtk_snapshots import read, snapshots  # noqa: E402
 
 
 def last_snapshot(folder):
-    sets = list(ET.parse(os.path.join(folder, "particles.pvd")).getroot().iter("DataSet"))
+    sets = list(snapshots(folder))
     if not sets:
         sys.exit(f"{folder}: no snapshots (the case needs [output.vtk])")
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(os.path.join(folder, sets[-1].get("file")))
-    r.Update()
-    out = r.GetOutput()
-    get = lambda name: vtk_to_numpy(out.GetPointData().GetArray(name))
-    return (float(sets[-1].get("timestep")), vtk_to_numpy(out.GetPoints().GetData()),
-            get("radius"), get("velocity"))
+    t, path = sets[-1]
+    return (t, *read(path, "radius", "velocity"))
 
 
 def main():

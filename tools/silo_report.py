@@ -31,11 +31,11 @@ import json
 import math
 import os
 import sys
-import xml.etree.ElementTree as ET
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from vtk_snapshots import read, snapshots  # noqa: E402
 
 G = 9.81
 
@@ -43,19 +43,12 @@ G = 9.81
 def snapshot_at(folder, time):
     """The last snapshot at or before `time` (s)."""
     best = None
-    for ds in ET.parse(os.path.join(folder, "particles.pvd")).getroot().iter("DataSet"):
-        t = float(ds.get("timestep"))
+    for t, path in snapshots(folder):
         if t <= time + 1e-9:
-            best = (t, os.path.join(folder, ds.get("file")))
+            best = (t, path)
     if best is None:
         sys.exit(f"{folder}: no snapshot at or before t = {time} s")
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(best[1])
-    r.Update()
-    out = r.GetOutput()
-    x = vtk_to_numpy(out.GetPoints().GetData())
-    radius = vtk_to_numpy(out.GetPointData().GetArray("radius"))
-    return best[0], x, radius
+    return (best[0], *read(best[1], "radius"))
 
 
 def bulk(folder):

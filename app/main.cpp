@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <new>
+#include <optional>
 
 #include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
@@ -34,6 +35,9 @@ struct Options {
   int jobs = 0;
   int sweep_threads = 0;
   bool dry = false;
+  std::optional<std::size_t> point;
+  bool tables = false;
+  std::string emit;
 };
 
 CLI::App* add_run(CLI::App& app, Options& o) {
@@ -120,6 +124,14 @@ CLI::App* add_sweep(CLI::App& app, Options& o) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet,-q", o.quiet, "No progress line");
   cmd->add_flag("--dry-run", o.dry, "Check every run's case and list the runs; run none");
+  cmd->add_option("--point", o.point,
+                  "Run only point K's runs (from 0) and write no tables: a job array's task");
+  cmd->add_flag("--tables", o.tables,
+                "Run nothing; write the tables and figures from the run folders as they are");
+  cmd->add_option("--emit", o.emit,
+                  "Write a cluster job instead of running: slurm (OUT/slurm.sh, a job array of\n"
+                  "one task per point and a tables job after it; submit with bash OUT/slurm.sh)")
+      ->check(CLI::IsMember({"slurm"}));
   cmd->footer(
       "A sweep file names a base case and axes:\n"
       "  base = \"../paper-chute.toml\"   replicates = 3   seed = 1   set = [\"key=value\", ...]\n"
@@ -137,6 +149,10 @@ CLI::App* add_sweep(CLI::App& app, Options& o) {
       "and the figures (PNG and SVG).\n"
       "SIGINT or SIGTERM stops it cleanly: the running runs stop with a checkpoint\n"
       "(\"interrupted\") and go on from it when the same command is run again.\n"
+      "On a cluster: `mpirun -np N talus sweep SWEEP.toml` (or `srun -n N`) runs the sweep's\n"
+      "runs across the N ranks, run k on rank k mod N, one at a time with the rank's cores,\n"
+      "into one output folder (a shared file system); rank 0 writes the tables when every\n"
+      "rank is done. `--emit slurm` writes a job array instead (docs/cluster.md).\n"
       "Exit status: 0 all runs finished, 1 some failed, 2 invalid input, 4 stopped by a signal.");
   return cmd;
 }
@@ -157,7 +173,9 @@ int sweep(const Options& o) {
   s.threads = o.sweep_threads;
   s.progress = !o.quiet && isatty(fileno(stderr));
   s.talus = std::filesystem::read_symlink("/proc/self/exe");
-  return talus::sweep::sweep_command(o.case_file, s);
+  s.point = o.point;
+  if (!o.emit.empty()) return talus::sweep::emit_slurm(o.case_file, s);
+  return talus::sweep::sweep_command(o.case_file, s, o.tables);
 }
 
 int plot(const Options& o) {

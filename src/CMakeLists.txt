@@ -71,6 +71,7 @@ add_library(talus_lib STATIC
   talus/run/summary.cpp
   # sweep
   talus/sweep/sweep.cpp
+  talus/sweep/launcher.cpp
   talus/sweep/sweep_runner.cpp
   talus/sweep/sweep_spec.cpp
   talus/sweep/sweep_table.cpp

@@ -71,6 +71,9 @@ add_test(NAME cli.periodic_chute
           ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-periodic.toml ${CMAKE_CURRENT_BINARY_DIR}/periodic_chute)
 add_test(NAME cli.sweep_resume_and_failure
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep.py ${TALUS_BIN} ${CMAKE_CURRENT_BINARY_DIR}/sweep)
+add_test(NAME cli.sweep_on_a_cluster
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep_cluster.py ${TALUS_BIN}
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_cluster)
 add_test(NAME cli.plot_synthetic_sweep
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep_plot.py ${TALUS_BIN}
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_plot)
@@ -130,5 +133,5 @@ add_test(NAME style.clang_format
 set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes cli.tiny_chute_end_to_end
   cli.periodic_chute
   cli.output_folder_and_disk_faults
-  cli.sweep_resume_and_failure cli.plot_synthetic_sweep cli.signals_stop_cleanly
+  cli.sweep_resume_and_failure cli.sweep_on_a_cluster cli.plot_synthetic_sweep cli.signals_stop_cleanly
   cli.checkpoint_resume cli.bad_inputs_refused PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -38,6 +38,7 @@ pid_t start(const SweepSpec& spec, const RunSpec& run, const SweepOptions& o, in
   const std::filesystem::path dir = run_dir(o.out_dir, run);
   const bool resume = !io::list_checkpoints(dir / "checkpoint").empty();
   std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir / ".failed");
   std::vector<std::string> args = {
       o.talus.string(),       "run",     spec.base.string(), resume ? "--resume" : "--out",
       dir.string(),           "--quiet", "--no-figures",     "--threads",
@@ -49,6 +50,12 @@ pid_t start(const SweepSpec& spec, const RunSpec& run, const SweepOptions& o, in
   return core::start_child(args, dir / "log.txt");
 }
 
+// Whether run k is this process's to do.
+bool in_share(const RunSpec& run, std::size_t k, const SweepOptions& o) {
+  if (o.point) return run.point == *o.point;
+  return static_cast<int>(k % static_cast<std::size_t>(o.ranks)) == o.rank;
+}
+
 // The runs still to do: a run that finished (its .done mark) is skipped; one cut off earlier
 // goes on from its checkpoints, or else starts again from scratch.
 std::vector<std::size_t> runs_to_do(const std::vector<RunSpec>& runs, const SweepOptions& o,
@@ -56,6 +63,7 @@ std::vector<std::size_t> runs_to_do(const std::vector<RunSpec>& runs, const Swee
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     res.outcomes[k].name = runs[k].name;
+    if (!in_share(runs[k], k, o)) continue;
     const auto dir = run_dir(o.out_dir, runs[k]);
     if (std::filesystem::exists(dir / ".done")) {
       res.outcomes[k].status = RunOutcome::Status::kSkipped;
@@ -123,6 +131,8 @@ void record_outcome(int status, const std::filesystem::path& dir, bool stopping,
     out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     out.error = last_line(dir / "log.txt");
     if (out.error.empty()) out.error = fmt::format("exit status {}", out.exit_code);
+    // For the process that writes the tables, when it is not this one.
+    io::write_file_atomically(dir / ".failed", fmt::format("{}\n{}\n", out.exit_code, out.error));
     ++res.failed;
   }
 }
@@ -134,6 +144,27 @@ int usable_cores() {
   CPU_ZERO(&set);
   if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+void outcomes_from_folders(const std::vector<RunSpec>& runs, const SweepOptions& o,
+                           SweepResult& res) {
+  res.outcomes.resize(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    RunOutcome& out = res.outcomes[k];
+    out.name = runs[k].name;
+    if (out.status != RunOutcome::Status::kPending) continue;
+    const auto dir = run_dir(o.out_dir, runs[k]);
+    if (std::filesystem::exists(dir / ".done")) {
+      out.status = RunOutcome::Status::kSkipped;
+      ++res.skipped;
+    } else if (std::ifstream failed(dir / ".failed"); failed) {
+      out.status = RunOutcome::Status::kFailed;
+      failed >> out.exit_code;
+      failed.ignore();
+      std::getline(failed, out.error);
+      ++res.failed;
+    }
+  }
 }
 
 SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,

@@ -7,6 +7,7 @@
 // the others.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,11 +21,16 @@ struct SweepOptions {
   int threads = 0;  // OpenMP threads per run; 0: the cores the process may use over the jobs
   bool progress = false;
   std::filesystem::path talus;  // the talus executable to run
+  // This process's share: the runs whose number modulo `ranks` is `rank` (launcher.hpp), or
+  // those of one point alone.
+  int rank = 0, ranks = 1;
+  std::optional<std::size_t> point;
 };
 
 struct RunOutcome {
-  // skipped: finished in an earlier sweep; interrupted: stopped with the sweep by a signal
-  // (it goes on from its checkpoints when the sweep is run again); pending: not started.
+  // skipped: finished in an earlier sweep, or by another process of this one; interrupted:
+  // stopped with the sweep by a signal (it goes on from its checkpoints when the sweep is run
+  // again); pending: not started.
   enum class Status { kDone, kFailed, kSkipped, kInterrupted, kPending };
   std::string name;
   Status status = Status::kPending;
@@ -50,5 +56,10 @@ inline std::filesystem::path run_dir(const std::filesystem::path& out, const Run
 
 SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
                       const SweepOptions& options);
+
+// The runs not in this process's share, as their folders tell: finished (.done: skipped),
+// failed (.failed, with its error) or not run; counted into the result.
+void outcomes_from_folders(const std::vector<RunSpec>& runs, const SweepOptions& options,
+                           SweepResult& result);
 
 }  // namespace talus::sweep

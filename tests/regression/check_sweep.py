@@ -84,6 +84,20 @@ def main():
         assert int(t["inserted"]) == int(t["in_chute"]) + int(t["collected"]) + int(t["escaped"]), t
     points = rows(os.path.join(out, "sweep_points.csv"))
     assert len(points) == 3 and points[0]["runs"] == "1", points
+
+    # A value changed: that run alone is redone, from scratch; the others are kept.
+    before = {r: os.stat(os.path.join(out, "runs", r, ".done")).st_mtime_ns
+              for r in ("p000_r0", "p001_r0", "p002_r0")}
+    write(sweep, f'base = "{TINY}"\n[[axes]]\nkey = "fill.fraction"\nvalues = [0.2, 0.25, 0.35]\n')
+    r = subprocess.run([talus, "sweep", sweep, "--out", out, "--jobs", "2", "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    assert "1 run(s) redone from scratch" in r.stdout, r.stdout
+    after = {r: os.stat(os.path.join(out, "runs", r, ".done")).st_mtime_ns for r in before}
+    assert after["p000_r0"] == before["p000_r0"] and after["p001_r0"] == before["p001_r0"], (before, after)
+    assert after["p002_r0"] != before["p002_r0"], "the changed run was kept"
+    changed = rows(os.path.join(out, "sweep.csv"))
+    assert changed[2]["fill.fraction"] == "0.35" and changed[2]["status"] == "done", changed[2]
+    assert changed[2]["achieved_fill"] != table[2]["achieved_fill"], (changed[2], table[2])
     for fig in ("phi_per_bin", "segregation_intensity", "bin_masses", "monitor_phi"):
         for ext in ("png", "svg"):
             assert os.path.getsize(os.path.join(out, f"{fig}.{ext}")) > 1000, (fig, ext)

@@ -61,6 +61,11 @@ int sweep_command(const std::filesystem::path& file, SweepOptions options, bool 
   const std::size_t ran = res.ran;
   outcomes_from_folders(runs, options, res);
   const std::string significance = write_sweep_tables(spec, runs, res, options.out_dir);
+  if (res.changed)
+    fmt::print(
+        "{}: {} run(s) redone from scratch: their values or the base case changed since "
+        "they ran\n",
+        file.string(), res.changed);
   fmt::print(
       "{}: {} runs over {} points ({} run now{}, {} finished before{}, {} failed, {} "
       "interrupted) in {:.1f} s, {} at a time with {} thread(s) each\n",

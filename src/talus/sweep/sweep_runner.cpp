@@ -7,7 +7,9 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <thread>
 
@@ -31,6 +33,28 @@ std::string last_line(const std::filesystem::path& log) {
   return last;
 }
 
+// What a run is: its base case (the file and a hash of its text) and its --set values, kept
+// in its folder's .run, so that a sweep started again after its values or its base case
+// changed redoes the run instead of keeping results that no longer answer it.
+std::string run_identity(const SweepSpec& spec, const RunSpec& run) {
+  std::string text = fmt::format("base = {}\n", spec.base.string());
+  std::uint64_t hash = 0xcbf29ce484222325ULL;  // FNV-1a, stable across builds
+  std::ifstream in(spec.base, std::ios::binary);
+  for (char c; in.get(c);) hash = (hash ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+  text += fmt::format("base_fnv1a = {:016x}\n", hash);
+  for (const std::string& s : run.overrides) text += "set " + s + "\n";
+  return text;
+}
+
+// Whether the run's folder holds a run of another identity (one without .run, from before
+// the sweeps kept it, counts as the same).
+bool changed_since(const std::filesystem::path& dir, const std::string& identity) {
+  std::ifstream in(dir / ".run", std::ios::binary);
+  if (!in) return false;
+  const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return kept != identity;
+}
+
 // Starts `talus run` for one run; its output goes to the run's log.txt. The child dies with
 // the sweep (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind writing its files. A
 // run cut off earlier that left checkpoints goes on from them (--resume).
@@ -39,6 +63,7 @@ pid_t start(const SweepSpec& spec, const RunSpec& run, const SweepOptions& o, in
   const bool resume = !io::list_checkpoints(dir / "checkpoint").empty();
   std::filesystem::create_directories(dir);
   std::filesystem::remove(dir / ".failed");
+  io::write_file_atomically(dir / ".run", run_identity(spec, run));
   std::vector<std::string> args = {
       o.talus.string(),       "run",     spec.base.string(), resume ? "--resume" : "--out",
       dir.string(),           "--quiet", "--no-figures",     "--threads",
@@ -57,14 +82,20 @@ bool in_share(const RunSpec& run, std::size_t k, const SweepOptions& o) {
 }
 
 // The runs still to do: a run that finished (its .done mark) is skipped; one cut off earlier
-// goes on from its checkpoints, or else starts again from scratch.
-std::vector<std::size_t> runs_to_do(const std::vector<RunSpec>& runs, const SweepOptions& o,
-                                    SweepResult& res) {
+// goes on from its checkpoints, or else starts again from scratch; one whose values or base
+// case changed since it ran starts again from scratch.
+std::vector<std::size_t> runs_to_do(const SweepSpec& spec, const std::vector<RunSpec>& runs,
+                                    const SweepOptions& o, SweepResult& res) {
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     res.outcomes[k].name = runs[k].name;
     if (!in_share(runs[k], k, o)) continue;
     const auto dir = run_dir(o.out_dir, runs[k]);
+    const std::string identity = run_identity(spec, runs[k]);
+    if (std::filesystem::exists(dir) && changed_since(dir, identity)) {
+      std::filesystem::remove_all(dir);
+      ++res.changed;
+    }
     if (std::filesystem::exists(dir / ".done")) {
       res.outcomes[k].status = RunOutcome::Status::kSkipped;
       ++res.skipped;
@@ -176,7 +207,7 @@ SweepResult run_sweep(const SweepSpec& spec, const std::vector<RunSpec>& runs,
   // Threads per run so that jobs x threads does not oversubscribe the cores.
   res.threads_per_run = o.threads > 0 ? o.threads : std::max(1, cores / res.jobs);
   res.outcomes.resize(runs.size());
-  const std::vector<std::size_t> todo = runs_to_do(runs, o, res);
+  const std::vector<std::size_t> todo = runs_to_do(spec, runs, o, res);
 
   std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
   std::size_t next = 0, finished = 0;

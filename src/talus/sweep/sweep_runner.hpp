@@ -42,6 +42,7 @@ struct RunOutcome {
 struct SweepResult {
   std::vector<RunOutcome> outcomes;                           // in the order of the runs
   std::size_t ran = 0, skipped = 0, failed = 0, stopped = 0;  // stopped: interrupted
+  std::size_t changed = 0;  // runs redone: their values or base case changed since they ran
   int jobs = 1, threads_per_run = 1;
   bool interrupted = false;  // stopped by SIGINT or SIGTERM before all runs were started
   double wall_time = 0.0;

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "support.hpp"
 #include "talus/config/case_file.hpp"
@@ -18,6 +19,7 @@
 #include "talus/insert/outlet.hpp"
 #include "talus/output/sensor_writer.hpp"
 #include "talus/run/bead_flow.hpp"
+#include "talus/run/check_report.hpp"
 #include "talus/run/run_case.hpp"
 
 using namespace talus;
@@ -401,6 +403,23 @@ normal = [0.0, 0.0, -1.0]
                           [](const config::Output& o) { return o.name == "sensors"; }));
   // The domain covers the insertion region.
   EXPECT_LE(c.settings.domain_lo.z, -1.0);
+  // talus check: a count placed at the start is in the species table's count column.
+  const config::Case at_once = config::parse_case(
+      test::replace_once(test::replace_once(insert, "rate = 0.1\n", "count = 40\n"),
+                         "mass = 0.05\n", ""),
+      "case.toml");
+  const std::string report = run::check_report(at_once);
+  std::size_t counted = 0;
+  for (const char* label : {"glass_3mm ", "glass_1.15741-3.456mm "}) {
+    const std::size_t at = report.find(label);
+    ASSERT_NE(at, std::string::npos) << report;
+    std::istringstream row(report.substr(at + std::string(label).size()));
+    double diameter = 0.0;
+    std::size_t count = 0;
+    row >> diameter >> count;
+    counted += count;
+  }
+  EXPECT_EQ(counted, 40u) << report;
 
   expect_refused(test::replace_once(insert, "mass = 0.05\n", ""), "insert[0].stop",
                  "a rate needs its end");

@@ -203,7 +203,19 @@ std::string check_report(const config::Case& c) {
   out += periodic_line(c.settings.box);
   std::optional<ChuteLines> chute;
   if (c.chute) chute.emplace(chute_lines(c));
-  if (!t.species.empty()) out += species_table(c, t, chute ? &chute->placed : nullptr);
+  // A plain case's insertions at the start placed as the run will (one that does not fit is
+  // refused here as by the run), their beads counted in the table.
+  std::optional<engine::Simulation> sim;
+  std::optional<BeadFlow> flow;
+  std::map<std::size_t, std::size_t> inserted;
+  if (!chute) {
+    sim.emplace(build_simulation(c));
+    flow.emplace(c);
+    flow->start(*sim);
+    for (std::size_t i = c.particles.size(); i < sim->particles().size(); ++i)
+      ++inserted[sim->particles().species[i]];
+  }
+  if (!t.species.empty()) out += species_table(c, t, chute ? &chute->placed : &inserted);
   if (chute) out += chute->text;
 
   double particles = chute ? chute->particles : static_cast<double>(c.particles.size());
@@ -219,19 +231,14 @@ std::string check_report(const config::Case& c) {
     speed = dense_bed_speed(c, mix.front().diameter, mix.front().material, failure);
     how = "timed on a dense bed of its beads; a dilute flow steps faster";
   } else {
-    // The insertions at the start placed as the run will (one that does not fit is refused
-    // here as by the run).
-    engine::Simulation sim = build_simulation(c);
-    BeadFlow flow(c);
-    flow.start(sim);
     if (!c.inserts.empty())
       out += fmt::format("inserted at the start: {} beads ({} [[insert]] entries), {} outlets\n",
-                         flow.inserted(), c.inserts.size(), c.outlets.size());
-    particles = static_cast<double>(sim.particles().size());
-    for (const auto& in : flow.inserts) {
+                         flow->inserted(), c.inserts.size(), c.outlets.size());
+    particles = static_cast<double>(sim->particles().size());
+    for (const auto& in : flow->inserts) {
       if (!in->finished()) particles += later_insert(in->spec(), "", out);
     }
-    speed = measured_speed(sim, 300, failure);
+    speed = measured_speed(*sim, 300, failure);
   }
   out += fmt::format("\nmemory: about {:.3g} MB for {:.0f} particles ({:.3g} GB available)\n",
                      core::estimated_memory(particles) / 1e6, particles,

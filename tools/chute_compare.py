@@ -25,7 +25,8 @@ def figures(folder):
     rows.sort()
     total = sum(m for _, m, *_ in rows)
     out = {"fill": s["fill"]["achieved_fraction"], "exited_mass": total,
-           "S": s.get("segregation_intensity"), "wall_time": s["wall_time"],
+           "S": s.get("segregation_intensity") if s.get("segregation_intensity") is not None
+           else float("nan"), "wall_time": s["wall_time"],
            "particle_steps_per_second": s["particle_steps_per_second"]}
     for q in (10, 50, 90):
         done, want = 0.0, q / 100.0 * total

@@ -42,7 +42,8 @@ def bins_figure(out, summary):
         r = [x for x in rows if x["method"] == method]
         idx = [int(x["bin"]) for x in r]
         pos = [i + (m - 0.5) * width for i in idx]
-        s = float(summary["collection_methods"][method]["segregation_intensity"])
+        s = summary["collection_methods"][method]["segregation_intensity"]
+        s = math.nan if s is None else float(s)  # summary.json's null: no data
         s_text = "no data" if math.isnan(s) else f"S = {s:.3f}"
         mark = ", the case's" if method == chosen else ""
         ax_phi.bar(pos, [float(x["phi"]) for x in r], width,

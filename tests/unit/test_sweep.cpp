@@ -6,7 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include <cmath>
+
 #include "talus/core/error.hpp"
+#include "talus/run/summary.hpp"
 #include "talus/sweep/sweep_spec.hpp"
 #include "talus/sweep/sweep_table.hpp"
 
@@ -159,4 +162,29 @@ TEST(Sweep, CsvFieldsAreQuotedWhenNeeded) {
   EXPECT_EQ(sweep::csv_field("plain"), "plain");
   EXPECT_EQ(sweep::csv_field("a, b"), "\"a, b\"");
   EXPECT_EQ(sweep::csv_field("say \"x\""), "\"say \"\"x\"\"\"");
+}
+
+TEST(Sweep, JsonWritesNoNumberAsNullAndKeepsStrings) {
+  // summary.json and sweep.json: a NaN or an infinity is null (not the string "NaN", which a
+  // reader would take for text); strings that spell them, or hold quotes, stay as they are.
+  const toml::table t{{"phi", std::nan("")},
+                      {"up", HUGE_VAL},
+                      {"down", -HUGE_VAL},
+                      {"label", "NaN"},
+                      {"note", "say \"Infinity\" -Infinity"},
+                      {"list", toml::array{1.5, std::nan(""), 2.0}}};
+  const std::string json = run::to_json(t);
+  EXPECT_NE(json.find("\"phi\" : null"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"up\" : null"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"down\" : null"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"label\" : \"NaN\""), std::string::npos) << json;
+  EXPECT_NE(json.find(R"("note" : "say \"Infinity\" -Infinity")"), std::string::npos) << json;
+  // In the list too, between its numbers: four nulls in all.
+  const std::size_t list = json.find("1.5,");
+  ASSERT_NE(list, std::string::npos) << json;
+  EXPECT_LT(json.find("null", list), json.find("2.0", list)) << json;
+  std::size_t nulls = 0;
+  for (std::size_t at = json.find("null"); at != std::string::npos; at = json.find("null", at + 1))
+    ++nulls;
+  EXPECT_EQ(nulls, 4u) << json;
 }

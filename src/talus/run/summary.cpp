@@ -120,9 +120,41 @@ toml::table make_summary(const config::Case& c, const RunFacts& f) {
 }
 
 std::string to_json(const toml::table& t) {
+  // NaN and the infinities written bare (not as the strings "NaN" and "Infinity", which a
+  // reader would take for text), then as null, JSON's value for no number: outside a string
+  // no other token begins with N, I or -I.
   std::ostringstream s;
-  s << toml::json_formatter{t} << "\n";
-  return s.str();
+  const auto flags =
+      toml::json_formatter::default_flags & ~toml::format_flags::quote_infinities_and_nans;
+  s << toml::json_formatter{t, flags} << "\n";
+  const std::string text = s.str();
+  std::string out;
+  out.reserve(text.size());
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\' && i + 1 < text.size()) {
+        out += text[++i];
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') in_string = true;
+    std::size_t skip = 0;
+    for (const std::string_view token : {"NaN", "Infinity", "-Infinity"}) {
+      if (text.compare(i, token.size(), token) == 0) skip = token.size();
+    }
+    if (skip) {
+      out += "null";
+      i += skip - 1;
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace talus::run

@@ -31,6 +31,7 @@ toml::table make_summary(const config::Case& c, const RunFacts& facts);
 // last sample's kinetic energies, and whether their sum held its level over the last 20 % of
 // the series: `steady`, with the relative change of its fitted line there).
 void add_writer_summaries(toml::table& summary, std::span<engine::Observer* const> writers);
+// The table as JSON, NaN and the infinities as null.
 std::string to_json(const toml::table& t);
 
 }  // namespace talus::run

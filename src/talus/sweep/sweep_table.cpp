@@ -10,6 +10,7 @@
 
 #include "talus/io/atomic_file.hpp"
 #include "talus/measure/segregation.hpp"
+#include "talus/run/summary.hpp"
 #include "talus/sweep/statistics.hpp"
 
 namespace talus::sweep {
@@ -567,9 +568,7 @@ std::string sweep_json(const SweepSpec& spec) {
                 {"set", quoted(spec.set)},      {"axes", axes}};
   // A screen's resolution (0: a full factorial), for the tools that describe it.
   if (spec.mode == SweepSpec::Mode::kScreen) t.insert("resolution", design_resolution(spec.design));
-  std::ostringstream out;
-  out << toml::json_formatter{t} << "\n";
-  return out.str();
+  return run::to_json(t);
 }
 
 }  // namespace

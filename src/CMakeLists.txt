@@ -1,6 +1,7 @@
 add_library(talus_lib STATIC
   # core
   talus/core/child_process.cpp
+  talus/core/launcher.cpp
   # state
   talus/state/particle_store.cpp
   # geometry

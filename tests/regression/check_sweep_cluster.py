@@ -5,7 +5,9 @@ of fill.fraction, the second invalid (its run fails at once):
 1. One process: the reference tables; exit status 1 (a run failed).
 2. `mpirun -np 2 talus sweep`: run k on rank k mod 2 (rank 1 runs only the failing run and
    says so), rank 0 writes the tables once both are done: sweep.csv as the reference's, the
-   failed run with its error, bit for bit but for the wall times; exit status not 0.
+   failed run with its error, bit for bit but for the wall times; exit status not 0. Under
+   mpirun, `talus run` (which does not split one run over ranks yet) and `sweep --point`
+   are refused.
 3. `talus sweep --emit slurm`: the job script's task body run with SLURM_ARRAY_TASK_ID = 0, 1,
    2 (no Slurm: the body is what a task runs; task 1 fails), then the tables job's command:
    the same sweep.csv. Run with bash, the script submits the array and a tables job that
@@ -59,6 +61,13 @@ def main():
     assert "2 run now by rank 0 of 2 (mpirun)" in r.stdout, r.stdout
     assert table(ranks) == want, (table(ranks), want)
     assert not os.path.exists(os.path.join(ranks, ".ranks")), "the ranks' marks were left"
+    # (The runs a rank starts are no ranks: talus run itself refuses to be one.)
+    r = run([mpirun, *extra, "--oversubscribe", "-np", "2", talus, "run", TINY, "--out",
+             os.path.join(work, "two-runs")])
+    assert r.returncode != 0 and "one run does not split over ranks yet" in r.stderr, r.stderr
+    r = run([mpirun, *extra, "--oversubscribe", "-np", "2", talus, "sweep", sweep, "--out",
+             os.path.join(work, "two-points"), "--point", "0"])
+    assert r.returncode != 0 and "for one process (a job array's task)" in r.stderr, r.stderr
 
     slurm = os.path.join(work, "slurm")
     r = run([talus, "sweep", sweep, "--out", slurm, "--emit", "slurm"], expect=0)

@@ -9,6 +9,7 @@
 #include "talus/chute/chute_output.hpp"
 #include "talus/config/case_file.hpp"
 #include "talus/core/error.hpp"
+#include "talus/core/launcher.hpp"
 #include "talus/core/stop_signal.hpp"
 #include "talus/run/results_folder.hpp"
 #include "talus/run/run_case.hpp"
@@ -32,6 +33,14 @@ void print_report(const config::Case& c, const RunRequest& q, const RunOptions& 
 }  // namespace
 
 int run_command(const RunRequest& q) {
+  // N copies of one run would write into one folder; one run over N ranks is not built yet.
+  if (const core::Share share = core::launched_share(); share.ranks > 1)
+    throw core::InputError(
+        "", 0,
+        fmt::format("talus run was started as {} ranks by {}: one run does not split over ranks "
+                    "yet, so each would run the whole case; run it as one process (its threads "
+                    "use the cores), or spread a study's runs with {} talus sweep",
+                    share.ranks, share.launcher, share.launcher));
   std::string out = q.out;
   std::vector<std::string> sets = q.sets;
   if (!q.resume.empty()) {

@@ -2,13 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <unistd.h>
-
-#include <cctype>
 #include <chrono>
-#include <cstdlib>
 #include <thread>
-#include <vector>
 
 #include "talus/core/stop_signal.hpp"
 #include "talus/io/atomic_file.hpp"
@@ -17,18 +12,7 @@ namespace talus::sweep {
 
 namespace {
 
-const char* env(const char* name) {
-  const char* v = std::getenv(name);
-  return v && *v ? v : nullptr;
-}
-
-int number(const char* text, int fallback) {
-  char* end = nullptr;
-  const long v = std::strtol(text, &end, 10);
-  return end != text && *end == '\0' && v >= 0 && v < (1L << 30) ? static_cast<int>(v) : fallback;
-}
-
-std::filesystem::path marks(const std::filesystem::path& out_dir, const Share& share) {
+std::filesystem::path marks(const std::filesystem::path& out_dir, const core::Share& share) {
   return out_dir / ".ranks" / share.job;
 }
 
@@ -41,49 +25,12 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
-Share launched_share() {
-  Share s;
-  if (const char* size = env("OMPI_COMM_WORLD_SIZE")) {
-    s.launcher = "mpirun";
-    s.ranks = number(size, 1);
-    s.rank = number(env("OMPI_COMM_WORLD_RANK") ? env("OMPI_COMM_WORLD_RANK") : "", 0);
-    const char* job =
-        env("PMIX_NAMESPACE") ? env("PMIX_NAMESPACE") : env("OMPI_MCA_ess_base_jobid");
-    s.job = job ? job : "mpirun";
-  } else if (env("SLURM_STEP_ID") && env("SLURM_NTASKS") && env("SLURM_PROCID")) {
-    s.launcher = "srun";
-    s.ranks = number(env("SLURM_NTASKS"), 1);
-    s.rank = number(env("SLURM_PROCID"), 0);
-    s.job = fmt::format("{}.{}", env("SLURM_JOB_ID") ? env("SLURM_JOB_ID") : "job",
-                        env("SLURM_STEP_ID"));
-  }
-  if (s.ranks < 1 || s.rank >= s.ranks) s = Share{};
-  // The job's name becomes a folder: keep it to safe characters.
-  for (char& c : s.job) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') c = '_';
-  }
-  return s;
-}
-
-void forget_launcher() {
-  std::vector<std::string> names;
-  for (char** e = environ; *e; ++e) {
-    const std::string entry(*e);
-    const std::string name = entry.substr(0, entry.find('='));
-    for (const char* prefix : {"OMPI_", "PMIX_", "PMI_", "SLURM_PROCID", "SLURM_STEP",
-                               "SLURM_NTASKS", "SLURM_LOCALID", "SLURM_NODEID"}) {
-      if (name.rfind(prefix, 0) == 0) names.push_back(name);
-    }
-  }
-  for (const std::string& n : names) unsetenv(n.c_str());
-}
-
-void mark_share_done(const std::filesystem::path& out_dir, const Share& share) {
+void mark_share_done(const std::filesystem::path& out_dir, const core::Share& share) {
   std::filesystem::create_directories(marks(out_dir, share));
   io::write_file_atomically(marks(out_dir, share) / fmt::format("rank-{}", share.rank), "done\n");
 }
 
-bool wait_for_shares(const std::filesystem::path& out_dir, const Share& share) {
+bool wait_for_shares(const std::filesystem::path& out_dir, const core::Share& share) {
   const std::filesystem::path dir = marks(out_dir, share);
   for (;;) {
     int done = 0;

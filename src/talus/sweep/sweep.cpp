@@ -24,13 +24,19 @@ int sweep_command(const std::filesystem::path& file, SweepOptions options, bool 
   std::filesystem::create_directories(options.out_dir);
   // Under mpirun or srun, this process's share of the runs, one run at a time with the
   // rank's cores; its runs are processes of their own, not ranks.
-  const Share share = options.point || tables_only ? Share{} : launched_share();
+  const core::Share launched = core::launched_share();
+  if (launched.ranks > 1 && (options.point || tables_only))
+    throw core::InputError("", 0,
+                           fmt::format("--point and --tables are for one process (a job array's "
+                                       "task), not for the {} ranks of {}",
+                                       launched.ranks, launched.launcher));
+  const core::Share share = options.point || tables_only ? core::Share{} : launched;
   if (share.ranks > 1) {
     options.rank = share.rank;
     options.ranks = share.ranks;
     if (options.jobs == 0) options.jobs = 1;
   }
-  forget_launcher();
+  core::forget_launcher();
   SweepResult res;
   if (tables_only) {
     res.outcomes.resize(runs.size());

@@ -481,6 +481,12 @@ species = [ { material = "glass", diameter = 0.0025 } ]
                  "insert[0].region.n", "between the base and the rim");
   expect_refused(test::replace_once(paper, "s = [0.05, 0.25]", "s = [0.25, 0.05]"),
                  "insert[0].region.s", "from < to");
+  // A chute wall of a material with no [[contacts]] entry with the beads is refused at once.
+  expect_refused(
+      test::replace_once(paper, "material = \"glass_wall\"   #", "material = \"steel\"   #") +
+          "\n[[materials]]\nname = \"steel\"\ndensity = 7800.0\n"
+          "youngs_modulus = 2e8\npoisson_ratio = 0.3\n",
+      "contacts", "no [[contacts]] entry between 'glass' and 'steel'");
 }
 
 TEST(CaseFile, OverlapsInTheInitialStateAreRefusedAndMetresChecked) {

@@ -415,7 +415,7 @@ void ChuteRun::start_flow(double release_time) {
   for (auto& m : regime_) m.set_release_time(release_time);
   // Every file of the run counts time from the release (the writers' too).
   for (engine::Observer* o : opt_.observers) o->restart_at(release_time);
-  // The feeds' times count from the release.
+  // The feeds' times count from the release; they sum the volume below the case's cut size.
   feeds_.clear();
   auto feed = [&](insert::InsertSpec in) {
     in.start += release_time;
@@ -423,7 +423,7 @@ void ChuteRun::start_flow(double release_time) {
     in.cut_size = cc_.small.cut_diameter;
     feeds_.push_back(std::make_shared<insert::Insertion>(std::move(in)));
   };
-  if (cc_.inflow) feed(inflow_insertion(chute_, *cc_.inflow, cc_.small.cut_diameter));
+  if (cc_.inflow) feed(inflow_insertion(chute_, *cc_.inflow));
   for (const insert::InsertSpec& in : c_.inserts) feed(in);
 }
 

@@ -4,8 +4,7 @@
 
 namespace talus::chute {
 
-insert::InsertSpec inflow_insertion(const geometry::Chute& chute, const InflowSpec& inflow,
-                                    double cut_size) {
+insert::InsertSpec inflow_insertion(const geometry::Chute& chute, const InflowSpec& inflow) {
   insert::InsertSpec spec;
   spec.key = "inflow";
   spec.amount = insert::InsertSpec::Amount::kRate;
@@ -16,7 +15,6 @@ insert::InsertSpec inflow_insertion(const geometry::Chute& chute, const InflowSp
   spec.seed = inflow.seed;
   // Few tries a bead: a full inlet is the common case, and its beads wait for the next batch.
   spec.max_tries = 200;
-  spec.cut_size = cut_size;
   double d_max = 0.0;
   for (const insert::MixSpecies& m : inflow.mix) {
     d_max = std::max(d_max, m.diameter);

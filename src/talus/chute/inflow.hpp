@@ -13,9 +13,7 @@
 namespace talus::chute {
 
 // The inlet: a stretch of the section four large diameters long about the inflow's position,
-// its upper two thirds, from t = 0 to the inflow's duration, a batch every 2 ms. cut_size
-// (m, 0 for none): the diameter the small beads' volume is summed below.
-insert::InsertSpec inflow_insertion(const geometry::Chute& chute, const InflowSpec& inflow,
-                                    double cut_size);
+// its upper two thirds, from t = 0 to the inflow's duration, a batch every 2 ms.
+insert::InsertSpec inflow_insertion(const geometry::Chute& chute, const InflowSpec& inflow);
 
 }  // namespace talus::chute

@@ -16,6 +16,19 @@ find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(ZLIB REQUIRED)
 
+# MPI, for one run split over ranks (core/comm.hpp): AUTO builds with it when CMake finds it
+# (tools/install-deps.sh installs Debian's Open MPI), ON requires it, OFF leaves it out.
+set(TALUS_MPI "AUTO" CACHE STRING "Build with MPI: AUTO, ON or OFF")
+set(TALUS_WITH_MPI OFF)
+if(TALUS_MPI STREQUAL "ON")
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  set(TALUS_WITH_MPI ON)
+elseif(TALUS_MPI STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX)
+  set(TALUS_WITH_MPI ${MPI_CXX_FOUND})
+endif()
+message(STATUS "Talus with MPI: ${TALUS_WITH_MPI}")
+
 # Floating point, everywhere: no fused multiply-add contraction, so that the vector clones of
 # the contact law (core/vector_clones.hpp) give the same bits as the baseline build and a run
 # gives the same numbers on any x86-64; and no errno from sqrt, which nothing reads and which

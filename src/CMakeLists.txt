@@ -1,6 +1,7 @@
 add_library(talus_lib STATIC
   # core
   talus/core/child_process.cpp
+  talus/core/comm.cpp
   talus/core/launcher.cpp
   # state
   talus/state/particle_store.cpp
@@ -29,6 +30,7 @@ add_library(talus_lib STATIC
   # integrate
   talus/integrate/velocity_verlet.cpp
   # engine
+  talus/engine/domain.cpp
   talus/engine/observer.cpp
   talus/engine/runner.cpp
   talus/engine/simulation.cpp
@@ -83,3 +85,7 @@ target_compile_definitions(talus_lib PUBLIC TALUS_VERSION="${PROJECT_VERSION}"
   PRIVATE TALUS_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 target_link_libraries(talus_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX ZLIB::ZLIB)
 target_compile_options(talus_lib PRIVATE ${TALUS_WARNINGS})
+if(TALUS_WITH_MPI)
+  target_link_libraries(talus_lib PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(talus_lib PUBLIC TALUS_WITH_MPI)
+endif()

@@ -33,6 +33,22 @@ talus_test(unit_tests
   unit/test_statistics.cpp
   unit/test_insert.cpp
 )
+# Runs split over ranks, under mpirun on 2 and 3 ranks (more ranks than cores: --oversubscribe;
+# as root Open MPI needs the two ALLOW variables).
+if(TALUS_WITH_MPI)
+  add_executable(mpi_tests mpi/test_split.cpp)
+  target_link_libraries(mpi_tests PRIVATE talus_lib GTest::gtest)
+  target_include_directories(mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(mpi_tests PRIVATE ${TALUS_WARNINGS} -Wno-conversion)
+  foreach(ranks 2 3)
+    add_test(NAME mpi.split_on_${ranks}_ranks
+      COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ranks}
+              $<TARGET_FILE:mpi_tests>)
+    set_tests_properties(mpi.split_on_${ranks}_ranks PROPERTIES PROCESSORS 2
+      ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+endif()
+
 talus_test(physics_tests
   physics/test_normal_impact.cpp
   physics/test_oblique_impact.cpp

@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib python3-vtk9
   clang-format clang libclang-rt-14-dev libomp-14-dev
-  openmpi-bin
+  openmpi-bin libopenmpi-dev
 )
 
 missing=()

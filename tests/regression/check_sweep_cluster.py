@@ -61,10 +61,13 @@ def main():
     assert "2 run now by rank 0 of 2 (mpirun)" in r.stdout, r.stdout
     assert table(ranks) == want, (table(ranks), want)
     assert not os.path.exists(os.path.join(ranks, ".ranks")), "the ranks' marks were left"
-    # (The runs a rank starts are no ranks: talus run itself refuses to be one.)
+    # (The runs a rank starts are no ranks: a chute run does not split over ranks yet, and a
+    # build without MPI splits no run, so each refuses to be one.)
     r = run([mpirun, *extra, "--oversubscribe", "-np", "2", talus, "run", TINY, "--out",
              os.path.join(work, "two-runs")])
-    assert r.returncode != 0 and "one run does not split over ranks yet" in r.stderr, r.stderr
+    assert r.returncode != 0 and ("does not run a chute case yet" in r.stderr
+                                  or "built without MPI" in r.stderr), r.stderr
+    assert not os.path.exists(os.path.join(work, "two-runs", "summary.json"))
     r = run([mpirun, *extra, "--oversubscribe", "-np", "2", talus, "sweep", sweep, "--out",
              os.path.join(work, "two-points"), "--point", "0"])
     assert r.returncode != 0 and "for one process (a job array's task)" in r.stderr, r.stderr

@@ -130,12 +130,12 @@ void add_default_outputs(Case& c) {
   toml::table empty;
   if (!asked("segregation") && moving >= 2) {
     io::TableReader defaults(empty, "output.segregation", c.file);
-    c.outputs.push_back({"segregation", read_segregation(defaults, c)});
+    c.outputs.push_back({"segregation", read_segregation(defaults, c), true});
   }
   // The walls' loads for a case of walls of its own (a chute's are the chute's).
   if (!asked("walls") && !c.walls.empty() && !c.chute) {
     io::TableReader defaults(empty, "output.walls", c.file);
-    c.outputs.push_back({"walls", read_walls(defaults, c)});
+    c.outputs.push_back({"walls", read_walls(defaults, c), true});
   }
 }
 

@@ -28,6 +28,7 @@ struct OutputPlace {
 struct Output {
   std::string name;  // NAME of [output.NAME]; the observer's name, which checkpoints keep
   std::function<std::unique_ptr<engine::Observer>(const OutputPlace&)> make;
+  bool by_default = false;  // added by add_default_outputs, not asked for by the case file
 };
 
 // The sub-tables of [output] into c.outputs, in the order of the list; a name that is not in

@@ -47,6 +47,10 @@ class ContactStore {
             std::span<const std::uint32_t> id, PairRuns contacts,
             const neighbor::WallCandidates& cand) const;
   void restore(core::ArchiveReader& in);
+  // The springs saved (between save_pairs or save_walls and the restore), for a domain split
+  // over ranks to send with the particles that change rank (engine/domain.hpp).
+  std::vector<SavedSpring>& saved_pair_springs() { return saved_pairs_.entries(); }
+  std::vector<SavedSpring>& saved_wall_springs() { return saved_walls_.entries(); }
   std::size_t saved_pair_count() const { return saved_pairs_.size(); }
   std::size_t saved_wall_count() const { return saved_walls_.size(); }
 

@@ -85,6 +85,7 @@ class SavedWalls {
 
   // The springs saved, for a checkpoint, and put back from one.
   const std::vector<SavedSpring>& entries() const { return entries_; }
+  std::vector<SavedSpring>& entries() { return entries_; }
   void set_entries(std::vector<SavedSpring> entries) { entries_ = std::move(entries); }
 
   // Fills xi for the new candidates (particle slots `particle`, keys `keys`): the saved spring
@@ -135,6 +136,7 @@ class SavedPairs {
   }
   // The springs saved, for a checkpoint, and put back from one.
   const std::vector<SavedSpring>& entries() const { return entries_; }
+  std::vector<SavedSpring>& entries() { return entries_; }
   void set_entries(std::vector<SavedSpring> entries) { entries_ = std::move(entries); }
 
   // Sets xi (parallel to the new list) to the saved spring of each pair that has one, zero

@@ -7,10 +7,20 @@
 
 namespace talus::engine {
 
-enum class Phase { kIntegrate, kNeighbor, kPairForces, kWallForces, kUpdaters, kObservers, kCount };
+// kCommunicate: a run split over ranks sending its ghosts and agreeing on its rebuilds.
+enum class Phase {
+  kIntegrate,
+  kNeighbor,
+  kPairForces,
+  kWallForces,
+  kUpdaters,
+  kObservers,
+  kCommunicate,
+  kCount
+};
 
 inline constexpr std::array<std::string_view, static_cast<std::size_t>(Phase::kCount)> kPhaseNames =
-    {"integrate", "neighbor", "pair_forces", "wall_forces", "updaters", "observers"};
+    {"integrate", "neighbor", "pair_forces", "wall_forces", "updaters", "observers", "communicate"};
 
 class PhaseTimes {
  public:

@@ -27,7 +27,7 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
   // Stop at the step nearest end_time (half a step of tolerance against rounding).
   const double dt = sim.settings().time_step;
   while (sim.time() < end_time - 0.5 * dt) {
-    r.particle_steps += static_cast<double>(sim.particles().mobile_count());
+    r.particle_steps += static_cast<double>(sim.mobile_count());
     try {
       sim.step();
       ++r.steps;
@@ -42,7 +42,8 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
     if (loop.done && loop.done(sim)) break;
     // A checkpoint holds a state from which the run goes on: after the end test, so that a
     // resumed run does not skip it.
-    const bool stop = core::stop_requested();
+    // Every rank of a split run stops at one step.
+    const bool stop = sim.any_rank(core::stop_requested());
     if (loop.checkpoint && (stop || loop.checkpoint->due(sim))) {
       ScopedPhase timer(sim.phase_times(), Phase::kObservers);
       loop.checkpoint->write(sim, so_far());

@@ -20,6 +20,7 @@ Simulation::Simulation(contact::PairTable table, std::vector<geometry::Wall> wal
       walls_(std::move(walls)),
       wall_active_(walls_.size(), 1),
       settings_(settings),
+      list_box_(settings.box),
       shifts_(settings.box.shifts()) {
   if (walls_.size() > std::numeric_limits<std::uint16_t>::max())
     throw std::invalid_argument("more than 65535 walls");
@@ -27,11 +28,13 @@ Simulation::Simulation(contact::PairTable table, std::vector<geometry::Wall> wal
 }
 
 std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
+  if (domain_) throw std::logic_error("particles added to a simulation split over ranks");
   topology_changed_ = true;
   return particles_.add(p, table_.materials()[p.material].density);
 }
 
 const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector<char>& flag) {
+  if (domain_) throw std::logic_error("particles removed from a simulation split over ranks");
   slot_after_ = state::ParticleStore::slots_after_removal(flag);
   if (!prepared_ || topology_changed_) {
     // The lists are rebuilt at the next step anyway; springs are keyed by id, so saving
@@ -67,9 +70,43 @@ void Simulation::deactivate_wall(std::size_t w) {
   topology_changed_ = true;
 }
 
+void Simulation::split_over(core::Comm& comm) {
+  if (prepared_) throw std::logic_error("a simulation split over ranks after its first step");
+  if (comm.size() < 2) return;
+  // The axis of the largest extent, where slabs are thickest for their ghosts.
+  int axis = 0;
+  double longest = -1.0;
+  for (int a = 0; a < 3; ++a) {
+    double extent = settings_.box.length(a);
+    if (!settings_.box.periodic[static_cast<std::size_t>(a)]) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Vec3& x : particles_.x) {
+        lo = std::min(lo, x[a]);
+        hi = std::max(hi, x[a]);
+      }
+      extent = hi - lo;
+    }
+    if (extent > longest) {
+      longest = extent;
+      axis = a;
+    }
+  }
+  domain_ = std::make_unique<Domain>(comm, axis, settings_.box,
+                                     neighbor::VerletList::cutoff(particles_, settings_.skin));
+  list_box_ = domain_->list_box(settings_.box);
+  shifts_ = list_box_.shifts();
+  // Every rank holds every particle: the shares, and each rank's own, need no messages.
+  domain_->balance(particles_, particles_.size());
+  domain_->keep_own(particles_);
+  owned_ = particles_.size();
+  owned_mobile_ = particles_.mobile_count();
+  topology_changed_ = true;
+}
+
 void Simulation::rebuild_neighbors() {
   history_.save_pairs(list_, particles_.id, pair_buffer_.contacts);
   history_.save_walls(wall_cand_);
+  if (domain_) particles_.truncate(owned_);  // the ghosts: made again below
   if (settings_.box.any()) {
     // On the threads' halves, as the kick leaves the positions in their cores' caches.
     core::in_blocks(particles_.size(),
@@ -79,8 +116,19 @@ void Simulation::rebuild_neighbors() {
                         particles_.x[i] = settings_.box.wrap(particles_.x[i]);
                     });
   }
+  if (domain_) {
+    // The cuts follow the flow every few rebuilds; then whoever left a slab moves, with its
+    // springs, and the ghosts are made.
+    if (list_.builds() % kBalanceEvery == 0) domain_->balance(particles_, particles_.size());
+    domain_->migrate(particles_, history_.saved_pair_springs(), history_.saved_wall_springs());
+  }
   if (settings_.reorder_every > 0 && list_.builds() % settings_.reorder_every == 0)
     reorder_particles();
+  if (domain_) {
+    owned_ = particles_.size();
+    owned_mobile_ = particles_.mobile_count();
+    domain_->make_ghosts(particles_);
+  }
   build_pair_list();
   find_wall_candidates();
   history_.restore_pairs(particles_, list_);
@@ -93,12 +141,12 @@ void Simulation::reorder_particles() {
   // partners lie within a few cell layers of it in memory instead of anywhere. Springs are
   // keyed by id, so they follow (rebuild_neighbors saves them before and restores after).
   order_grid_.build(particles_, neighbor::VerletList::cutoff(particles_, settings_.skin),
-                    settings_.box);
+                    list_box_);
   particles_.permute(order_grid_.items());
 }
 
 void Simulation::build_pair_list() {
-  list_.build(particles_, settings_.skin, settings_.box);
+  list_.build(particles_, settings_.skin, list_box_);
   pair_buffer_.reset(list_.pair_count(), kNearSkinFraction * settings_.skin);
 }
 
@@ -114,6 +162,7 @@ void Simulation::rebuild_wall_candidates() {
 }
 
 void Simulation::save(core::ArchiveWriter& out) const {
+  if (domain_) throw std::logic_error("a checkpoint of a simulation split over ranks");
   out.section("simulation");
   out.put(step_);
   out.put(time_);
@@ -213,8 +262,8 @@ double Simulation::compute_forces(double spring_dt, double spread, Vec3 common) 
   {
     ScopedPhase timer(times_, Phase::kPairForces);
     pair = contact::pair_forces(particles_, list_, table_, history_.pair_springs(), pair_buffer_,
-                                spring_dt, settings_.gravity,
-                                settings_.box.any() ? &shifts_ : nullptr, spread, common);
+                                spring_dt, settings_.gravity, list_box_.any() ? &shifts_ : nullptr,
+                                spread, common);
   }
   {
     ScopedPhase timer(times_, Phase::kWallForces);
@@ -338,16 +387,44 @@ void Simulation::check_state(const integrate::BadState& counts, double step_over
 void Simulation::prepare() {
   // New forces replace those the pending half kicks are due from.
   if (kicks_behind_) {
-    integrate::half_kick(particles_, settings_.time_step);
+    integrate::half_kick(particles_, settings_.time_step, owned_count());
     kicks_behind_ = false;
   }
   wall_time_ = time_;
   rebuild_neighbors();
   const double overlap = compute_forces(0.0, std::numeric_limits<double>::infinity(), {});
   ScopedPhase timer(times_, Phase::kIntegrate);
-  check_state(integrate::count_bad_state(particles_, domain_bounds(), 0, particles_.size()),
-              overlap);
+  check_state(integrate::count_bad_state(particles_, domain_bounds(), 0, owned_count()), overlap);
   prepared_ = true;
+}
+
+bool Simulation::any_rank(bool b) const {
+  if (!domain_) return b;
+  double any = b ? 1.0 : 0.0;
+  domain_->comm().max({&any, 1});
+  return any > 0.0;
+}
+
+std::size_t Simulation::own_contact_count() const {
+  if (!domain_) return contacts_;
+  std::size_t n = 0;
+  const auto& id = particles_.id;
+  for_each_pair_contact([&](const PairContact& c) {
+    const bool own_i = c.i < owned_, own_j = c.j < owned_;
+    n += (own_i && own_j) || (own_i && !own_j && id[c.i] < id[c.j]) ||
+         (own_j && !own_i && id[c.j] < id[c.i]);
+  });
+  for_each_wall_contact([&](const WallContact& c) { n += c.i < owned_; });
+  return n;
+}
+
+core::Spread Simulation::global_spread(core::Spread s, bool any) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double v[7] = {any ? -s.lo.x : -kInf, any ? -s.lo.y : -kInf, any ? -s.lo.z : -kInf,
+                 any ? s.hi.x : -kInf,  any ? s.hi.y : -kInf,  any ? s.hi.z : -kInf,
+                 any ? s.spread2 : 0.0};
+  domain_->comm().max(v);
+  return {v[6], {-v[0], -v[1], -v[2]}, {v[3], v[4], v[5]}};
 }
 
 void Simulation::step() {
@@ -361,11 +438,17 @@ void Simulation::step() {
   Vec3 common;
   {
     ScopedPhase timer(times_, Phase::kIntegrate);
-    const integrate::Drift drift =
-        integrate::kick_drift(particles_, dt, drift_centre_, kicks_behind_, domain_bounds());
+    integrate::Drift drift = integrate::kick_drift(particles_, dt, drift_centre_, kicks_behind_,
+                                                   domain_bounds(), owned_count());
     kicks_behind_ = false;  // at the half step until the forces are found
     // Before anything reads the new positions (a neighbour build refuses non-finite ones).
     check_state(drift.bad, 0.0);
+    if (domain_) {
+      ScopedPhase comm(times_, Phase::kCommunicate);
+      domain_->update_ghosts(particles_);
+      // The drift's figures over every rank: a rank's bounds then hold for its ghosts too.
+      drift.figures = global_spread(drift.figures, owned_ > 0);
+    }
     spread = std::sqrt(drift.figures.spread2) * dt;
     common = drift_centre_ * dt;
     list_.drifted(spread, common);
@@ -383,7 +466,12 @@ void Simulation::step() {
   wall_time_ = t_new;
   {
     ScopedPhase timer(times_, Phase::kNeighbor);
-    if (topology_changed_ || list_.needs_rebuild(particles_))
+    bool rebuild = topology_changed_ || list_.needs_rebuild(particles_);
+    if (domain_) {
+      ScopedPhase comm(times_, Phase::kCommunicate);
+      rebuild = any_rank(rebuild);  // every rank rebuilds when one must
+    }
+    if (rebuild)
       rebuild_neighbors();
     else if (wall_cand_.needs_rebuild(particles_, walls_, wall_active_, wall_time_))
       rebuild_wall_candidates();

@@ -4,13 +4,16 @@
 // and the explicit updaters (add, remove) change it.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "talus/core/archive.hpp"
+#include "talus/core/comm.hpp"
 
 #include "talus/contact/contact_store.hpp"
 #include "talus/contact/force_loops.hpp"
 #include "talus/contact/pair_table.hpp"
+#include "talus/engine/domain.hpp"
 #include "talus/engine/phase_timer.hpp"
 #include "talus/geometry/wall.hpp"
 #include "talus/integrate/velocity_verlet.hpp"
@@ -92,6 +95,26 @@ class Simulation {
   // after a restore.
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
 
+  // Splits the domain over the ranks of `comm` (engine/domain.hpp), before the first step,
+  // every rank having built the same simulation: each then keeps its own particles and the
+  // ghosts of the others'. Along the axis of the largest extent (the box's along a periodic
+  // axis, the particles' elsewhere). The particles can no longer be added or removed.
+  void split_over(core::Comm& comm);
+  // The domain a split run has, or nullptr.
+  const Domain* domain() const { return domain_.get(); }
+  // This rank's own particles, slots [0, owned_count()); its ghosts follow them. All of them
+  // in a run that is not split.
+  std::size_t owned_count() const { return domain_ ? owned_ : particles_.size(); }
+  // Of those, the ones that move: what a particle-step counts.
+  std::size_t mobile_count() const { return domain_ ? owned_mobile_ : particles_.mobile_count(); }
+
+  // Whether `b` holds on some rank of a split run (b itself in one that is not).
+  bool any_rank(bool b) const;
+  // The contacts of the last step that are this rank's to count: those of its own particles,
+  // a pair with a ghost when the own particle's id is the lower (the ghost's owner counts the
+  // others). All of them in a run that is not split.
+  std::size_t own_contact_count() const;
+
   // Advances one time step.
   void step();
 
@@ -131,7 +154,7 @@ class Simulation {
     pair_buffer_.for_each_contact([&](std::uint32_t k, const Vec3& force) {
       const std::uint32_t i = list_.owner[k], j = list_.second[k];
       Vec3 d = particles_.x[j] - particles_.x[i];
-      if (settings_.box.any()) d += shifts_[list_.image[k]];
+      if (list_box_.any()) d += shifts_[list_.image[k]];
       f(PairContact{i, j, d, force});
     });
   }
@@ -170,6 +193,10 @@ class Simulation {
   // may have moved since the last call from `common`, the flow's displacement (infinity:
   // unknown).
   double compute_forces(double spring_dt, double spread, Vec3 common);
+  // A drift's figures over every rank (`any`: this rank has particles).
+  core::Spread global_spread(core::Spread s, bool any) const;
+  // Every this many neighbour rebuilds a split run's cuts follow the particles.
+  static constexpr std::size_t kBalanceEvery = 10;
   // Where the state check wants the particles (Settings::domain_lo, domain_hi).
   integrate::Bounds domain_bounds() const;
   // Throws SimulationError, naming the particle(s), position and time, on a non-finite
@@ -183,7 +210,11 @@ class Simulation {
   std::vector<geometry::Wall> walls_;
   std::vector<char> wall_active_;
   Settings settings_;
+  // The periodic axes the lists see: the box's, less a split axis (its ghosts are images).
+  neighbor::PeriodicBox list_box_;
   state::ParticleStore particles_;
+  std::unique_ptr<Domain> domain_;
+  std::size_t owned_ = 0, owned_mobile_ = 0;  // with a domain
 
   neighbor::VerletList list_;
   neighbor::CellGrid order_grid_;  // for reorder_particles

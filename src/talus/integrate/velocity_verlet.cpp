@@ -146,17 +146,19 @@ BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::si
       });
 }
 
-void half_kick(state::ParticleStore& p, double dt) {
+void half_kick(state::ParticleStore& p, double dt, std::size_t count) {
   const HalfKick kick(p, dt);
-  core::in_blocks(p.size(), core::team_for(p.size(), kTeamMin),
+  const std::size_t n = std::min(count, p.size());
+  core::in_blocks(n, core::team_for(n, kTeamMin),
                   [&](std::size_t, std::size_t lo, std::size_t hi) { kick_block(kick, lo, hi); });
 }
 
 Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre, bool behind,
-                 const Bounds& bounds) {
+                 const Bounds& bounds, std::size_t count) {
   const HalfKick kick(p, dt);
+  const std::size_t n = std::min(count, p.size());
   const DriftBits all = core::joined_over_blocks<DriftBits>(
-      p.size(), core::team_for(p.size(), kTeamMin), [&](std::size_t lo, std::size_t hi) {
+      n, core::team_for(n, kTeamMin), [&](std::size_t lo, std::size_t hi) {
         return behind ? kick_drift_block<2>(kick, p.x.data(), dt, centre, bounds, lo, hi)
                       : kick_drift_block<1>(kick, p.x.data(), dt, centre, bounds, lo, hi);
       });

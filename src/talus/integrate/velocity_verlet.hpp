@@ -73,7 +73,8 @@ BadState count_bad_state(const state::ParticleStore& p, const Bounds& b, std::si
 
 // The second half kicks of the velocities and angular velocities, for a state left behind
 // (kick_drift's `behind`) that is to be at the step.
-void half_kick(state::ParticleStore& p, double dt);
+// Particles [0, count) only: a rank's own, not its ghosts (engine/domain.hpp).
+void half_kick(state::ParticleStore& p, double dt, std::size_t count = SIZE_MAX);
 
 // What a kick and drift found: the figures of the velocities drifted with (core::Spread): the
 // largest |v - centre|^2 for the `centre` given to kick_drift (a NaN for a NaN velocity), and
@@ -90,8 +91,9 @@ struct Drift {
 // half kicks, one after the other. No particle moved further than sqrt(spread2) dt from where
 // a particle at the velocity `centre` would have gone, and so none further than
 // (sqrt(spread2) + |centre|) dt from where it was.
+// Particles [0, count) only, as half_kick.
 Drift kick_drift(state::ParticleStore& p, double dt, core::Vec3 centre = {}, bool behind = false,
-                 const Bounds& bounds = {});
+                 const Bounds& bounds = {}, std::size_t count = SIZE_MAX);
 
 // Particle i's velocity and angular velocity at the step, from the stored ones half a kick
 // behind: the same bits as the second half kick would have left.

@@ -19,7 +19,7 @@
 
 namespace talus::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 12;
+inline constexpr std::uint32_t kCheckpointVersion = 13;
 
 class CheckpointError : public std::runtime_error {
  public:

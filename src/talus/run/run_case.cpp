@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -180,11 +181,94 @@ std::string case_fingerprint(const config::Case& c) {
   return io::fingerprint_of(o.str());
 }
 
+// What a run split over ranks does not do yet, refused before any rank starts.
+void refuse_unsplit_parts(const config::Case& c, const RunOptions& options, int ranks) {
+  auto refuse = [&](std::string_view what) {
+    throw core::InputError(
+        "", 0,
+        fmt::format("{}: a run split over ranks does not {} yet; run it as one process (its "
+                    "threads use the cores) or with mpirun -np 1 (this run has {} ranks)",
+                    c.file, what, ranks));
+  };
+  if (c.chute) refuse("run a chute case");
+  for (const config::Output& o : c.outputs) {
+    if (!o.by_default) refuse(fmt::format("write [output.{}] files", o.name));
+  }
+  if (!c.inserts.empty()) refuse("insert beads ([[insert]])");
+  if (!c.outlets.empty()) refuse("take beads out ([[outlets]])");
+  if (options.resume) refuse("write or resume from checkpoints (--resume)");
+}
+
+// A plain case split over the ranks of options.comm (engine/domain.hpp): every rank builds
+// the simulation and keeps its own share; rank 0 alone keeps the output folder and writes the
+// summary, with what the ranks measured summed or compared. No checkpoints yet.
+CaseResult run_split_case(const config::Case& c, const RunOptions& options, int threads) {
+  core::Comm& comm = *options.comm;
+  refuse_unsplit_parts(c, options, comm.size());
+  const bool root = comm.rank() == 0;
+  std::optional<io::FolderLock> lock;
+  if (root) {
+    lock.emplace(options.out_dir);
+    clear_for_fresh_run(options.out_dir, options.overwrite);
+  }
+  engine::Simulation sim = build_simulation(c);
+  sim.split_over(comm);
+  std::unique_ptr<output::ProgressLine> progress;
+  std::vector<engine::Observer*> observers;
+  if (options.progress && root) {
+    progress = std::make_unique<output::ProgressLine>("run", 0.0, c.end_time, stderr);
+    observers.push_back(progress.get());
+  }
+  CaseResult r;
+  r.run = engine::run_until(sim, c.end_time, engine::Loop{{}, observers, {}, true, nullptr});
+  // The ranks' figures: counts summed; the time each spent on its own work, less its waits
+  // for the others, compared (the imbalance, max over mean, that the balance keeps down).
+  const engine::PhaseTimes& t = sim.phase_times();
+  const double busy = t.total() - t.seconds(engine::Phase::kCommunicate);
+  std::vector<double> sums = {r.run.particle_steps, static_cast<double>(sim.owned_count()),
+                              static_cast<double>(sim.own_contact_count()), busy};
+  comm.sum(sums);
+  std::vector<double> most = {busy, r.run.wall_time, sim.max_overlap_ratio()};
+  comm.max(most);
+  const std::vector<double> owned = sim.domain()->owned_counts(sim.owned_count());
+  r.run.particle_steps = sums[0];
+  r.run.wall_time = most[1];
+  r.interrupted = r.run.interrupted;
+  run::RunFacts f;
+  f.run = r.run;
+  f.simulated_time = sim.time();
+  f.threads = threads;
+  f.final_particles = static_cast<std::size_t>(sums[1]);
+  f.contacts_at_end = static_cast<std::size_t>(sums[2]);
+  f.listed_pairs_at_end = sim.listed_pair_count();
+  f.max_overlap_ratio = most[2];
+  f.neighbor_builds = sim.neighbor_builds();
+  f.phase_times = t;
+  if (!root) return r;
+  r.summary = run::make_summary(c, f);
+  toml::array per_rank;
+  for (double n : owned) per_rank.push_back(static_cast<std::int64_t>(n));
+  const double mean_busy = sums[3] / comm.size();
+  r.summary.insert_or_assign(
+      "ranks",
+      toml::table{{"count", comm.size()},
+                  {"axis", std::string(1, "xyz"[sim.domain()->axis()])},
+                  {"particles_at_end", per_rank},
+                  {"imbalance", mean_busy > 0.0 ? most[0] / mean_busy : 1.0},
+                  {"note",
+                   "phase_seconds and listed_pairs_at_end are rank 0's; the outputs a case gets "
+                   "by default (segregation, walls) are not written by a split run yet"}});
+  r.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
+  write_summaries(options.out_dir, r.summary);
+  return r;
+}
+
 }  // namespace
 
 CaseResult run_case(const config::Case& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const int threads = omp_get_max_threads();
+  if (options.comm && options.comm->size() > 1) return run_split_case(c, options, threads);
   const io::FolderLock lock(options.out_dir);
   Checkpointer checkpoint(options.out_dir / "checkpoint", c.checkpoint, case_fingerprint(c));
   if (options.resume) {

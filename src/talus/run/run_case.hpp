@@ -4,7 +4,9 @@
 
 #include <cstdio>
 #include <filesystem>
+
 #include <string>
+#include "talus/core/comm.hpp"
 
 #include <toml++/toml.h>
 
@@ -26,6 +28,9 @@ struct RunOptions {
   bool overwrite = false;
   // The command line, kept in the checkpoint folder for --resume (none when case_file is empty).
   RunRecord record;
+  // The ranks of a run split over them (mpirun -np N talus run): rank 0 writes the files.
+  // Null, or one rank, for a run of one process.
+  core::Comm* comm = nullptr;
 };
 
 struct CaseResult {

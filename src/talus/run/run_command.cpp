@@ -5,9 +5,11 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "talus/chute/chute_output.hpp"
 #include "talus/config/case_file.hpp"
+#include "talus/core/comm.hpp"
 #include "talus/core/error.hpp"
 #include "talus/core/launcher.hpp"
 #include "talus/core/stop_signal.hpp"
@@ -32,15 +34,9 @@ void print_report(const config::Case& c, const RunRequest& q, const RunOptions& 
 
 }  // namespace
 
-int run_command(const RunRequest& q) {
-  // N copies of one run would write into one folder; one run over N ranks is not built yet.
-  if (const core::Share share = core::launched_share(); share.ranks > 1)
-    throw core::InputError(
-        "", 0,
-        fmt::format("talus run was started as {} ranks by {}: one run does not split over ranks "
-                    "yet, so each would run the whole case; run it as one process (its threads "
-                    "use the cores), or spread a study's runs with {} talus sweep",
-                    share.ranks, share.launcher, share.launcher));
+namespace {
+
+int run_one(const RunRequest& q, core::Comm* comm) {
   std::string out = q.out;
   std::vector<std::string> sets = q.sets;
   if (!q.resume.empty()) {
@@ -67,7 +63,11 @@ int run_command(const RunRequest& q) {
   opt.resume = !q.resume.empty();
   opt.overwrite = q.overwrite;
   opt.record = {q.case_file, sets};
+  opt.comm = comm;
+  const bool root = comm == nullptr || comm->rank() == 0;
+  if (!root) opt.progress = false;
   const CaseResult r = run_case(c, opt);
+  if (!root) return r.interrupted ? core::kExitInterrupted : 0;
   // What the run found wrong as it went (the case's own warnings came first).
   if (const auto* all = r.summary["warnings"].as_array()) {
     for (std::size_t k = c.warnings.size(); k < all->size(); ++k)
@@ -82,6 +82,36 @@ int run_command(const RunRequest& q) {
     return core::kExitInterrupted;
   }
   return 0;
+}
+
+}  // namespace
+
+int run_command(const RunRequest& q) {
+  const core::Share share = core::launched_share();
+  if (share.ranks <= 1) return run_one(q, nullptr);
+  if (!core::built_with_mpi())
+    throw core::InputError(
+        "", 0,
+        fmt::format("talus run was started as {} ranks by {}, but this talus was built without "
+                    "MPI, so each would run the whole case: install libopenmpi-dev (make deps) "
+                    "and rebuild, run it as one process (its threads use the cores), or spread a "
+                    "study's runs with {} talus sweep",
+                    share.ranks, share.launcher, share.launcher));
+  const std::unique_ptr<core::Comm> comm = core::mpi_world();
+  // An error on one rank would leave the others waiting at their next message: it ends them
+  // all. Bad input is found on every rank alike, and rank 0 says so.
+  try {
+    return run_one(q, comm.get());
+  } catch (const core::InputError& e) {
+    if (comm->rank() == 0) fmt::print(stderr, "error: {}\n", e.what());
+    std::fflush(stderr);
+    comm->abort(2);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error (rank {} of {}): {}\n", comm->rank(), comm->size(), e.what());
+    std::fflush(stderr);
+    comm->abort(3);
+  }
+  return 3;  // not reached: abort ends every rank
 }
 
 }  // namespace talus::run

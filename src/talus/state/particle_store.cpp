@@ -43,24 +43,42 @@ void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vec
 }
 }  // namespace
 
-template <class F>
-void ParticleStore::each_array(F&& visit) {
-  visit(id);
-  visit(species);
-  visit(material);
-  visit(radius);
-  visit(mass);
-  visit(inv_mass);
-  visit(inv_inertia);
-  visit(x);
-  visit(v);
-  visit(w);
-  visit(f);
-  visit(t);
+template <class Self, class F>
+void ParticleStore::each_array(Self& self, F&& visit) {
+  visit(self.id);
+  visit(self.species);
+  visit(self.material);
+  visit(self.radius);
+  visit(self.mass);
+  visit(self.inv_mass);
+  visit(self.inv_inertia);
+  visit(self.x);
+  visit(self.v);
+  visit(self.w);
+  visit(self.f);
+  visit(self.t);
+}
+
+void ParticleStore::pack(std::size_t i, core::Bytes& out) const {
+  each_array(*this, [&](const auto& a) { core::append_bytes(out, a[i]); });
+}
+
+void ParticleStore::append_packed(core::ByteReader& in) {
+  each_array(*this, [&](auto& a) {
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    a.push_back(in.get<T>());
+  });
+  fixed_count_ += is_fixed(size() - 1);
+  next_id_ = std::max(next_id_, id.back() + 1);
+}
+
+void ParticleStore::truncate(std::size_t n) {
+  for (std::size_t i = n; i < size(); ++i) fixed_count_ -= is_fixed(i);
+  each_array(*this, [&](auto& a) { a.resize(n); });
 }
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  each_array([&](auto& a) {
+  each_array(*this, [&](auto& a) {
     using T = typename std::decay_t<decltype(a)>::value_type;
     if constexpr (std::is_same_v<T, std::uint32_t>) gather(a, order, scratch_.u32);
     if constexpr (std::is_same_v<T, std::uint16_t>) gather(a, order, scratch_.u16);
@@ -71,7 +89,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
 
 void ParticleStore::remove_flagged(const std::vector<char>& flag) {
   for (std::size_t i = 0; i < flag.size(); ++i) fixed_count_ -= flag[i] && is_fixed(i);
-  each_array([&](auto& a) { compact(a, flag); });
+  each_array(*this, [&](auto& a) { compact(a, flag); });
 }
 
 std::vector<std::uint32_t> ParticleStore::slots_after_removal(const std::vector<char>& flag) {

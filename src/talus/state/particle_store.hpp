@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "talus/core/archive.hpp"
+#include "talus/core/comm.hpp"
 #include "talus/core/vec3.hpp"
 
 namespace talus::state {
@@ -70,6 +71,13 @@ struct ParticleStore {
 
   std::uint32_t next_id() const { return next_id_; }
 
+  // Particle i's whole state appended to a message, and a particle so sent appended to this
+  // store as it was (a particle that changes rank, or a rank's copy of another's, a ghost).
+  void pack(std::size_t i, core::Bytes& out) const;
+  void append_packed(core::ByteReader& in);
+  // Drops the particles in slots [n, size()) (a rank's ghosts, which come after its own).
+  void truncate(std::size_t n);
+
   // The whole store, bit for bit (checkpoints). restore throws ArchiveError on arrays of
   // different lengths.
   void save(core::ArchiveWriter& out) const;
@@ -77,8 +85,8 @@ struct ParticleStore {
 
  private:
   // Calls f on every per-particle array (what removal and re-ordering must move together).
-  template <class F>
-  void each_array(F&& visit);
+  template <class Self, class F>
+  static void each_array(Self& self, F&& visit);
 
   std::uint32_t next_id_ = 0;
   std::size_t fixed_count_ = 0;

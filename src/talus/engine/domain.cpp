@@ -296,15 +296,4 @@ std::vector<double> Domain::owned_counts(std::size_t owned) const {
   return count;
 }
 
-void Domain::save(core::ArchiveWriter& out) const {
-  out.section("domain");
-  out.put_vector(cuts_);
-}
-
-void Domain::restore(core::ArchiveReader& in) {
-  in.expect_section("domain");
-  auto cuts = in.get_vector<double>();
-  if (cuts.size() == cuts_.size()) cuts_ = std::move(cuts);
-}
-
 }  // namespace talus::engine

@@ -18,7 +18,6 @@
 #include <vector>
 
 #include "talus/contact/history.hpp"
-#include "talus/core/archive.hpp"
 #include "talus/core/comm.hpp"
 #include "talus/neighbor/periodic_box.hpp"
 #include "talus/state/particle_store.hpp"
@@ -66,10 +65,6 @@ class Domain {
 
   // How many particles each rank owns, by rank.
   std::vector<double> owned_counts(std::size_t owned) const;
-
-  void save(core::ArchiveWriter& out) const;
-  // Takes the cuts of an archive made on as many ranks; other rank counts balance afresh.
-  void restore(core::ArchiveReader& in);
 
  private:
   // Ranks whose slab widened by the ghost width holds this coordinate.

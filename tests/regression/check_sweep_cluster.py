@@ -6,8 +6,8 @@ of fill.fraction, the second invalid (its run fails at once):
 2. `mpirun -np 2 talus sweep`: run k on rank k mod 2 (rank 1 runs only the failing run and
    says so), rank 0 writes the tables once both are done: sweep.csv as the reference's, the
    failed run with its error, bit for bit but for the wall times; exit status not 0. Under
-   mpirun, `talus run` (which does not split one run over ranks yet) and `sweep --point`
-   are refused.
+   mpirun, `talus run` splits its run over the ranks (or is refused by a build without MPI),
+   and `sweep --point` is refused.
 3. `talus sweep --emit slurm`: the job script's task body run with SLURM_ARRAY_TASK_ID = 0, 1,
    2 (no Slurm: the body is what a task runs; task 1 fails), then the tables job's command:
    the same sweep.csv. Run with bash, the script submits the array and a tables job that
@@ -16,6 +16,7 @@ of fill.fraction, the second invalid (its run fails at once):
 Usage: check_sweep_cluster.py TALUS WORKDIR"""
 
 import csv
+import json
 import os
 import shutil
 import stat
@@ -61,13 +62,17 @@ def main():
     assert "2 run now by rank 0 of 2 (mpirun)" in r.stdout, r.stdout
     assert table(ranks) == want, (table(ranks), want)
     assert not os.path.exists(os.path.join(ranks, ".ranks")), "the ranks' marks were left"
-    # (The runs a rank starts are no ranks: a chute run does not split over ranks yet, and a
-    # build without MPI splits no run, so each refuses to be one.)
+    # (Under mpirun `talus run` is one run split over the ranks, with its ranks in the
+    # summary; a build without MPI refuses it and writes nothing.)
     r = run([mpirun, *extra, "--oversubscribe", "-np", "2", talus, "run", TINY, "--out",
-             os.path.join(work, "two-runs")])
-    assert r.returncode != 0 and ("does not run a chute case yet" in r.stderr
-                                  or "built without MPI" in r.stderr), r.stderr
-    assert not os.path.exists(os.path.join(work, "two-runs", "summary.json"))
+             os.path.join(work, "two-ranks"), "--quiet"])
+    summary = os.path.join(work, "two-ranks", "summary.json")
+    if "built without MPI" in r.stderr:
+        assert r.returncode != 0 and not os.path.exists(summary), (r.returncode, r.stderr)
+    else:
+        assert r.returncode == 0, (r.returncode, r.stdout, r.stderr)
+        with open(summary) as f:
+            assert json.load(f)["ranks"]["count"] == 2
     r = run([mpirun, *extra, "--oversubscribe", "-np", "2", talus, "sweep", sweep, "--out",
              os.path.join(work, "two-points"), "--point", "0"])
     assert r.returncode != 0 and "for one process (a job array's task)" in r.stderr, r.stderr

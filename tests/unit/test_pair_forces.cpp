@@ -189,7 +189,7 @@ TEST(WallForces, SkippingSpheresClearOfAWallChangesNothing) {
     p.add(in, 2500.0);
   }
   neighbor::WallCandidates cand;
-  cand.build(p, walls, {1, 1}, 1e-3, 0.0);
+  cand.build(p, p.size(), walls, {1, 1}, 1e-3, 0.0);
   ASSERT_GT(cand.size(), 300u);
   std::vector<Vec3> xi_skip(cand.size()), xi_all(cand.size());
   contact::WallBuffer skip, all;

@@ -32,16 +32,26 @@ constexpr double kSettledFraction = 0.55;
 // surface (Silbert et al. 2001 measure 0.58 to 0.6 in the bulk of dense inclined flows).
 constexpr double kPeriodicPacking = 0.58;
 
+// Over every rank of a split run (each must ask at the same step).
 double rms_speed(const engine::Simulation& s) {
   const auto& p = s.particles();
-  double sum = 0.0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  double sums[2] = {0.0, 0.0};  // of the squared speeds, and the beads
+  for (std::size_t i = 0; i < s.owned_count(); ++i) {
     if (p.is_fixed(i)) continue;
-    sum += core::norm2(s.velocity(i));
-    ++n;
+    sums[0] += core::norm2(s.velocity(i));
+    sums[1] += 1.0;
   }
-  return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+  s.sum_over_ranks(sums);
+  return sums[1] > 0.0 ? std::sqrt(sums[0] / sums[1]) : 0.0;
+}
+
+// Every rank's moving beads, on every rank of a split run, for a measurement of the whole bed
+// (each rank must ask at the same step); the simulation's own store in one that is not split.
+template <class F>
+auto with_all_beads(const engine::Simulation& s, F&& f) {
+  if (!s.domain()) return f(s.particles());
+  return f(s.gather_particles(
+      [](const state::ParticleStore& p, std::size_t i) { return !p.is_fixed(i); }));
 }
 
 engine::Simulation empty_chute(const ChuteInput& c, const geometry::Chute& chute,
@@ -255,7 +265,10 @@ class ChuteRun {
   ChuteResult result();
   std::uint64_t save(core::ArchiveWriter& out, const engine::RunResult& so_far) const;
   void restore(std::string_view state);
+  // Whether the chute has emptied, and the beads still in it, not past the exit (over every
+  // rank of a split run: each must ask at the same step).
   bool empty(const engine::Simulation& s) const;
+  std::size_t in_chute(const engine::Simulation& s) const;
   std::size_t fed_count() const {
     std::size_t n = 0;
     for (const auto& f : feeds_)
@@ -308,6 +321,9 @@ void ChuteRun::start_attempt() {
   sim_.emplace(empty_chute(c_, chute_, roughness_));
   if (chute_.spec().periodic) sim_->set_gravity(chute_.normal_gravity());
   place_or_refuse(*sim_, c_, chute_, counts_, rng_);
+  // Every rank has placed the same fill, from the same random stream. Slabs along s, where
+  // the flow spreads: the fill's extent across may be larger at first, but not for long.
+  if (opt_.comm) sim_->split_over(*opt_.comm, 0);
   exit_ = std::make_unique<ExitRemoval>(chute_);
   next_check_ = 0.05;
 }
@@ -356,11 +372,13 @@ bool ChuteRun::settle() {
 void ChuteRun::measure_fill() {
   const auto& section = *chute_.spec().section;
   if (chute_.spec().periodic) {
-    out_.fill.achieved_depth = bed_surface_height(sim_->particles(), chute_);
+    out_.fill.achieved_depth = with_all_beads(
+        *sim_, [&](const state::ParticleStore& p) { return bed_surface_height(p, chute_); });
     out_.fill.achieved_fraction =
         section.is_flat() ? 0.0 : out_.fill.achieved_depth / section.depth();
   } else {
-    out_.fill.achieved_fraction = fill_fraction_at_gate(sim_->particles(), chute_);
+    out_.fill.achieved_fraction = with_all_beads(
+        *sim_, [&](const state::ParticleStore& p) { return fill_fraction_at_gate(p, chute_); });
     out_.fill.achieved_depth = out_.fill.achieved_fraction * section.depth();
   }
 }
@@ -384,17 +402,18 @@ void ChuteRun::finish_fill(bool beads) {
   // the saved figures: its beads have moved on).
   if (!beads) return;
   const state::ParticleStore& p = sim_->particles();
-  double small = 0.0, all = 0.0;
-  out_.fill.mass = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  double sums[3] = {0.0, 0.0, 0.0};  // small volume, all volume, mass
+  for (std::size_t i = 0; i < sim_->owned_count(); ++i) {
     if (p.is_fixed(i)) continue;
     const double v = core::sphere_volume(p.radius[i]);
-    all += v;
-    if (cc_.small(p.species[i], 2.0 * p.radius[i])) small += v;
-    out_.fill.mass += p.mass[i];
+    sums[1] += v;
+    if (cc_.small(p.species[i], 2.0 * p.radius[i])) sums[0] += v;
+    sums[2] += p.mass[i];
   }
-  out_.fill.phi_bar = all > 0.0 ? small / all : 0.0;
-  out_.fill.volume = all;
+  sim_->sum_over_ranks(sums);
+  out_.fill.mass = sums[2];
+  out_.fill.phi_bar = sums[1] > 0.0 ? sums[0] / sums[1] : 0.0;
+  out_.fill.volume = sums[1];
 }
 
 // t = 0: the gate opens (or the inflow starts).
@@ -492,8 +511,14 @@ bool ChuteRun::empty(const engine::Simulation& s) const {
     if (!f->finished()) return false;
   }
   const std::size_t inserted = out_.fill.count + fed_count();
-  const std::size_t left = s.particles().mobile_count() - exit_->pending();
-  return static_cast<double>(left) <= cc_.collection.empty_fraction * static_cast<double>(inserted);
+  return static_cast<double>(in_chute(s)) <=
+         cc_.collection.empty_fraction * static_cast<double>(inserted);
+}
+
+std::size_t ChuteRun::in_chute(const engine::Simulation& s) const {
+  double left = static_cast<double>(s.mobile_count() - exit_->pending());
+  s.sum_over_ranks({&left, 1});
+  return static_cast<std::size_t>(left);
 }
 
 ChuteResult ChuteRun::result() {
@@ -503,12 +528,13 @@ ChuteResult ChuteRun::result() {
   out.interrupted = out.settle.interrupted || out.flow.interrupted;
   out.flow_time = stage_ == Stage::kFlow ? sim.time() - out.release_time : 0.0;
 
+  exit_->gather(sim);
   out.records = exit_->records();
   out.escapes = exit_->escapes();
   out.particles.inserted = out.fill.count + fed_count();
   out.feeds.assign(feeds_.begin(), feeds_.end());
   out.particles.roughness_spheres = roughness_;
-  out.particles.in_chute = sim.particles().mobile_count() - exit_->pending();
+  out.particles.in_chute = in_chute(sim);
   out.particles.collected = out.records.size();
   out.particles.escaped = out.escapes.size();
   out.particles.escaped_through_wall = 0;
@@ -563,9 +589,24 @@ ChuteResult ChuteRun::result() {
     out.layers_steady = layers_over(regime_[0], 0.8 * out.flow_time, phi_bar);
   }
   out.max_overlap_ratio = sim.max_overlap_ratio();
-  out.contacts_at_end = sim.contact_count();
+  out.contacts_at_end = sim.own_contact_count();
   out.phase_times = sim.phase_times();
   out.neighbor_builds = sim.neighbor_builds();
+  if (sim.domain()) {
+    // The ranks' work summed; the wall time and the deepest overlap, the largest.
+    double sums[3] = {out.settle.particle_steps, out.flow.particle_steps,
+                      static_cast<double>(out.contacts_at_end)};
+    sim.sum_over_ranks(sums);
+    double most[3] = {out.settle.wall_time, out.flow.wall_time, out.max_overlap_ratio};
+    sim.max_over_ranks(most);
+    out.settle.particle_steps = sums[0];
+    out.flow.particle_steps = sums[1];
+    out.contacts_at_end = static_cast<std::size_t>(sums[2]);
+    out.settle.wall_time = most[0];
+    out.flow.wall_time = most[1];
+    out.max_overlap_ratio = most[2];
+    out.ranks = sim.split_report();
+  }
   return out;
 }
 

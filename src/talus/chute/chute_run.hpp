@@ -72,8 +72,9 @@ struct ChuteResult {
   Accounting particles;
   double max_overlap_ratio = 0.0;
   std::size_t contacts_at_end = 0;
-  engine::PhaseTimes phase_times;
+  engine::PhaseTimes phase_times;  // rank 0's in a split run
   std::size_t neighbor_builds = 0;
+  std::optional<engine::SplitReport> ranks;  // a split run's
 };
 
 struct ChuteRunOptions {
@@ -83,6 +84,9 @@ struct ChuteRunOptions {
   // A checkpoint's state to go on from (see Checkpointer); restoring throws ArchiveError,
   // before any step, when it does not fit the case.
   const std::string* resume_state = nullptr;
+  // Splits each fill, once placed, over these ranks (engine/domain.hpp); every rank runs the
+  // same case and gets the same result. One process when null.
+  core::Comm* comm = nullptr;
 };
 
 // Throws InputError when the fill cannot be placed (it does not fit behind the gate).

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <unordered_set>
 
 #include "talus/core/error.hpp"
 
@@ -17,10 +18,12 @@ void ExitRemoval::update(engine::Simulation& sim) {
   flag_.assign(p.size(), 0);
   choose_watched(sim);
   bool any = false;
+  past_exit_.clear();
   for (const std::uint32_t i : watched_) {
     const geometry::Place place = chute_.classify(p.x[i], p.radius[i]);
     if (place == geometry::Place::kInside) continue;
     if (place == geometry::Place::kPastExit) {
+      past_exit_.push_back(p.id[i]);
       const bool seen =
           std::find(recorded_ids_.begin(), recorded_ids_.end(), p.id[i]) != recorded_ids_.end();
       if (!seen) {
@@ -64,6 +67,13 @@ void ExitRemoval::update(engine::Simulation& sim) {
     flag_[i] = 1;
     any = true;
   }
+  if (sim.domain()) {
+    // A recorded bead that moved to another rank before clearing the lip is that rank's now
+    // (it records it again, and gather() keeps the first record).
+    std::erase_if(recorded_ids_, [&](std::uint32_t id) {
+      return std::find(past_exit_.begin(), past_exit_.end(), id) == past_exit_.end();
+    });
+  }
   if (any) {
     // The watched beads keep their places in the list (a bead keeps its margin while the
     // wall candidates hold); the removed ones leave it.
@@ -88,15 +98,43 @@ void ExitRemoval::choose_watched(const engine::Simulation& sim) {
   // A bead with more margin than that cannot leave the inside before the next build. Without
   // the list's positions for these very beads (none built yet, or beads since removed), all
   // are watched for this step alone.
-  const bool fresh = ref.size() == p.size();
+  // A split run's rank watches its own beads, those its wall candidates are found for.
+  const std::size_t own = sim.owned_count();
+  const bool fresh = ref.size() == own;
   const double reach = sim.wall_candidates().reach;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < own; ++i) {
     if (p.is_fixed(i)) continue;
     // A hair more than the reach, for the rounding of margins and displacements.
     if (fresh && chute_.inside_margin(ref[i], p.radius[i]) * (1.0 - 1e-9) > reach) continue;
     watched_.push_back(static_cast<std::uint32_t>(i));
   }
   watched_at_build_ = fresh ? build : kNoBuild;
+}
+
+void ExitRemoval::gather(const engine::Simulation& sim) {
+  if (!sim.domain()) return;
+  core::Bytes mine;
+  core::append_bytes(mine, static_cast<std::uint64_t>(records_.size()));
+  core::append_bytes(mine, records_.data(), records_.size());
+  core::append_bytes(mine, escapes_.data(), escapes_.size());
+  records_.clear();
+  escapes_.clear();
+  for (const core::Bytes& b : sim.domain()->comm().all_gather(mine)) {
+    core::ByteReader in(b);
+    const auto n = in.get<std::uint64_t>();
+    const std::size_t at = records_.size();
+    records_.resize(at + n);
+    in.get(records_.data() + at, n);
+    while (!in.at_end()) escapes_.push_back(in.get<Escape>());
+  }
+  // In time order, as one process records them; of a bead recorded twice, the first.
+  const auto by_time = [](const auto& a, const auto& b) {
+    return a.time != b.time ? a.time < b.time : a.id < b.id;
+  };
+  std::sort(records_.begin(), records_.end(), by_time);
+  std::sort(escapes_.begin(), escapes_.end(), by_time);
+  std::unordered_set<std::uint32_t> seen;
+  std::erase_if(records_, [&](const ExitRecord& r) { return !seen.insert(r.id).second; });
 }
 
 void ExitRemoval::save(core::ArchiveWriter& out) const {

@@ -39,9 +39,14 @@ class ExitRemoval : public engine::Updater {
   void save(core::ArchiveWriter& out) const override;
   void restore(core::ArchiveReader& in) override;
 
+  // A split run's records and escapes, every rank's, on every rank (engine/domain.hpp: each
+  // rank removes its own beads), in time order. Every rank must call it at the same step.
+  void gather(const engine::Simulation& sim);
+
   const std::vector<ExitRecord>& records() const { return records_; }
   const std::vector<Escape>& escapes() const { return escapes_; }
-  // Particles past the exit, recorded, still in the simulation (clearing the lip).
+  // Particles past the exit, recorded, still in the simulation (clearing the lip); a split
+  // run's rank's own.
   std::size_t pending() const { return recorded_ids_.size(); }
 
  private:
@@ -51,6 +56,7 @@ class ExitRemoval : public engine::Updater {
   std::vector<Escape> escapes_;
   std::vector<std::uint32_t> recorded_ids_;  // past the exit, recorded, not yet removed
   std::vector<char> flag_;
+  std::vector<std::uint32_t> past_exit_;  // scratch: the ids of the watched beads past it
   // The beads to classify until the wall candidates are next found: those that may have left
   // the inside since, which between builds every bead has moved less than the candidates'
   // reach (neighbor::WallCandidates).

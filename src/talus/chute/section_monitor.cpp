@@ -11,24 +11,39 @@
 namespace talus::chute {
 
 void SectionMonitor::observe(const engine::Simulation& sim) {
-  const auto& p = sim.particles();
+  const double lo = spec_.position - 0.5 * spec_.thickness,
+               hi = spec_.position + 0.5 * spec_.thickness;
+  const double period = chute_.spec().periodic ? chute_.spec().length : 0.0;
+  const auto in_slab = [&](const state::ParticleStore& p, std::size_t i) {
+    const double s = neighbor::wrap_into(p.x[i].x, 0.0, period);
+    return !p.is_fixed(i) && s >= lo && s < hi;
+  };
+  if (!sim.domain()) {
+    sample(sim.particles(), sim.time(), in_slab, [&](std::size_t i) { return sim.velocity(i); });
+    return;
+  }
+  // A split run's slab, every rank's beads in it, on every rank.
+  const state::ParticleStore slab = sim.gather_particles(in_slab);
+  sample(slab, sim.time(), in_slab, [&](std::size_t i) { return slab.v[i]; });
+}
+
+template <class InSlab, class Velocity>
+void SectionMonitor::sample(const state::ParticleStore& p, double time, InSlab&& in_slab,
+                            Velocity&& velocity) {
   MonitorSample m;
-  m.time = sim.time() - release_;
+  m.time = time - release_;
   m.count.assign(species_, 0);
   m.mean_velocity.assign(species_, {});
   std::vector<core::Vec3> square(species_);
   double small = 0.0, all = 0.0, mass = 0.0, momentum = 0.0, diameters = 0.0;
   tops_.clear();
   grains_.clear();
-  const double lo = spec_.position - 0.5 * spec_.thickness,
-               hi = spec_.position + 0.5 * spec_.thickness;
   const double period = chute_.spec().periodic ? chute_.spec().length : 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.is_fixed(i)) continue;
+    if (!in_slab(p, i)) continue;
     const double s = neighbor::wrap_into(p.x[i].x, 0.0, period);
-    if (s < lo || s >= hi) continue;
     ++m.count[p.species[i]];
-    const core::Vec3 u = sim.velocity(i);
+    const core::Vec3 u = velocity(i);
     m.mean_velocity[p.species[i]] += u;
     square[p.species[i]] += core::Vec3{u.x * u.x, u.y * u.y, u.z * u.z};
     const double v = core::sphere_volume(p.radius[i]);

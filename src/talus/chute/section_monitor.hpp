@@ -19,6 +19,7 @@
 #include "talus/engine/observer.hpp"
 #include "talus/geometry/chute.hpp"
 #include "talus/measure/small_rule.hpp"
+#include "talus/state/particle_store.hpp"
 
 namespace talus::chute {
 
@@ -76,6 +77,9 @@ class SectionMonitor : public engine::Observer {
     bool small;
   };
   std::vector<Grain> grains_;  // the slab's, for the split in layers
+  // A sample at `time` of the beads of `p` in the slab, velocity(i) the velocity of bead i.
+  template <class InSlab, class Velocity>
+  void sample(const state::ParticleStore& p, double time, InSlab&& in_slab, Velocity&& velocity);
   void regime(MonitorSample& m, double volume, double mass, double momentum, double diameters);
 };
 

@@ -53,21 +53,32 @@ std::vector<SavedSpring> get_springs(core::ArchiveReader& in) {
 
 }  // namespace
 
+void ContactStore::springs(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
+                           PairRuns contacts, const neighbor::WallCandidates& cand,
+                           std::vector<SavedSpring>& pairs, std::vector<SavedSpring>& walls) const {
+  if (pairs_saved_)
+    pairs = saved_pairs_.entries();
+  else
+    collect_pair_springs(list, id, pair_xi_, pairs, contacts);
+  if (walls_saved_)
+    walls = saved_walls_.entries();
+  else
+    collect_springs(cand.key, wall_xi_, walls);
+}
+
+void ContactStore::write(core::ArchiveWriter& out, const std::vector<SavedSpring>& pairs,
+                         const std::vector<SavedSpring>& walls) {
+  out.section("contact-history");
+  put_springs(out, pairs);
+  put_springs(out, walls);
+}
+
 void ContactStore::save(core::ArchiveWriter& out, const neighbor::VerletList& list,
                         std::span<const std::uint32_t> id, PairRuns contacts,
                         const neighbor::WallCandidates& cand) const {
-  out.section("contact-history");
-  std::vector<SavedSpring> springs;
-  if (pairs_saved_)
-    springs = saved_pairs_.entries();
-  else
-    collect_pair_springs(list, id, pair_xi_, springs, contacts);
-  put_springs(out, springs);
-  if (walls_saved_)
-    springs = saved_walls_.entries();
-  else
-    collect_springs(cand.key, wall_xi_, springs);
-  put_springs(out, springs);
+  std::vector<SavedSpring> pairs, walls;
+  springs(list, id, contacts, cand, pairs, walls);
+  write(out, pairs, walls);
 }
 
 void ContactStore::restore(core::ArchiveReader& in) {

@@ -47,6 +47,13 @@ class ContactStore {
             std::span<const std::uint32_t> id, PairRuns contacts,
             const neighbor::WallCandidates& cand) const;
   void restore(core::ArchiveReader& in);
+  // The nonzero springs by key, as save writes them, and writes such springs as save does (a
+  // split run's checkpoint, gathered from its ranks).
+  void springs(const neighbor::VerletList& list, std::span<const std::uint32_t> id,
+               PairRuns contacts, const neighbor::WallCandidates& cand,
+               std::vector<SavedSpring>& pairs, std::vector<SavedSpring>& walls) const;
+  static void write(core::ArchiveWriter& out, const std::vector<SavedSpring>& pairs,
+                    const std::vector<SavedSpring>& walls);
   // The springs saved (between save_pairs or save_walls and the restore), for a domain split
   // over ranks to send with the particles that change rank (engine/domain.hpp).
   std::vector<SavedSpring>& saved_pair_springs() { return saved_pairs_.entries(); }

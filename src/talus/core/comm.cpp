@@ -117,6 +117,25 @@ class MpiComm final : public Comm {
     return by_rank;
   }
 
+  std::vector<Bytes> all_gather(const Bytes& mine) override {
+    const auto n = static_cast<std::size_t>(size_);
+    int count = as_count(mine.size());
+    std::vector<int> counts(n), at(n);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    std::size_t total = 0;
+    for (std::size_t r = 0; r < n; ++r) {
+      at[r] = as_count(total);
+      total += static_cast<std::size_t>(counts[r]);
+    }
+    Bytes all(total);
+    MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE,
+                   MPI_COMM_WORLD);
+    std::vector<Bytes> by_rank(n);
+    for (std::size_t r = 0; r < n; ++r)
+      by_rank[r].assign(all.data() + at[r], all.data() + at[r] + counts[r]);
+    return by_rank;
+  }
+
   void broadcast(Bytes& data, int root) override {
     std::uint64_t n = data.size();
     MPI_Bcast(&n, 1, MPI_UINT64_T, root, MPI_COMM_WORLD);

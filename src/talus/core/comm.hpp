@@ -33,6 +33,8 @@ class Comm {
   virtual void sum(std::span<double> values) = 0;
   // At `root`, every rank's bytes by rank; elsewhere nothing.
   virtual std::vector<Bytes> gather(const Bytes& mine, int root) = 0;
+  // Every rank's bytes by rank, on every rank.
+  virtual std::vector<Bytes> all_gather(const Bytes& mine) = 0;
   // Root's bytes on every rank.
   virtual void broadcast(Bytes& data, int root) = 0;
   // Ends every rank of the run: an error found on one rank, whose others would otherwise wait

@@ -266,6 +266,11 @@ void Domain::update_ghosts(state::ParticleStore& p) {
     const auto& shift = send_shift_[k];
     for (std::size_t q = 0; q < slots.size(); ++q, out += 9) {
       const std::uint32_t i = slots[q];
+      if (i == kParked) {
+        for (int a = 0; a < 9; ++a) out[a] = 0.0;
+        out[axis_] = shift[q];  // where remove_owned parked it
+        continue;
+      }
       core::Vec3 x = p.x[i];
       x[axis_] = x[axis_] + shift[q];
       for (int a = 0; a < 3; ++a) {
@@ -287,6 +292,25 @@ void Domain::update_ghosts(state::ParticleStore& p) {
       }
     }
   }
+}
+
+void Domain::remove_owned(const state::ParticleStore& p, std::span<const std::uint32_t> slot_after,
+                          std::size_t owned) {
+  for (std::size_t k = 0; k < send_slots_.size(); ++k) {
+    for (std::size_t q = 0; q < send_slots_[k].size(); ++q) {
+      std::uint32_t& i = send_slots_[k][q];
+      if (i == kParked) continue;
+      if (slot_after[i] == state::ParticleStore::kRemoved) {
+        // Out along the axis by the particle's id: no two parked ghosts within four ghost
+        // widths of each other, on any rank, nor within 10^5 m of the particles.
+        send_shift_[k][q] = kParkedAt + 4.0 * ghost_width_ * static_cast<double>(p.id[i]);
+        i = kParked;
+      } else {
+        i = slot_after[i];
+      }
+    }
+  }
+  owned_ = owned;
 }
 
 std::vector<double> Domain::owned_counts(std::size_t owned) const {

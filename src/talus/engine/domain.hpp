@@ -61,6 +61,15 @@ class Domain {
   void make_ghosts(state::ParticleStore& p);
   // Every step: each ghost's position, velocity and spin from its owner's current ones.
   void update_ghosts(state::ParticleStore& p);
+  // This rank's own particles were removed between rebuilds (`slot_after`, as
+  // state::ParticleStore::slots_after_removal; `owned` of them left): the ghosts of the others
+  // are sent on from their new slots, and those of the removed ones are parked until the
+  // ghosts are next made: sent far from everything and from each other, where no list's pair
+  // with them can touch, as the removed particle touches nothing. The other ranks' ghost
+  // slots stay as they are, so that no message is needed now.
+  // `p` still holds them.
+  void remove_owned(const state::ParticleStore& p, std::span<const std::uint32_t> slot_after,
+                    std::size_t owned);
   std::size_t ghost_count() const { return ghosts_; }
 
   // How many particles each rank owns, by rank.
@@ -76,6 +85,10 @@ class Domain {
   double box_lo_ = 0.0, box_length_ = 0.0;
   double ghost_width_ = 0.0;
   std::vector<double> cuts_;
+  // A ghost sent parked (remove_owned): its slot in send_slots_, its coordinate in
+  // send_shift_.
+  static constexpr std::uint32_t kParked = 0xffffffffu;
+  static constexpr double kParkedAt = 1e5;  // m
   // The ghost plan between rebuilds: per rank sent to, the slots sent and their shift along
   // the axis; per rank received from, how many ghosts (one after the other from `owned`).
   std::vector<int> to_, from_;

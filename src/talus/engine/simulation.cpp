@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <unordered_set>
 
 #include "talus/core/error.hpp"
 #include "talus/core/parallel.hpp"
@@ -34,8 +35,22 @@ std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
 }
 
 const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector<char>& flag) {
-  if (domain_) throw std::logic_error("particles removed from a simulation split over ranks");
   slot_after_ = state::ParticleStore::slots_after_removal(flag);
+  if (domain_) {
+    // A rank removes its own particles only; their ghosts elsewhere are parked until the
+    // next rebuild (Domain::remove_owned).
+    for (std::size_t i = owned_; i < flag.size(); ++i) {
+      if (flag[i]) throw std::logic_error("a ghost removed from a simulation split over ranks");
+    }
+    std::size_t removed = 0, mobile = 0;
+    for (std::size_t i = 0; i < owned_; ++i) {
+      removed += flag[i] != 0;
+      mobile += flag[i] && !particles_.is_fixed(i);
+    }
+    owned_ -= removed;
+    owned_mobile_ -= mobile;
+    domain_->remove_owned(particles_, slot_after_, owned_);
+  }
   if (!prepared_ || topology_changed_) {
     // The lists are rebuilt at the next step anyway; springs are keyed by id, so saving
     // before the removal (while the list's slots still name the particles) and rebuilding
@@ -70,13 +85,14 @@ void Simulation::deactivate_wall(std::size_t w) {
   topology_changed_ = true;
 }
 
-void Simulation::split_over(core::Comm& comm) {
-  if (prepared_) throw std::logic_error("a simulation split over ranks after its first step");
+void Simulation::split_over(core::Comm& comm, std::optional<int> along) {
+  // Before the first step, or after a restore (its lists are built again: see below).
+  if (domain_) throw std::logic_error("a simulation split twice");
   if (comm.size() < 2) return;
   // The axis of the largest extent, where slabs are thickest for their ghosts.
-  int axis = 0;
+  int axis = along.value_or(0);
   double longest = -1.0;
-  for (int a = 0; a < 3; ++a) {
+  for (int a = 0; a < 3 && !along; ++a) {
     double extent = settings_.box.length(a);
     if (!settings_.box.periodic[static_cast<std::size_t>(a)]) {
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -95,6 +111,13 @@ void Simulation::split_over(core::Comm& comm) {
                                      neighbor::VerletList::cutoff(particles_, settings_.skin));
   list_box_ = domain_->list_box(settings_.box);
   shifts_ = list_box_.shifts();
+  if (prepared_) {
+    // A restored state's springs, saved by key while its lists still name their particles.
+    history_.save_pairs(list_, particles_.id, pair_buffer_.contacts);
+    history_.save_walls(wall_cand_);
+    pair_buffer_.contacts.clear();
+    wall_buffer_.have_contacts = false;
+  }
   // Every rank holds every particle: the shares, and each rank's own, need no messages.
   domain_->balance(particles_, particles_.size());
   domain_->keep_own(particles_);
@@ -151,7 +174,7 @@ void Simulation::build_pair_list() {
 }
 
 void Simulation::find_wall_candidates() {
-  wall_cand_.build(particles_, walls_, wall_active_, settings_.skin, wall_time_);
+  wall_cand_.build(particles_, owned_count(), walls_, wall_active_, settings_.skin, wall_time_);
   wall_buffer_.reset(wall_cand_.size());
 }
 
@@ -162,7 +185,10 @@ void Simulation::rebuild_wall_candidates() {
 }
 
 void Simulation::save(core::ArchiveWriter& out) const {
-  if (domain_) throw std::logic_error("a checkpoint of a simulation split over ranks");
+  if (domain_) {
+    save_split(out);
+    return;
+  }
   out.section("simulation");
   out.put(step_);
   out.put(time_);
@@ -188,6 +214,88 @@ void Simulation::save(core::ArchiveWriter& out) const {
   out.put(static_cast<std::uint64_t>(list_.pair_count()));
   out.put_vector(wall_cand_.key);
   history_.save(out, list_, particles_.id, pair_buffer_.contacts, wall_cand_);
+}
+
+void Simulation::save_split(core::ArchiveWriter& out) const {
+  // Each rank's own particles, and the springs it is the one to keep: those of its own
+  // particles' walls, and of its pairs whose lower id is its own (the other rank of a pair
+  // across a cut holds the same spring).
+  std::vector<contact::SavedSpring> pairs, walls;
+  history_.springs(list_, particles_.id, pair_buffer_.contacts, wall_cand_, pairs, walls);
+  std::unordered_set<std::uint32_t> own(
+      particles_.id.begin(), particles_.id.begin() + static_cast<std::ptrdiff_t>(owned_));
+  std::erase_if(pairs, [&](const contact::SavedSpring& s) {
+    return !own.contains(std::min(static_cast<std::uint32_t>(s.key >> 32),
+                                  static_cast<std::uint32_t>(s.key & 0xffffffffu)));
+  });
+  std::erase_if(walls, [&](const contact::SavedSpring& s) {
+    return !own.contains(static_cast<std::uint32_t>(s.key & 0xffffffffu));
+  });
+  core::Bytes mine;
+  core::append_bytes(mine, particles_.next_id());
+  core::append_bytes(mine, static_cast<std::uint64_t>(owned_));
+  for (std::size_t i = 0; i < owned_; ++i) particles_.pack(i, mine);
+  for (const auto* springs : {&pairs, &walls}) {
+    core::append_bytes(mine, static_cast<std::uint64_t>(springs->size()));
+    core::append_bytes(mine, springs->data(), springs->size());
+  }
+  double figures[2] = {static_cast<double>(own_contact_count()), 0.0};
+  sum_over_ranks({figures, 1});
+  figures[1] = max_overlap_ratio_;
+  max_over_ranks({figures + 1, 1});
+  const std::vector<core::Bytes> by_rank = domain_->comm().gather(mine, 0);
+  if (domain_->rank() != 0) return;
+  state::ParticleStore all;
+  pairs.clear();
+  walls.clear();
+  for (const core::Bytes& b : by_rank) {
+    core::ByteReader in(b);
+    all.reserve_ids(in.get<std::uint32_t>());
+    const auto n = in.get<std::uint64_t>();
+    for (std::uint64_t k = 0; k < n; ++k) all.append_packed(in);
+    for (auto* springs : {&pairs, &walls}) {
+      const auto m = in.get<std::uint64_t>();
+      const std::size_t at = springs->size();
+      springs->resize(at + m);
+      in.get(springs->data() + at, m);
+    }
+  }
+  std::vector<std::uint32_t> order(all.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
+  all.permute(order);
+  const auto by_key = [](const contact::SavedSpring& a, const contact::SavedSpring& b) {
+    return a.key < b.key;
+  };
+  std::sort(pairs.begin(), pairs.end(), by_key);
+  std::sort(walls.begin(), walls.end(), by_key);
+  // As one process saves a state whose lists are to be built again (after a removal): a run on
+  // any number of ranks restores it and builds its lists at its next step.
+  out.section("simulation");
+  out.put(step_);
+  out.put(time_);
+  out.put(settings_.time_step);
+  out.put(static_cast<std::uint8_t>(prepared_));
+  out.put(std::uint8_t{1});  // topology changed: the lists are built again
+  out.put(static_cast<std::uint8_t>(kicks_behind_));
+  out.put(static_cast<std::uint64_t>(figures[0]));
+  out.put(figures[1]);
+  out.put(times_);
+  out.put(static_cast<std::uint64_t>(list_.builds()));
+  out.put_vector(wall_active_);
+  all.save(out);
+  out.section("contacts");
+  out.put_vector(std::vector<Vec3>{});
+  out.put(list_.drift_bound());
+  out.put(list_.common_drift());
+  out.put(drift_centre_);
+  out.put_vector(std::vector<Vec3>{});
+  out.put(wall_cand_.time);
+  out.put(static_cast<std::uint64_t>(wall_cand_.builds));
+  out.put(std::uint64_t{0});
+  out.put_vector(std::vector<std::uint64_t>{});
+  contact::ContactStore::write(out, pairs, walls);
 }
 
 void Simulation::restore(core::ArchiveReader& in) {
@@ -405,6 +513,52 @@ bool Simulation::any_rank(bool b) const {
   return any > 0.0;
 }
 
+void Simulation::sum_over_ranks(std::span<double> values) const {
+  if (domain_) domain_->comm().sum(values);
+}
+
+void Simulation::max_over_ranks(std::span<double> values) const {
+  if (domain_) domain_->comm().max(values);
+}
+
+SplitReport Simulation::split_report() const {
+  SplitReport r;
+  if (!domain_) return r;
+  r.count = domain_->ranks();
+  r.axis = domain_->axis();
+  r.particles = domain_->owned_counts(owned_);
+  const double busy = times_.total() - times_.seconds(Phase::kCommunicate);
+  double most = busy, sum = busy;
+  domain_->comm().max({&most, 1});
+  domain_->comm().sum({&sum, 1});
+  const double mean = sum / r.count;
+  r.imbalance = mean > 0.0 ? most / mean : 1.0;
+  return r;
+}
+
+state::ParticleStore Simulation::gathered(const core::Bytes& mine) const {
+  state::ParticleStore all;
+  const std::vector<core::Bytes> by_rank =
+      domain_ ? domain_->comm().all_gather(mine) : std::vector<core::Bytes>{mine};
+  for (const core::Bytes& b : by_rank) {
+    core::ByteReader in(b);
+    while (!in.at_end()) all.append_packed(in);
+  }
+  std::vector<std::uint32_t> order(all.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
+  all.permute(order);
+  if (kicks_behind_) {
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const Vec3 v = integrate::velocity_at_step(all, settings_.time_step, i);
+      all.w[i] = integrate::spin_at_step(all, settings_.time_step, i);
+      all.v[i] = v;
+    }
+  }
+  return all;
+}
+
 std::size_t Simulation::own_contact_count() const {
   if (!domain_) return contacts_;
   std::size_t n = 0;
@@ -473,7 +627,7 @@ void Simulation::step() {
     }
     if (rebuild)
       rebuild_neighbors();
-    else if (wall_cand_.needs_rebuild(particles_, walls_, wall_active_, wall_time_))
+    else if (wall_cand_.needs_rebuild(particles_, owned_count(), walls_, wall_active_, wall_time_))
       rebuild_wall_candidates();
   }
   const double overlap = compute_forces(dt, spread, common);

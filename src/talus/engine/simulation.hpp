@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "talus/core/archive.hpp"
@@ -60,6 +61,16 @@ struct WallContact {
   Vec3 force;            // N
 };
 
+// What a split run's ranks did, for its summary: their count, the axis split, the particles
+// each owned at the end, and the imbalance: the largest rank's time on its own work (all but
+// its messages and its waits for the others) over the mean.
+struct SplitReport {
+  int count = 1;
+  int axis = 0;
+  std::vector<double> particles;
+  double imbalance = 1.0;
+};
+
 struct Settings {
   double time_step = 0.0;  // s
   Vec3 gravity;            // m/s^2
@@ -95,11 +106,12 @@ class Simulation {
   // after a restore.
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
 
-  // Splits the domain over the ranks of `comm` (engine/domain.hpp), before the first step,
-  // every rank having built the same simulation: each then keeps its own particles and the
-  // ghosts of the others'. Along the axis of the largest extent (the box's along a periodic
-  // axis, the particles' elsewhere). The particles can no longer be added or removed.
-  void split_over(core::Comm& comm);
+  // Splits the domain over the ranks of `comm` (engine/domain.hpp), before the first step or
+  // after a restore, every rank having built (or restored) the same simulation: each then
+  // keeps its own particles and the ghosts of the others'. Along `axis`, or else the axis of the
+  // largest extent (the box's along a periodic axis, the particles' elsewhere). The particles can
+  // no longer be added; each rank may remove its own.
+  void split_over(core::Comm& comm, std::optional<int> axis = std::nullopt);
   // The domain a split run has, or nullptr.
   const Domain* domain() const { return domain_.get(); }
   // This rank's own particles, slots [0, owned_count()); its ghosts follow them. All of them
@@ -110,6 +122,24 @@ class Simulation {
 
   // Whether `b` holds on some rank of a split run (b itself in one that is not).
   bool any_rank(bool b) const;
+  // The values summed, or their maxima taken, element by element, over the ranks of a split
+  // run (left as they are in one that is not).
+  void sum_over_ranks(std::span<double> values) const;
+  void max_over_ranks(std::span<double> values) const;
+  // A split run's report of its ranks (every rank must ask at the same step).
+  SplitReport split_report() const;
+  // Every rank's own particles for which keep(particles(), slot) holds, on every rank, in id
+  // order, with their velocities and spins at the step in v and w: what a measurement of the
+  // whole flow (a monitor's slab, the fill's surface) reads in a split run. Every rank must
+  // call it at the same step.
+  template <class Keep>
+  state::ParticleStore gather_particles(Keep&& keep) const {
+    core::Bytes mine;
+    for (std::size_t i = 0; i < owned_count(); ++i) {
+      if (keep(particles_, i)) particles_.pack(i, mine);
+    }
+    return gathered(mine);
+  }
   // The contacts of the last step that are this rank's to count: those of its own particles,
   // a pair with a ghost when the own particle's id is the lower (the ghost's owner counts the
   // others). All of them in a run that is not split.
@@ -182,10 +212,18 @@ class Simulation {
   // for bit as the saved one would have: the lists are rebuilt from the positions they were
   // built from, so they come out exactly as they were. restore throws ArchiveError when the
   // archive does not fit this simulation.
+  //
+  // A split run's ranks save together (every rank must call save at the same step): rank 0's
+  // archive gets the whole state in one process's format, its particles in id order and its
+  // lists to be built again, which a run on any number of ranks restores (and then splits);
+  // the other ranks' archives get nothing.
   void save(core::ArchiveWriter& out) const;
   void restore(core::ArchiveReader& in);
 
  private:
+  void save_split(core::ArchiveWriter& out) const;
+  // The particles packed in `mine` on every rank, gathered (gather_particles).
+  state::ParticleStore gathered(const core::Bytes& mine) const;
   void build_pair_list();
   void find_wall_candidates();
   void reorder_particles();

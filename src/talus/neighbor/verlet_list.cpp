@@ -300,8 +300,7 @@ TALUS_VECTOR_CLONES core::SpreadBits displacement_block(const Vec3* x, const Vec
 
 }  // namespace
 
-core::Spread displacements(const std::vector<Vec3>& x, const std::vector<Vec3>& ref,
-                           const Vec3& centre) {
+core::Spread displacements(std::span<const Vec3> x, std::span<const Vec3> ref, const Vec3& centre) {
   const std::size_t n = x.size();
   return core::joined_over_blocks<core::SpreadBits>(n, core::team_for(n, kParallelBuildMin),
                                                     [&](std::size_t lo, std::size_t hi) {

@@ -162,11 +162,11 @@ void keep_entries(std::vector<T>& a, std::span<const std::uint32_t> kept) {
 
 // The figures of the displacements x[i] - ref[i] about `centre` (x and ref of the same
 // size): one pass, four particles at a time, on all threads when there are many.
-core::Spread displacements(const std::vector<state::Vec3>& x, const std::vector<state::Vec3>& ref,
+core::Spread displacements(std::span<const state::Vec3> x, std::span<const state::Vec3> ref,
                            const state::Vec3& centre);
 
 // Whether some x[i] is farther than `limit` from ref[i] (x and ref of the same size).
-inline bool moved_beyond(const std::vector<state::Vec3>& x, const std::vector<state::Vec3>& ref,
+inline bool moved_beyond(std::span<const state::Vec3> x, std::span<const state::Vec3> ref,
                          double limit) {
   return displacements(x, ref, {}).spread2 > limit * limit;
 }

@@ -20,14 +20,15 @@ std::vector<std::uint32_t> WallCandidates::first_primitive(
   return first;
 }
 
-void WallCandidates::build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
+void WallCandidates::build(const state::ParticleStore& p, std::size_t count,
+                           const std::vector<geometry::Wall>& walls,
                            const std::vector<char>& wall_active, double skin, double t) {
   particle.clear();
   wall.clear();
   primitive.clear();
   key.clear();
   const std::vector<std::uint32_t> first = first_primitive(walls);
-  at_build = p.x;
+  at_build.assign(p.x.begin(), p.x.begin() + static_cast<std::ptrdiff_t>(count));
   drift.reset();
   ++builds;
   bool exact = true;
@@ -43,7 +44,7 @@ void WallCandidates::build(const state::ParticleStore& p, const std::vector<geom
     if (!wall_active[w]) continue;
     const geometry::Motion& motion = walls[w].motion;
     const geometry::Pose pose = motion.pose(t);
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < count; ++i) {
       if (p.is_fixed(i)) continue;
       const state::Vec3 x = motion.moves() ? pose.to_body(p.x[i]) : p.x[i];
       if (motion.kind == geometry::Motion::Kind::kRotate)
@@ -78,7 +79,7 @@ void WallCandidates::remove_particles(std::span<const std::uint32_t> slot_after,
   wall.resize(out);
   primitive.resize(out);
   key.resize(out);
-  state::ParticleStore::keep_slots(at_build, slot_after);
+  state::ParticleStore::keep_slots(at_build, slot_after.first(at_build.size()));
 }
 
 }  // namespace talus::neighbor

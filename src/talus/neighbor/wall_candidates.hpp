@@ -40,11 +40,12 @@ struct WallCandidates {
   // `reach` (how far its turn can move a sphere's body-frame position: Motion::moved_between).
   std::vector<double> pivot_radius;
 
-  // Whether some particle may have moved `reach` relative to some wall since the candidates
-  // were found: the particles' own moves, and the walls' since then.
-  bool needs_rebuild(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
-                     const std::vector<char>& wall_active, double t) const {
-    if (p.size() != at_build.size() || pivot_radius.size() != walls.size()) return true;
+  // Whether some particle of [0, count) may have moved `reach` relative to some wall since the
+  // candidates were found: the particles' own moves, and the walls' since then.
+  bool needs_rebuild(const state::ParticleStore& p, std::size_t count,
+                     const std::vector<geometry::Wall>& walls, const std::vector<char>& wall_active,
+                     double t) const {
+    if (count != at_build.size() || pivot_radius.size() != walls.size()) return true;
     double walls_moved = 0.0;
     for (std::size_t w = 0; w < walls.size(); ++w) {
       if (wall_active[w] && walls[w].motion.moves())
@@ -53,16 +54,19 @@ struct WallCandidates {
     }
     if (walls_moved >= 0.5 * reach) return true;
     const double left = reach - walls_moved;
-    return !drift.surely_within(left) && moved_beyond(p.x, at_build, left);
+    return !drift.surely_within(left) && moved_beyond(std::span(p.x).first(count), at_build, left);
   }
 
   std::size_t size() const { return particle.size(); }
   // Where each wall's primitives start in the numbering across all walls that the keys use;
   // throws std::invalid_argument when they are more than 32 bits can number.
   static std::vector<std::uint32_t> first_primitive(const std::vector<geometry::Wall>& walls);
-  // The candidates at time t (where the moving walls are then).
-  void build(const state::ParticleStore& p, const std::vector<geometry::Wall>& walls,
-             const std::vector<char>& wall_active, double skin, double t);
+  // The candidates of particles [0, count) at time t (where the moving walls are then): a
+  // split run's own particles, whose owner alone computes their wall forces
+  // (engine/domain.hpp).
+  void build(const state::ParticleStore& p, std::size_t count,
+             const std::vector<geometry::Wall>& walls, const std::vector<char>& wall_active,
+             double skin, double t);
   // For particles removed (as VerletList::remove_particles): drops their candidates and
   // renumbers the rest; `kept` gets each remaining candidate's index before.
   void remove_particles(std::span<const std::uint32_t> slot_after,

@@ -117,28 +117,56 @@ CaseResult chute_case_result(const config::Case& c, int threads, const chute::Ch
   return out;
 }
 
+// A split run's ranks in its summary (rank 0's).
+void add_ranks(toml::table& summary, const engine::SplitReport& ranks) {
+  toml::array per_rank;
+  for (double n : ranks.particles) per_rank.push_back(static_cast<std::int64_t>(n));
+  summary.insert_or_assign(
+      "ranks", toml::table{{"count", ranks.count},
+                           {"axis", std::string(1, "xyz"[ranks.axis])},
+                           {"particles_at_end", per_rank},
+                           {"imbalance", ranks.imbalance},
+                           {"note",
+                            "phase_seconds and listed_pairs_at_end are rank 0's; the outputs a "
+                            "case gets by default (segregation, walls) are not written by a "
+                            "split run yet"}});
+}
+
+// A chute case, on one process (checkpointed) or split over options.comm (no checkpoints,
+// no writers; every rank runs it, and rank 0 writes the files).
 CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int threads,
-                          Checkpointer& checkpoint) {
+                          Checkpointer* checkpoint) {
+  core::Comm* comm = options.comm && options.comm->size() > 1 ? options.comm : nullptr;
+  const bool root = !comm || comm->rank() == 0;
   toml::table measured;  // what the writers measured, while they are still there
   auto start = [&](const std::string* state) {
-    auto owned = writers(c, options, state != nullptr);
+    std::vector<std::unique_ptr<engine::Observer>> owned;
+    if (!comm) owned = writers(c, options, state != nullptr);
     std::vector<engine::Observer*> view;
     for (auto& o : owned) view.push_back(o.get());
-    chute::ChuteResult r =
-        chute::run_chute(c.chute_input(), {view, options.progress, &checkpoint, state});
+    chute::ChuteResult r = chute::run_chute(
+        c.chute_input(), {view, options.progress && root, checkpoint, state, comm});
     add_writer_summaries(measured, view);
     return r;
   };
   std::string resumed_from;
   const chute::ChuteResult r = options.resume
-                                   ? resume_newest(checkpoint.dir(), checkpoint.fingerprint(),
+                                   ? resume_newest(checkpoint->dir(), checkpoint->fingerprint(),
                                                    [&](const io::Checkpoint& ck) {
                                                      auto res = start(&ck.state);
                                                      resumed_from = ck.file.string();
                                                      return res;
                                                    })
                                    : start(nullptr);
-  CaseResult out = chute_case_result(c, threads, r);
+  CaseResult out;
+  if (!root) {
+    out.run = r.settle;
+    out.run += r.flow;
+    out.interrupted = r.interrupted;
+    return out;
+  }
+  out = chute_case_result(c, threads, r);
+  if (r.ranks) add_ranks(out.summary, *r.ranks);
   for (auto&& [k, v] : measured) out.summary.insert_or_assign(k, v);
   out.resumed_from = resumed_from;
   if (!resumed_from.empty()) out.summary.insert_or_assign("resumed_from", resumed_from);
@@ -190,7 +218,7 @@ void refuse_unsplit_parts(const config::Case& c, const RunOptions& options, int 
                     "threads use the cores) or with mpirun -np 1 (this run has {} ranks)",
                     c.file, what, ranks));
   };
-  if (c.chute) refuse("run a chute case");
+  if (c.chute && c.chute->inflow) refuse("feed beads through [inflow]");
   for (const config::Output& o : c.outputs) {
     if (!o.by_default) refuse(fmt::format("write [output.{}] files", o.name));
   }
@@ -200,17 +228,11 @@ void refuse_unsplit_parts(const config::Case& c, const RunOptions& options, int 
 }
 
 // A plain case split over the ranks of options.comm (engine/domain.hpp): every rank builds
-// the simulation and keeps its own share; rank 0 alone keeps the output folder and writes the
-// summary, with what the ranks measured summed or compared. No checkpoints yet.
-CaseResult run_split_case(const config::Case& c, const RunOptions& options, int threads) {
+// the simulation and keeps its own share; rank 0 writes the summary, with what the ranks
+// measured summed or compared. No checkpoints yet.
+CaseResult run_split_plain_case(const config::Case& c, const RunOptions& options, int threads) {
   core::Comm& comm = *options.comm;
-  refuse_unsplit_parts(c, options, comm.size());
   const bool root = comm.rank() == 0;
-  std::optional<io::FolderLock> lock;
-  if (root) {
-    lock.emplace(options.out_dir);
-    clear_for_fresh_run(options.out_dir, options.overwrite);
-  }
   engine::Simulation sim = build_simulation(c);
   sim.split_over(comm);
   std::unique_ptr<output::ProgressLine> progress;
@@ -221,18 +243,15 @@ CaseResult run_split_case(const config::Case& c, const RunOptions& options, int 
   }
   CaseResult r;
   r.run = engine::run_until(sim, c.end_time, engine::Loop{{}, observers, {}, true, nullptr});
-  // The ranks' figures: counts summed; the time each spent on its own work, less its waits
-  // for the others, compared (the imbalance, max over mean, that the balance keeps down).
-  const engine::PhaseTimes& t = sim.phase_times();
-  const double busy = t.total() - t.seconds(engine::Phase::kCommunicate);
+  // The ranks' figures: counts summed, times and overlaps compared.
   std::vector<double> sums = {r.run.particle_steps, static_cast<double>(sim.owned_count()),
-                              static_cast<double>(sim.own_contact_count()), busy};
+                              static_cast<double>(sim.own_contact_count())};
   comm.sum(sums);
-  std::vector<double> most = {busy, r.run.wall_time, sim.max_overlap_ratio()};
+  std::vector<double> most = {r.run.wall_time, sim.max_overlap_ratio()};
   comm.max(most);
-  const std::vector<double> owned = sim.domain()->owned_counts(sim.owned_count());
+  const engine::SplitReport ranks = sim.split_report();
   r.run.particle_steps = sums[0];
-  r.run.wall_time = most[1];
+  r.run.wall_time = most[0];
   r.interrupted = r.run.interrupted;
   run::RunFacts f;
   f.run = r.run;
@@ -241,26 +260,27 @@ CaseResult run_split_case(const config::Case& c, const RunOptions& options, int 
   f.final_particles = static_cast<std::size_t>(sums[1]);
   f.contacts_at_end = static_cast<std::size_t>(sums[2]);
   f.listed_pairs_at_end = sim.listed_pair_count();
-  f.max_overlap_ratio = most[2];
+  f.max_overlap_ratio = most[1];
   f.neighbor_builds = sim.neighbor_builds();
-  f.phase_times = t;
+  f.phase_times = sim.phase_times();
   if (!root) return r;
   r.summary = run::make_summary(c, f);
-  toml::array per_rank;
-  for (double n : owned) per_rank.push_back(static_cast<std::int64_t>(n));
-  const double mean_busy = sums[3] / comm.size();
-  r.summary.insert_or_assign(
-      "ranks",
-      toml::table{{"count", comm.size()},
-                  {"axis", std::string(1, "xyz"[sim.domain()->axis()])},
-                  {"particles_at_end", per_rank},
-                  {"imbalance", mean_busy > 0.0 ? most[0] / mean_busy : 1.0},
-                  {"note",
-                   "phase_seconds and listed_pairs_at_end are rank 0's; the outputs a case gets "
-                   "by default (segregation, walls) are not written by a split run yet"}});
+  add_ranks(r.summary, ranks);
   r.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
   write_summaries(options.out_dir, r.summary);
   return r;
+}
+
+// A case split over the ranks of options.comm: rank 0 alone keeps the output folder.
+CaseResult run_split_case(const config::Case& c, const RunOptions& options, int threads) {
+  refuse_unsplit_parts(c, options, options.comm->size());
+  std::optional<io::FolderLock> lock;
+  if (options.comm->rank() == 0) {
+    lock.emplace(options.out_dir);
+    clear_for_fresh_run(options.out_dir, options.overwrite);
+  }
+  return c.chute ? run_chute_case(c, options, threads, nullptr)
+                 : run_split_plain_case(c, options, threads);
 }
 
 }  // namespace
@@ -286,7 +306,7 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
     clear_for_fresh_run(options.out_dir, options.overwrite);
   }
   if (!options.record.case_file.empty()) write_run_record(checkpoint.dir(), options.record);
-  if (c.chute) return run_chute_case(c, options, threads, checkpoint);
+  if (c.chute) return run_chute_case(c, options, threads, &checkpoint);
 
   struct Plain {
     engine::Simulation sim;

@@ -70,6 +70,9 @@ struct ParticleStore {
   void permute(const std::vector<std::uint32_t>& order);
 
   std::uint32_t next_id() const { return next_id_; }
+  // Ids below `next` are taken (a store gathered from a split run's ranks, whose particles
+  // removed before had them).
+  void reserve_ids(std::uint32_t next) { next_id_ = std::max(next_id_, next); }
 
   // Particle i's whole state appended to a message, and a particle so sent appended to this
   // store as it was (a particle that changes rank, or a rank's copy of another's, a ghost).

@@ -12,6 +12,10 @@ fill fraction reached. Exactly, as on one process: the fill's count and mass whe
 one attempt (every rank places the same fill), the particle balance (inserted = collected + in the chute + escaped),
 every bead collected at most once, and the summary's ranks table.
 
+Then resumed on another rank count, each within the same scatter: a checkpoint of the run on 2
+ranks, taken while it settles, resumed on 3 ranks and on one process, and a checkpoint of one
+process resumed on 2 ranks.
+
 Usage: check_split_chute.py TALUS CASE WORKDIR"""
 
 import csv
@@ -104,6 +108,32 @@ def main():
         for k, (mean, sd) in scatter.items():
             report.append(f"{label} {k}: {got[k]:.4f} (one process {ref_fig[k]:.4f}; seeds "
                           f"{mean:.4f} +- {sd:.4f})")
+            assert abs(got[k] - mean) <= WITHIN * sd, report[-1]
+    # Resumed on another rank count: a checkpoint at 0.15 s (while settling) of a run on 2
+    # ranks, resumed on 3 ranks and on one process; one of one process, resumed on 2 ranks.
+    seeded = os.path.join(work, f"seed-{SEEDS[0]}.toml")
+    early = ["--set", "simulation.end_time=0.15"]
+    first = {"2": [mpirun, *extra, "--oversubscribe", "-np", "2", talus, "run", seeded, *early],
+             "1": [talus, "run", seeded, *early]}
+    for before, after in (("2", "3"), ("2", "1"), ("1", "2")):
+        out = os.path.join(work, f"resume-{before}-to-{after}")
+        run(first[before], out)
+        # On to the case's own end time (a resumed run keeps the --set it was started with).
+        again = [talus, "run", seeded, "--resume", out, "--set", "simulation.end_time=1.5"]
+        if after != "1":
+            again = [mpirun, *extra, "--oversubscribe", "-np", after] + again
+        r = subprocess.run(again + ["--quiet", "--threads", "1"], capture_output=True, text=True,
+                           timeout=600)
+        assert r.returncode == 0, (again, r.returncode, r.stdout, r.stderr)
+        with open(os.path.join(out, "summary.json")) as f:
+            s = json.load(f)
+        label = f"{before} rank(s), resumed on {after}"
+        assert s["resumed_from"].endswith(".tck"), (label, s.get("resumed_from"))
+        assert ("ranks" in s) == (after != "1"), label
+        check_exact(s, ref, label)
+        got = figures(out, s)
+        for k, (mean, sd) in scatter.items():
+            report.append(f"{label} {k}: {got[k]:.4f} (seeds {mean:.4f} +- {sd:.4f})")
             assert abs(got[k] - mean) <= WITHIN * sd, report[-1]
     print("\n".join(report))
 

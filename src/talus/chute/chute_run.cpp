@@ -247,6 +247,7 @@ class ChuteRun {
         cc_(c.chute),
         chute_(cc_.chute),
         opt_(options),
+        writers_(options.observers.begin(), options.observers.end()),
         rng_(cc_.fill ? cc_.fill->seed : 0) {}
 
   ChuteResult run();
@@ -278,7 +279,7 @@ class ChuteRun {
   // The observers a checkpoint keeps, by name: the writers and, once the flow has started,
   // the section monitors (the progress line keeps nothing).
   std::vector<engine::Observer*> checkpointed_observers() {
-    std::vector<engine::Observer*> v(opt_.observers.begin(), opt_.observers.end());
+    std::vector<engine::Observer*> v = writers_;
     for (auto& m : out_.monitors) v.push_back(&m);
     for (auto& m : regime_) v.push_back(&m);
     return v;
@@ -299,6 +300,7 @@ class ChuteRun {
   const ChuteCase& cc_;
   const geometry::Chute chute_;
   ChuteRunOptions opt_;
+  std::vector<engine::Observer*> writers_;  // opt_.observers, less those a restore dropped
   ChuteResult out_;
   Stage stage_ = Stage::kSettle;
   std::optional<engine::Simulation> sim_;
@@ -323,7 +325,7 @@ void ChuteRun::start_attempt() {
   place_or_refuse(*sim_, c_, chute_, counts_, rng_);
   // Every rank has placed the same fill, from the same random stream. Slabs along s, where
   // the flow spreads: the fill's extent across may be larger at first, but not for long.
-  if (opt_.comm) sim_->split_over(*opt_.comm, 0);
+  if (opt_.comm && opt_.comm->size() > 1) sim_->split_over(*opt_.comm, 0);
   exit_ = std::make_unique<ExitRemoval>(chute_);
   next_check_ = 0.05;
 }
@@ -332,7 +334,7 @@ bool ChuteRun::settle() {
   const FillSpec& fill = *cc_.fill;
   engine::Updater* updaters[] = {exit_.get()};
   std::unique_ptr<output::ProgressLine> progress;
-  std::vector<engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
+  std::vector<engine::Observer*> observers = writers_;
   const double t_end = fill.settle_time > 0.0 ? fill.settle_time : fill.max_settle_time;
   if (opt_.progress) {
     progress = std::make_unique<output::ProgressLine>(fmt::format("settling (fill {})", attempt_),
@@ -433,7 +435,7 @@ void ChuteRun::start_flow(double release_time) {
   for (auto& m : out_.monitors) m.set_release_time(release_time);
   for (auto& m : regime_) m.set_release_time(release_time);
   // Every file of the run counts time from the release (the writers' too).
-  for (engine::Observer* o : opt_.observers) o->restart_at(release_time);
+  for (engine::Observer* o : writers_) o->restart_at(release_time);
   // The feeds' times count from the release; they sum the volume below the case's cut size.
   feeds_.clear();
   auto feed = [&](insert::InsertSpec in) {
@@ -450,7 +452,7 @@ void ChuteRun::flow() {
   std::vector<engine::Updater*> updaters;
   for (const auto& f : feeds_) updaters.push_back(f.get());
   updaters.push_back(exit_.get());
-  std::vector<engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
+  std::vector<engine::Observer*> observers = writers_;
   for (auto& m : out_.monitors) observers.push_back(&m);
   for (auto& m : regime_) observers.push_back(&m);
   std::unique_ptr<output::ProgressLine> progress;
@@ -528,9 +530,9 @@ ChuteResult ChuteRun::result() {
   out.interrupted = out.settle.interrupted || out.flow.interrupted;
   out.flow_time = stage_ == Stage::kFlow ? sim.time() - out.release_time : 0.0;
 
-  exit_->gather(sim);
-  out.records = exit_->records();
-  out.escapes = exit_->escapes();
+  ExitRemoval::Gathered exits = exit_->gathered(sim);
+  out.records = std::move(exits.records);
+  out.escapes = std::move(exits.escapes);
   out.particles.inserted = out.fill.count + fed_count();
   out.feeds.assign(feeds_.begin(), feeds_.end());
   out.particles.roughness_spheres = roughness_;
@@ -623,13 +625,27 @@ std::uint64_t ChuteRun::save(core::ArchiveWriter& a, const engine::RunResult& so
   a.put(out_.release_time);
   engine::RunResult settle = out_.settle, flow = out_.flow;
   (stage_ == Stage::kSettle ? settle : flow) += so_far;
+  if (sim_->domain()) {
+    // The whole run's work, summed over the ranks, and its longest wall time.
+    double sums[2] = {settle.particle_steps, flow.particle_steps};
+    sim_->sum_over_ranks(sums);
+    double most[2] = {settle.wall_time, flow.wall_time};
+    sim_->max_over_ranks(most);
+    settle.particle_steps = sums[0];
+    flow.particle_steps = sums[1];
+    settle.wall_time = most[0];
+    flow.wall_time = most[1];
+  }
   a.put(settle);
   a.put(flow);
   sim_->save(a);
-  exit_->save(a);
+  if (sim_->domain())
+    exit_->save_gathered(a, *sim_);
+  else
+    exit_->save(a);
   a.put<std::uint64_t>(feeds_.size());
   for (const auto& f : feeds_) f->save(a);
-  std::vector<const engine::Observer*> observers(opt_.observers.begin(), opt_.observers.end());
+  std::vector<const engine::Observer*> observers(writers_.begin(), writers_.end());
   for (const auto& m : out_.monitors) observers.push_back(&m);
   for (const auto& m : regime_) observers.push_back(&m);
   engine::save_observers(a, observers);
@@ -660,6 +676,11 @@ void ChuteRun::restore(std::string_view state) {
   a.get(out_.settle);
   a.get(out_.flow);
   sim_->restore(a);
+  if (opt_.comm && opt_.comm->size() > 1) {
+    sim_->split_over(*opt_.comm, 0);
+    // The saved work is the whole run's: rank 0 carries it into the sum over the ranks.
+    if (opt_.comm->rank() != 0) out_.settle.particle_steps = out_.flow.particle_steps = 0.0;
+  }
   if (stage_ == Stage::kSettle && chute_.spec().periodic)
     sim_->set_gravity(chute_.normal_gravity());
   exit_ = std::make_unique<ExitRemoval>(chute_);
@@ -671,7 +692,11 @@ void ChuteRun::restore(std::string_view state) {
   if (a.get<std::uint64_t>() != feeds_.size())
     throw core::ArchiveError("saved with a different inflow or [[insert]] entries");
   for (const auto& f : feeds_) f->restore(a);
-  engine::restore_observers(a, checkpointed_observers());
+  for (engine::Observer* o :
+       engine::restore_observers(a, checkpointed_observers(), opt_.optional_outputs)) {
+    std::erase(writers_, o);
+    out_.dropped.push_back(o);
+  }
   if (!a.at_end()) throw core::ArchiveError("trailing data after the chute run's state");
 }
 

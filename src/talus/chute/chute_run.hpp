@@ -3,6 +3,7 @@
 // reservoir behind the gate and let it settle (or feed an inflow), open the gate at t = 0,
 // record every particle that leaves, and stop when the chute is empty or at the end time.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -75,6 +76,9 @@ struct ChuteResult {
   engine::PhaseTimes phase_times;  // rank 0's in a split run
   std::size_t neighbor_builds = 0;
   std::optional<engine::SplitReport> ranks;  // a split run's
+  // Writers the run went on without: resumed from a checkpoint that has no state for them
+  // (ChuteRunOptions::optional_outputs).
+  std::vector<const engine::Observer*> dropped;
 };
 
 struct ChuteRunOptions {
@@ -87,6 +91,9 @@ struct ChuteRunOptions {
   // Splits each fill, once placed, over these ranks (engine/domain.hpp); every rank runs the
   // same case and gets the same result. One process when null.
   core::Comm* comm = nullptr;
+  // Writers that a checkpoint resumed from may have no state for (a split run's, which writes
+  // no default outputs): the run goes on without them (ChuteResult::dropped).
+  std::function<bool(const std::string&)> optional_outputs;
 };
 
 // Throws InputError when the fill cannot be placed (it does not fit behind the gate).

@@ -11,6 +11,18 @@
 
 namespace talus::chute {
 
+namespace {
+
+void put_state(core::ArchiveWriter& out, double release_time, const ExitRemoval::Gathered& s) {
+  out.section("exit");
+  out.put(release_time);
+  out.put_vector(s.records);
+  out.put_vector(s.escapes);
+  out.put_vector(s.recorded_ids);
+}
+
+}  // namespace
+
 void ExitRemoval::update(engine::Simulation& sim) {
   const auto& p = sim.particles();
   const double L = chute_.spec().length;
@@ -111,38 +123,49 @@ void ExitRemoval::choose_watched(const engine::Simulation& sim) {
   watched_at_build_ = fresh ? build : kNoBuild;
 }
 
-void ExitRemoval::gather(const engine::Simulation& sim) {
-  if (!sim.domain()) return;
+ExitRemoval::Gathered ExitRemoval::gathered(const engine::Simulation& sim) const {
+  if (!sim.domain()) return {records_, escapes_, recorded_ids_};
   core::Bytes mine;
   core::append_bytes(mine, static_cast<std::uint64_t>(records_.size()));
   core::append_bytes(mine, records_.data(), records_.size());
+  core::append_bytes(mine, static_cast<std::uint64_t>(escapes_.size()));
   core::append_bytes(mine, escapes_.data(), escapes_.size());
-  records_.clear();
-  escapes_.clear();
+  core::append_bytes(mine, static_cast<std::uint64_t>(recorded_ids_.size()));
+  core::append_bytes(mine, recorded_ids_.data(), recorded_ids_.size());
+  Gathered all;
+  const auto take = [](core::ByteReader& in, auto& into) {
+    const auto n = in.get<std::uint64_t>();
+    const std::size_t at = into.size();
+    into.resize(at + n);
+    in.get(into.data() + at, n);
+  };
   for (const core::Bytes& b : sim.domain()->comm().all_gather(mine)) {
     core::ByteReader in(b);
-    const auto n = in.get<std::uint64_t>();
-    const std::size_t at = records_.size();
-    records_.resize(at + n);
-    in.get(records_.data() + at, n);
-    while (!in.at_end()) escapes_.push_back(in.get<Escape>());
+    take(in, all.records);
+    take(in, all.escapes);
+    take(in, all.recorded_ids);
   }
-  // In time order, as one process records them; of a bead recorded twice, the first.
+  // In time order, as one process records them; of a bead recorded twice (by a rank it left
+  // before it cleared the lip, and by the next), the first.
   const auto by_time = [](const auto& a, const auto& b) {
     return a.time != b.time ? a.time < b.time : a.id < b.id;
   };
-  std::sort(records_.begin(), records_.end(), by_time);
-  std::sort(escapes_.begin(), escapes_.end(), by_time);
+  std::sort(all.records.begin(), all.records.end(), by_time);
+  std::sort(all.escapes.begin(), all.escapes.end(), by_time);
   std::unordered_set<std::uint32_t> seen;
-  std::erase_if(records_, [&](const ExitRecord& r) { return !seen.insert(r.id).second; });
+  std::erase_if(all.records, [&](const ExitRecord& r) { return !seen.insert(r.id).second; });
+  std::sort(all.recorded_ids.begin(), all.recorded_ids.end());
+  all.recorded_ids.erase(std::unique(all.recorded_ids.begin(), all.recorded_ids.end()),
+                         all.recorded_ids.end());
+  return all;
+}
+
+void ExitRemoval::save_gathered(core::ArchiveWriter& out, const engine::Simulation& sim) const {
+  put_state(out, release_time_, gathered(sim));
 }
 
 void ExitRemoval::save(core::ArchiveWriter& out) const {
-  out.section("exit");
-  out.put(release_time_);
-  out.put_vector(records_);
-  out.put_vector(escapes_);
-  out.put_vector(recorded_ids_);
+  put_state(out, release_time_, {records_, escapes_, recorded_ids_});
 }
 
 void ExitRemoval::restore(core::ArchiveReader& in) {

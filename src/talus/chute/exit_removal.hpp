@@ -39,9 +39,19 @@ class ExitRemoval : public engine::Updater {
   void save(core::ArchiveWriter& out) const override;
   void restore(core::ArchiveReader& in) override;
 
-  // A split run's records and escapes, every rank's, on every rank (engine/domain.hpp: each
-  // rank removes its own beads), in time order. Every rank must call it at the same step.
-  void gather(const engine::Simulation& sim);
+  // A split run's records, escapes and pending beads, every rank's, on every rank
+  // (engine/domain.hpp: each rank removes its own beads), in time order; this rank's in one
+  // that is not split. Every rank must ask at the same step.
+  struct Gathered {
+    std::vector<ExitRecord> records;
+    std::vector<Escape> escapes;
+    std::vector<std::uint32_t> recorded_ids;
+  };
+  Gathered gathered(const engine::Simulation& sim) const;
+  // save() of the gathered state, for a split run's checkpoint (rank 0's is the one kept): a
+  // run on any number of ranks restores it (each rank prunes the pending beads it does not
+  // own at its next update).
+  void save_gathered(core::ArchiveWriter& out, const engine::Simulation& sim) const;
 
   const std::vector<ExitRecord>& records() const { return records_; }
   const std::vector<Escape>& escapes() const { return escapes_; }

@@ -30,7 +30,8 @@ bool Checkpointer::due(const engine::Simulation& sim) {
   if (spec_.every_wall > 0.0) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_wall_).count();
-    if (elapsed >= spec_.every_wall) return true;
+    // The ranks of a split run write together: when the first of them is due.
+    return sim.any_rank(elapsed >= spec_.every_wall);
   }
   return false;
 }
@@ -39,7 +40,9 @@ std::filesystem::path Checkpointer::write(const engine::Simulation& sim,
                                           const engine::RunResult& so_far) {
   core::ArchiveWriter a;
   const std::uint64_t run_step = save_(a, so_far);
-  last_ = io::write_checkpoint(dir_, run_step, fingerprint_, a.data(), spec_.keep);
+  // A split run's ranks all save (they gather the state to rank 0), and rank 0 writes.
+  if (!sim.domain() || sim.domain()->rank() == 0)
+    last_ = io::write_checkpoint(dir_, run_step, fingerprint_, a.data(), spec_.keep);
   last_wall_ = std::chrono::steady_clock::now();
   if (spec_.every > 0.0)
     next_time_ = (std::floor(sim.time() / spec_.every + 0.5) + 1.0) * spec_.every;
@@ -52,6 +55,13 @@ void Checkpointer::write_at_end(const engine::Simulation& sim, const engine::Run
 
 std::string Checkpointer::write_failure(const engine::Simulation& sim,
                                         const engine::RunResult& so_far) {
+  // A split run's step failed on one rank, whose others do not wait to gather a state.
+  if (sim.domain())
+    return last_.empty() ? "a run split over ranks keeps no failed state"
+                         : fmt::format(
+                               "a run split over ranks keeps no failed state; the last "
+                               "good checkpoint is {}",
+                               last_.string());
   core::ArchiveWriter a;
   const std::uint64_t run_step = save_(a, so_far);
   std::filesystem::create_directories(dir_);

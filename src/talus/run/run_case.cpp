@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -44,6 +46,17 @@ std::vector<std::unique_ptr<engine::Observer>> writers(const config::Case& c,
   }
   for (const config::Output& o : c.outputs) w.push_back(o.make(at));
   return w;
+}
+
+// Whether an output (by its name) is one the case gets by default: a run split over ranks
+// writes none, so resuming across a split their states may be missing or left over
+// (engine::restore_observers).
+std::function<bool(const std::string&)> by_default_output(const config::Case& c) {
+  return [&c](const std::string& name) {
+    return std::any_of(c.outputs.begin(), c.outputs.end(), [&](const config::Output& out) {
+      return out.by_default && out.name == name;
+    });
+  };
 }
 
 // summary.json for people and tools, summary.toml for Talus to read back (sweeps); the JSON
@@ -132,11 +145,10 @@ void add_ranks(toml::table& summary, const engine::SplitReport& ranks) {
                             "split run yet"}});
 }
 
-// A chute case, on one process (checkpointed) or split over options.comm (no checkpoints,
-// no writers; every rank runs it, and rank 0 writes the files).
+// A chute case, on one process or split over the ranks of `comm` (no writers yet; every rank
+// runs it, and rank 0 writes the files).
 CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int threads,
-                          Checkpointer* checkpoint) {
-  core::Comm* comm = options.comm && options.comm->size() > 1 ? options.comm : nullptr;
+                          Checkpointer& checkpoint, core::Comm* comm) {
   const bool root = !comm || comm->rank() == 0;
   toml::table measured;  // what the writers measured, while they are still there
   auto start = [&](const std::string* state) {
@@ -145,19 +157,22 @@ CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int 
     std::vector<engine::Observer*> view;
     for (auto& o : owned) view.push_back(o.get());
     chute::ChuteResult r = chute::run_chute(
-        c.chute_input(), {view, options.progress && root, checkpoint, state, comm});
+        c.chute_input(),
+        {view, options.progress && root, &checkpoint, state, comm, by_default_output(c)});
+    for (const engine::Observer* o : r.dropped) std::erase(view, o);
     add_writer_summaries(measured, view);
     return r;
   };
   std::string resumed_from;
-  const chute::ChuteResult r = options.resume
-                                   ? resume_newest(checkpoint->dir(), checkpoint->fingerprint(),
-                                                   [&](const io::Checkpoint& ck) {
-                                                     auto res = start(&ck.state);
-                                                     resumed_from = ck.file.string();
-                                                     return res;
-                                                   })
-                                   : start(nullptr);
+  const chute::ChuteResult r = options.resume ? resume_newest(
+                                                    checkpoint.dir(), checkpoint.fingerprint(),
+                                                    [&](const io::Checkpoint& ck) {
+                                                      auto res = start(&ck.state);
+                                                      resumed_from = ck.file.string();
+                                                      return res;
+                                                    },
+                                                    root)
+                                              : start(nullptr);
   CaseResult out;
   if (!root) {
     out.run = r.settle;
@@ -176,25 +191,39 @@ CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int 
   return out;
 }
 
+// A split run's work summed over its ranks, and its longest wall time (every rank must ask
+// at the same step); as it is in one that is not split.
+engine::RunResult summed_over_ranks(const engine::Simulation& sim, engine::RunResult r) {
+  double steps = r.particle_steps, wall = r.wall_time;
+  sim.sum_over_ranks({&steps, 1});
+  sim.max_over_ranks({&wall, 1});
+  r.particle_steps = steps;
+  r.wall_time = wall;
+  return r;
+}
+
 // The state of a plain run for a checkpoint: the simulation, the insertions and outlets, the
 // writers and the run so far.
 void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim, const BeadFlow& flow,
                 std::span<engine::Observer* const> view, const engine::RunResult& so_far) {
   a.section("plain-run");
-  a.put(so_far);
+  a.put(summed_over_ranks(sim, so_far));
   sim.save(a);
   flow.save(a);
   engine::save_observers(a, {view.begin(), view.end()});
 }
 
+// Restores into `sim`, `flow` and the writers of `view`, dropping from `view` those a split
+// run's checkpoint has no state for (by_default_output).
 engine::RunResult restore_plain(std::string_view state, engine::Simulation& sim, BeadFlow& flow,
-                                std::span<engine::Observer* const> view) {
+                                std::vector<engine::Observer*>& view,
+                                const std::function<bool(const std::string&)>& optional) {
   core::ArchiveReader a(state);
   a.expect_section("plain-run");
   const auto before = a.get<engine::RunResult>();
   sim.restore(a);
   flow.restore(a);
-  engine::restore_observers(a, view);
+  for (engine::Observer* o : engine::restore_observers(a, view, optional)) std::erase(view, o);
   if (!a.at_end()) throw core::ArchiveError("trailing data after the run's state");
   return before;
 }
@@ -210,7 +239,7 @@ std::string case_fingerprint(const config::Case& c) {
 }
 
 // What a run split over ranks does not do yet, refused before any rank starts.
-void refuse_unsplit_parts(const config::Case& c, const RunOptions& options, int ranks) {
+void refuse_unsplit_parts(const config::Case& c, int ranks) {
   auto refuse = [&](std::string_view what) {
     throw core::InputError(
         "", 0,
@@ -224,90 +253,13 @@ void refuse_unsplit_parts(const config::Case& c, const RunOptions& options, int 
   }
   if (!c.inserts.empty()) refuse("insert beads ([[insert]])");
   if (!c.outlets.empty()) refuse("take beads out ([[outlets]])");
-  if (options.resume) refuse("write or resume from checkpoints (--resume)");
 }
 
-// A plain case split over the ranks of options.comm (engine/domain.hpp): every rank builds
-// the simulation and keeps its own share; rank 0 writes the summary, with what the ranks
-// measured summed or compared. No checkpoints yet.
-CaseResult run_split_plain_case(const config::Case& c, const RunOptions& options, int threads) {
-  core::Comm& comm = *options.comm;
-  const bool root = comm.rank() == 0;
-  engine::Simulation sim = build_simulation(c);
-  sim.split_over(comm);
-  std::unique_ptr<output::ProgressLine> progress;
-  std::vector<engine::Observer*> observers;
-  if (options.progress && root) {
-    progress = std::make_unique<output::ProgressLine>("run", 0.0, c.end_time, stderr);
-    observers.push_back(progress.get());
-  }
-  CaseResult r;
-  r.run = engine::run_until(sim, c.end_time, engine::Loop{{}, observers, {}, true, nullptr});
-  // The ranks' figures: counts summed, times and overlaps compared.
-  std::vector<double> sums = {r.run.particle_steps, static_cast<double>(sim.owned_count()),
-                              static_cast<double>(sim.own_contact_count())};
-  comm.sum(sums);
-  std::vector<double> most = {r.run.wall_time, sim.max_overlap_ratio()};
-  comm.max(most);
-  const engine::SplitReport ranks = sim.split_report();
-  r.run.particle_steps = sums[0];
-  r.run.wall_time = most[0];
-  r.interrupted = r.run.interrupted;
-  run::RunFacts f;
-  f.run = r.run;
-  f.simulated_time = sim.time();
-  f.threads = threads;
-  f.final_particles = static_cast<std::size_t>(sums[1]);
-  f.contacts_at_end = static_cast<std::size_t>(sums[2]);
-  f.listed_pairs_at_end = sim.listed_pair_count();
-  f.max_overlap_ratio = most[1];
-  f.neighbor_builds = sim.neighbor_builds();
-  f.phase_times = sim.phase_times();
-  if (!root) return r;
-  r.summary = run::make_summary(c, f);
-  add_ranks(r.summary, ranks);
-  r.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
-  write_summaries(options.out_dir, r.summary);
-  return r;
-}
-
-// A case split over the ranks of options.comm: rank 0 alone keeps the output folder.
-CaseResult run_split_case(const config::Case& c, const RunOptions& options, int threads) {
-  refuse_unsplit_parts(c, options, options.comm->size());
-  std::optional<io::FolderLock> lock;
-  if (options.comm->rank() == 0) {
-    lock.emplace(options.out_dir);
-    clear_for_fresh_run(options.out_dir, options.overwrite);
-  }
-  return c.chute ? run_chute_case(c, options, threads, nullptr)
-                 : run_split_plain_case(c, options, threads);
-}
-
-}  // namespace
-
-CaseResult run_case(const config::Case& c, const RunOptions& options) {
-  if (options.threads > 0) omp_set_num_threads(options.threads);
-  const int threads = omp_get_max_threads();
-  if (options.comm && options.comm->size() > 1) return run_split_case(c, options, threads);
-  const io::FolderLock lock(options.out_dir);
-  Checkpointer checkpoint(options.out_dir / "checkpoint", c.checkpoint, case_fingerprint(c));
-  if (options.resume) {
-    resume_newest(
-        checkpoint.dir(), checkpoint.fingerprint(),
-        [](const io::Checkpoint&) {
-          return 0;  // only whether one reads and fits: nothing restored or changed yet
-        },
-        false);
-    // Until the summaries are written again at the end, the folder's results are incomplete:
-    // the summary of the run stopped here must not vouch for files being rewritten.
-    for (const char* name : {"summary.json", "summary.toml"})
-      std::filesystem::remove(options.out_dir / name);
-  } else {
-    clear_for_fresh_run(options.out_dir, options.overwrite);
-  }
-  if (!options.record.case_file.empty()) write_run_record(checkpoint.dir(), options.record);
-  if (c.chute) return run_chute_case(c, options, threads, &checkpoint);
-
+// A plain case: built from the case file, or restored from a checkpoint, then split over the
+// ranks of `comm` if there is one (each keeping its own share; every rank runs, rank 0 writes).
+CaseResult run_plain_case(const config::Case& c, const RunOptions& options, int threads,
+                          Checkpointer& checkpoint, core::Comm* comm) {
+  const bool root = !comm || comm->rank() == 0;
   struct Plain {
     engine::Simulation sim;
     BeadFlow flow;
@@ -319,24 +271,36 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
     std::vector<engine::Observer*> observers;        // the writers and the progress line
   };
   auto start = [&](const io::Checkpoint* ck) {
-    auto p = std::make_unique<Plain>(
-        Plain{build_simulation(c), BeadFlow(c), writers(c, options, ck), {}, {}, {}, {}, {}});
+    auto p =
+        std::make_unique<Plain>(Plain{build_simulation(c), BeadFlow(c), {}, {}, {}, {}, {}, {}});
+    // A split run writes no files but its summary yet (refuse_unsplit_parts).
+    if (!comm) p->owned = writers(c, options, ck);
     for (auto& o : p->owned) p->view.push_back(o.get());
     p->observers = p->view;
-    if (options.progress) {
+    if (options.progress && root) {
       p->progress = std::make_unique<output::ProgressLine>("run", 0.0, c.end_time, stderr);
       p->observers.push_back(p->progress.get());
     }
     if (ck) {
-      p->before = restore_plain(ck->state, p->sim, p->flow, p->view);
+      p->before = restore_plain(ck->state, p->sim, p->flow, p->view, by_default_output(c));
+      std::erase_if(p->observers, [&](engine::Observer* o) {
+        return o != p->progress.get() &&
+               std::find(p->view.begin(), p->view.end(), o) == p->view.end();
+      });
       p->from = ck->file.string();
     } else {
       p->flow.start(p->sim);
     }
+    if (comm) {
+      p->sim.split_over(*comm);
+      // The saved work is the whole run's: rank 0 carries it into the sum over the ranks.
+      if (!root) p->before.particle_steps = 0.0;
+    }
     return p;
   };
-  auto p = options.resume ? resume_newest(checkpoint.dir(), checkpoint.fingerprint(),
-                                          [&](const io::Checkpoint& ck) { return start(&ck); })
+  auto p = options.resume ? resume_newest(
+                                checkpoint.dir(), checkpoint.fingerprint(),
+                                [&](const io::Checkpoint& ck) { return start(&ck); }, root)
                           : start(nullptr);
   engine::Simulation& sim = p->sim;
   checkpoint.set_save([&](core::ArchiveWriter& a, const engine::RunResult& so_far) {
@@ -349,15 +313,25 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
   r.run = engine::run_until(sim, c.end_time,
                             engine::Loop{p->flow.updaters, p->observers, {}, true, &checkpoint});
   r.run += p->before;
+  r.run = summed_over_ranks(sim, r.run);
   r.resumed_from = p->from;
+  r.interrupted = r.run.interrupted;
+  // Counted over the ranks: each contact once, by the rank whose particle has the lower id.
+  double counts[2] = {static_cast<double>(sim.owned_count()),
+                      static_cast<double>(sim.own_contact_count())};
+  sim.sum_over_ranks(counts);
+  double overlap = sim.max_overlap_ratio();
+  sim.max_over_ranks({&overlap, 1});
+  const engine::SplitReport ranks = sim.split_report();
+  if (!root) return r;
   run::RunFacts f;
   f.run = r.run;
   f.simulated_time = sim.time();
   f.threads = threads;
-  f.final_particles = sim.particles().size();
-  f.contacts_at_end = sim.contact_count();
+  f.final_particles = static_cast<std::size_t>(counts[0]);
+  f.contacts_at_end = static_cast<std::size_t>(counts[1]);
   f.listed_pairs_at_end = sim.listed_pair_count();
-  f.max_overlap_ratio = sim.max_overlap_ratio();
+  f.max_overlap_ratio = overlap;
   f.neighbor_builds = sim.neighbor_builds();
   f.phase_times = sim.phase_times();
   r.summary = run::make_summary(c, f);
@@ -368,11 +342,43 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
   add_bead_flow(r.summary, c, p->flow, sim.time());
   write_outlet_files(options.out_dir, c, p->flow);
   add_writer_summaries(r.summary, p->view);
-  r.interrupted = r.run.interrupted;
+  if (comm) add_ranks(r.summary, ranks);
   if (!r.resumed_from.empty()) r.summary.insert_or_assign("resumed_from", r.resumed_from);
   r.summary.insert_or_assign("status", r.interrupted ? "interrupted" : "complete");
   write_summaries(options.out_dir, r.summary);
   return r;
+}
+
+}  // namespace
+
+CaseResult run_case(const config::Case& c, const RunOptions& options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  const int threads = omp_get_max_threads();
+  // Split over the ranks of a launch (engine/domain.hpp): every rank runs the case, rank 0
+  // alone keeps the output folder.
+  core::Comm* comm = options.comm && options.comm->size() > 1 ? options.comm : nullptr;
+  if (comm) refuse_unsplit_parts(c, comm->size());
+  const bool root = !comm || comm->rank() == 0;
+  std::optional<io::FolderLock> lock;
+  if (root) lock.emplace(options.out_dir);
+  Checkpointer checkpoint(options.out_dir / "checkpoint", c.checkpoint, case_fingerprint(c));
+  if (root && options.resume) {
+    resume_newest(
+        checkpoint.dir(), checkpoint.fingerprint(),
+        [](const io::Checkpoint&) {
+          return 0;  // only whether one reads and fits: nothing restored or changed yet
+        },
+        false);
+    // Until the summaries are written again at the end, the folder's results are incomplete:
+    // the summary of the run stopped here must not vouch for files being rewritten.
+    for (const char* name : {"summary.json", "summary.toml"})
+      std::filesystem::remove(options.out_dir / name);
+  } else if (root) {
+    clear_for_fresh_run(options.out_dir, options.overwrite);
+  }
+  if (root && !options.record.case_file.empty()) write_run_record(checkpoint.dir(), options.record);
+  if (c.chute) return run_chute_case(c, options, threads, checkpoint, comm);
+  return run_plain_case(c, options, threads, checkpoint, comm);
 }
 
 }  // namespace talus::run

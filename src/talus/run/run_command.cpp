@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include "talus/chute/chute_output.hpp"
 #include "talus/config/case_file.hpp"
@@ -103,7 +105,14 @@ int run_command(const RunRequest& q) {
   try {
     return run_one(q, comm.get());
   } catch (const core::InputError& e) {
-    if (comm->rank() == 0) fmt::print(stderr, "error: {}\n", e.what());
+    // The others wait for rank 0 to say it and end them; one whose input error rank 0 did not
+    // have says its own after a while.
+    if (comm->rank() == 0) {
+      fmt::print(stderr, "error: {}\n", e.what());
+    } else {
+      std::this_thread::sleep_for(std::chrono::seconds(3));
+      fmt::print(stderr, "error (rank {} of {}): {}\n", comm->rank(), comm->size(), e.what());
+    }
     std::fflush(stderr);
     comm->abort(2);
   } catch (const std::exception& e) {

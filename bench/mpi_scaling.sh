@@ -2,8 +2,9 @@
 # Ranks against threads on this machine (docs/scaling.md): the dense periodic case (reference
 # case 1) on 1 rank x 1 thread, 1 rank x 2 threads and 2 ranks x 1 thread, and weak scaling
 # (the same bed twice as long along x on 2 ranks against the case on 1 rank), ROUNDS rounds
-# with the configurations alternating, medians printed. Needs a build with MPI.
-#   bench/mpi_scaling.sh [ROUNDS] [END_TIME]
+# with the configurations alternating, medians printed; then the fixed-step paper chute on the
+# first three, CHUTE_ROUNDS rounds. Needs a build with MPI.
+#   [CHUTE_ROUNDS=N] bench/mpi_scaling.sh [ROUNDS] [END_TIME]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
@@ -50,6 +51,14 @@ for round in $(seq "$rounds"); do
   run 2x1 2 1 "$out/dense.toml"
   run 2x1-wide 2 1 "$out/wide.toml"
 done
+# The fixed-step paper chute (5,000 beads, 100,000 settling and 200,000 flow steps) with
+# CHUTE_ROUNDS rounds (default 0: it takes a minute a run).
+end=2.0
+for round in $(seq "${CHUTE_ROUNDS:-0}"); do
+  run chute-1x1 1 1 "$PWD/bench/paper-chute-fixed.toml"
+  run chute-1x2 1 2 "$PWD/bench/paper-chute-fixed.toml"
+  run chute-2x1 2 1 "$PWD/bench/paper-chute-fixed.toml"
+done
 /usr/bin/python3 - "$out/times.txt" <<'PY'
 import statistics, sys
 rows = [l.split() for l in open(sys.argv[1])]
@@ -66,4 +75,8 @@ print(f"2 threads: efficiency {med['1x1'] / (2 * med['1x2']):.3f}")
 print(f"2 ranks:   efficiency {med['1x1'] / (2 * med['2x1']):.3f}")
 print(f"2 ranks against 2 threads: {med['1x2'] / med['2x1']:.3f} times as fast")
 print(f"weak scaling (2x the bed on 2 ranks against 1x on 1): {med['1x1'] / med['2x1-wide']:.3f}")
+if "chute-1x1" in med:
+    print(f"chute, 2 threads: efficiency {med['chute-1x1'] / (2 * med['chute-1x2']):.3f}")
+    print(f"chute, 2 ranks:   efficiency {med['chute-1x1'] / (2 * med['chute-2x1']):.3f}")
+    print(f"chute, 2 ranks against 2 threads: {med['chute-1x2'] / med['chute-2x1']:.3f} times as fast")
 PY

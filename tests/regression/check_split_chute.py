@@ -10,7 +10,8 @@ one-process runs within their seed-to-seed scatter: the times at which 10, 50 an
 collected mass has left the exit, the segregation intensity S of both bin methods, and the
 fill fraction reached. Exactly, as on one process: the fill's count and mass when both took
 one attempt (every rank places the same fill), the particle balance (inserted = collected + in the chute + escaped),
-every bead collected at most once, and the summary's ranks table.
+every bead collected at most once, and the summary's ranks table; and the run on 2 ranks
+repeats bit for bit (its exit records, bins and monitor).
 
 Then resumed on another rank count, each within the same scatter: a checkpoint of the run on 2
 ranks, taken while it settles, resumed on 3 ranks and on one process, and a checkpoint of one
@@ -109,6 +110,16 @@ def main():
             report.append(f"{label} {k}: {got[k]:.4f} (one process {ref_fig[k]:.4f}; seeds "
                           f"{mean:.4f} +- {sd:.4f})")
             assert abs(got[k] - mean) <= WITHIN * sd, report[-1]
+    # A fixed rank and thread count repeats bit for bit: the 2-rank run again.
+    out = os.path.join(work, "ranks-2-again")
+    run([mpirun, *extra, "--oversubscribe", "-np", "2", talus, "run",
+         os.path.join(work, f"seed-{SEEDS[0]}.toml")], out)
+    for name in ("exit.csv", "bins.csv", "monitor_1.csv"):
+        with open(os.path.join(work, "ranks-2", name), "rb") as a, \
+                open(os.path.join(out, name), "rb") as b:
+            assert a.read() == b.read(), f"2 ranks twice: {name} differs"
+    report.append("2 ranks twice: exit.csv, bins.csv and monitor_1.csv the same, bit for bit")
+
     # Resumed on another rank count: a checkpoint at 0.15 s (while settling) of a run on 2
     # ranks, resumed on 3 ranks and on one process; one of one process, resumed on 2 ranks.
     seeded = os.path.join(work, f"seed-{SEEDS[0]}.toml")

@@ -480,6 +480,7 @@ ChuteResult ChuteRun::run() {
     start_attempt();
   } else {
     sim_.emplace(empty_chute(c_, chute_, roughness_));
+    if (opt_.comm && opt_.comm->size() > 1) sim_->split_over(*opt_.comm, 0);
     exit_ = std::make_unique<ExitRemoval>(chute_);
     start_flow(sim_->time());
   }

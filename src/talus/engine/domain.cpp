@@ -57,16 +57,34 @@ Domain::Domain(core::Comm& comm, int axis, const neighbor::PeriodicBox& box, dou
   const int n = ranks();
   cuts_.assign(static_cast<std::size_t>(n) + 1, 0.0);
   if (periodic_) {
-    if (box_length_ < 2.0 * ghost_width_ * n)
-      throw core::SimulationError(fmt::format(
-          "the periodic box is {:.6g} m long along {}, too short to split over {} ranks: each "
-          "rank's slab must be two pair cut-offs ({:.6g} m) wide; run on at most {} ranks",
-          box_length_, "xyz"[axis], n, 2.0 * ghost_width_,
-          std::max(1, static_cast<int>(box_length_ / (2.0 * ghost_width_)))));
-    for (int r = 0; r <= n; ++r) cuts_[static_cast<std::size_t>(r)] = box_lo_ + box_length_ * r / n;
+    even_periodic_cuts();
   } else {
     cuts_.front() = -kInf;
     cuts_.back() = kInf;
+  }
+}
+
+void Domain::even_periodic_cuts() {
+  const int n = ranks();
+  if (box_length_ < 2.0 * ghost_width_ * n)
+    throw core::SimulationError(fmt::format(
+        "the periodic box is {:.6g} m long along {}, too short to split over {} ranks: each "
+        "rank's slab must be two pair cut-offs ({:.6g} m) wide; run on at most {} ranks",
+        box_length_, "xyz"[axis_], n, 2.0 * ghost_width_,
+        std::max(1, static_cast<int>(box_length_ / (2.0 * ghost_width_)))));
+  for (int r = 0; r <= n; ++r) cuts_[static_cast<std::size_t>(r)] = box_lo_ + box_length_ * r / n;
+}
+
+void Domain::widen_ghosts(double width) {
+  if (width <= ghost_width_) return;
+  ghost_width_ = width;
+  if (!periodic_) return;
+  for (int r = 0; r < ranks(); ++r) {
+    if (cuts_[static_cast<std::size_t>(r) + 1] - cuts_[static_cast<std::size_t>(r)] <
+        2.0 * ghost_width_) {
+      even_periodic_cuts();
+      return;
+    }
   }
 }
 
@@ -80,6 +98,12 @@ int Domain::owner(double c) const {
   // The interior cuts; a coordinate on a cut belongs to the slab above it.
   const auto first = cuts_.begin() + 1, last = cuts_.end() - 1;
   return static_cast<int>(std::upper_bound(first, last, c) - first);
+}
+
+bool Domain::owns(const core::Vec3& x) const {
+  double c = x[axis_];
+  if (periodic_) c = neighbor::wrap_into(c, box_lo_, box_length_);
+  return owner(c) == rank();
 }
 
 void Domain::ranks_near(double c, int& first, int& last) const {
@@ -139,11 +163,7 @@ void Domain::balance(const state::ParticleStore& p, std::size_t owned) {
 
 void Domain::keep_own(state::ParticleStore& p) const {
   std::vector<char> other(p.size(), 0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    double c = p.x[i][axis_];
-    if (periodic_) c = neighbor::wrap_into(c, box_lo_, box_length_);
-    other[i] = owner(c) != rank();
-  }
+  for (std::size_t i = 0; i < p.size(); ++i) other[i] = !owns(p.x[i]);
   p.remove_flagged(other);
 }
 

@@ -37,12 +37,18 @@ class Domain {
   int ranks() const { return comm_.size(); }
   int axis() const { return axis_; }
   double ghost_width() const { return ghost_width_; }
+  // The pair cut-off grew (larger particles were added): the ghosts reach as far, and slabs
+  // along a periodic axis too narrow for it are cut evenly again (or the split refused, as by
+  // the constructor).
+  void widen_ghosts(double width);
   // The box the rank's lists see: the simulation's, less the split axis.
   neighbor::PeriodicBox list_box(const neighbor::PeriodicBox& box) const;
   // The cuts: rank r owns [cuts[r], cuts[r+1]) along the axis (the ends are the box's along a
   // periodic axis, infinite otherwise).
   const std::vector<double>& cuts() const { return cuts_; }
   int owner(double coordinate) const;
+  // Whether this rank owns a particle at x (wrapped into the box along a periodic axis).
+  bool owns(const core::Vec3& x) const;
 
   // Places the cuts at equal shares of the particles [0, owned) of every rank, from a
   // histogram of their coordinates along the axis (the same cuts on every rank).
@@ -76,6 +82,7 @@ class Domain {
   std::vector<double> owned_counts(std::size_t owned) const;
 
  private:
+  void even_periodic_cuts();
   // Ranks whose slab widened by the ghost width holds this coordinate.
   void ranks_near(double c, int& first, int& last) const;
 

@@ -29,9 +29,35 @@ Simulation::Simulation(contact::PairTable table, std::vector<geometry::Wall> wal
 }
 
 std::uint32_t Simulation::add_particle(const state::ParticleInit& p) {
-  if (domain_) throw std::logic_error("particles added to a simulation split over ranks");
+  if (domain_) throw std::logic_error("a particle added alone to a simulation split over ranks");
   topology_changed_ = true;
   return particles_.add(p, table_.materials()[p.material].density);
+}
+
+void Simulation::add_particles(std::span<const state::ParticleInit> ps) {
+  if (!domain_) {
+    for (const state::ParticleInit& p : ps) add_particle(p);
+    return;
+  }
+  // The new particles go after the rank's own, where its ghosts are: the springs are saved by
+  // key while the lists still name their particles, and the ghosts are dropped, to be made
+  // again (with the new particles') at the next step's rebuild.
+  history_.save_pairs(list_, particles_.id, pair_buffer_.contacts);
+  history_.save_walls(wall_cand_);
+  pair_buffer_.contacts.clear();
+  wall_buffer_.have_contacts = false;
+  particles_.truncate(owned_);
+  ghosts_dropped_ = true;
+  for (const state::ParticleInit& p : ps) {
+    if (domain_->owns(p.position)) {
+      particles_.add(p, table_.materials()[p.material].density);
+      ++owned_;
+      if (!p.fixed) ++owned_mobile_;
+    } else {
+      particles_.reserve_ids(particles_.next_id() + 1);  // the id its owner gives it
+    }
+  }
+  topology_changed_ = true;
 }
 
 const std::vector<std::uint32_t>& Simulation::remove_particles(const std::vector<char>& flag) {
@@ -140,6 +166,11 @@ void Simulation::rebuild_neighbors() {
                     });
   }
   if (domain_) {
+    // The cut-off of every rank's particles (an insertion may have brought larger ones), before
+    // the cuts move for it.
+    double width = neighbor::VerletList::cutoff(particles_, settings_.skin);
+    domain_->comm().max({&width, 1});
+    domain_->widen_ghosts(width);
     // The cuts follow the flow every few rebuilds; then whoever left a slab moves, with its
     // springs, and the ghosts are made.
     if (list_.builds() % kBalanceEvery == 0) domain_->balance(particles_, particles_.size());
@@ -151,6 +182,7 @@ void Simulation::rebuild_neighbors() {
     owned_ = particles_.size();
     owned_mobile_ = particles_.mobile_count();
     domain_->make_ghosts(particles_);
+    ghosts_dropped_ = false;
   }
   build_pair_list();
   find_wall_candidates();
@@ -599,7 +631,7 @@ void Simulation::step() {
     check_state(drift.bad, 0.0);
     if (domain_) {
       ScopedPhase comm(times_, Phase::kCommunicate);
-      domain_->update_ghosts(particles_);
+      if (!ghosts_dropped_) domain_->update_ghosts(particles_);
       // The drift's figures over every rank: a rank's bounds then hold for its ghosts too.
       drift.figures = global_spread(drift.figures, owned_ > 0);
     }

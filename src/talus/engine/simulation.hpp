@@ -93,6 +93,10 @@ class Simulation {
   Simulation(contact::PairTable table, std::vector<geometry::Wall> walls, Settings settings);
 
   std::uint32_t add_particle(const state::ParticleInit& p);
+  // Adds particles in order (an insertion's). In a split run every rank must add the same ones
+  // at the same step: each keeps those in its slab, with the ids one process would give them,
+  // and the ghosts are made again at the next step.
+  void add_particles(std::span<const state::ParticleInit> ps);
   // Removes the particles whose flag is set; their contact history goes with them. Returns
   // each slot's slot after (state::ParticleStore::slots_after_removal), for whoever keeps
   // particles by slot.
@@ -253,6 +257,8 @@ class Simulation {
   state::ParticleStore particles_;
   std::unique_ptr<Domain> domain_;
   std::size_t owned_ = 0, owned_mobile_ = 0;  // with a domain
+  // The ghosts were dropped (particles added): none to update until they are made again.
+  bool ghosts_dropped_ = false;
 
   neighbor::VerletList list_;
   neighbor::CellGrid order_grid_;  // for reorder_particles

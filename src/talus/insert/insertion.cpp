@@ -87,6 +87,21 @@ Region Insertion::region(const engine::Simulation& sim) const {
   return region;
 }
 
+state::ParticleStore Insertion::nearby(const engine::Simulation& sim) const {
+  if (!sim.domain()) return {};
+  // Every rank's beads that a new one in the region could touch: within the largest new
+  // diameter and a pair cut-off (twice the largest radius there) of the region's box. Every
+  // rank then places the same beads, from the same random stream.
+  const double reach = spec_.largest_diameter() + sim.domain()->ghost_width();
+  const core::Vec3 lo = spec_.region.lo, hi = spec_.region.hi;
+  return sim.gather_particles([&](const state::ParticleStore& p, std::size_t i) {
+    for (int a = 0; a < 3; ++a) {
+      if (p.x[i][a] < lo[a] - reach || p.x[i][a] > hi[a] + reach) return false;
+    }
+    return true;
+  });
+}
+
 std::size_t Insertion::next_species(double due, const std::vector<char>& blocked) {
   double total = 0.0;
   for (const Inserted& i : inserted_) total += i.mass;
@@ -145,10 +160,13 @@ void Insertion::insert_once(engine::Simulation& sim) {
   std::stable_sort(beads.begin(), beads.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   const Region where = region(sim);
-  Placer placer(where, sim.particles(), 0.5 * spec_.largest_diameter());
+  const state::ParticleStore near = nearby(sim);
+  Placer placer(where, sim.domain() ? near : sim.particles(), 0.5 * spec_.largest_diameter());
   double solid = 0.0;
+  std::vector<state::ParticleInit> placed;
   for (std::size_t n = 0; n < beads.size(); ++n) {
-    if ((n & 0xfff) == 0xfff) core::stop_if_requested("inserting beads");
+    // (A split run's ranks place together: a signal is taken between steps.)
+    if ((n & 0xfff) == 0xfff && !sim.domain()) core::stop_if_requested("inserting beads");
     state::ParticleInit p = bead(beads[n].second, beads[n].first);
     if (!placer.place(p.radius, rng_, spec_.max_tries, p.position))
       throw core::InputError(
@@ -161,8 +179,9 @@ void Insertion::insert_once(engine::Simulation& sim) {
                       spec_.key, n + 1, beads.size(), 2.0 * p.radius, spec_.max_tries,
                       solid / spec_.region.volume()));
     solid += core::sphere_volume(p.radius);
-    sim.add_particle(p);
+    placed.push_back(p);
   }
+  sim.add_particles(placed);
   due_ = due;
   if (count) {
     due_ = 0.0;
@@ -179,17 +198,20 @@ void Insertion::insert_rate(engine::Simulation& sim) {
   // What is due now, one bead at a time; a species whose bead finds no place waits for the
   // next batch with that same bead.
   const Region where = region(sim);
-  Placer placer(where, sim.particles(), 0.5 * spec_.largest_diameter());
+  const state::ParticleStore near = nearby(sim);
+  Placer placer(where, sim.domain() ? near : sim.particles(), 0.5 * spec_.largest_diameter());
   std::vector<char> blocked(spec_.species.size(), 0);
+  std::vector<state::ParticleInit> placed;
   for (std::size_t k; (k = next_species(due_, blocked)) != spec_.species.size();) {
     state::ParticleInit p = bead(k, samplers_[k].peek());
     if (!placer.place(p.radius, rng_, spec_.max_tries, p.position)) {
       blocked[k] = 1;
       continue;
     }
-    sim.add_particle(p);
+    placed.push_back(p);
     take(k);
   }
+  sim.add_particles(placed);
   next_batch_ = sim.time() + spec_.interval;
   if (!reached(sim.time(), spec_.stop, sim.settings().time_step)) return;
   // After the stop, until the last beads due have found a place.

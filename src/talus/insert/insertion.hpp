@@ -94,6 +94,9 @@ class Insertion : public engine::Updater {
  private:
   // The region with its walls: where a bead may go now.
   Region region(const engine::Simulation& sim) const;
+  // A split run's beads near the region, gathered from every rank (empty in one process,
+  // whose own store is all of them).
+  state::ParticleStore nearby(const engine::Simulation& sim) const;
   // The species furthest behind its share of the mass, of those not blocked that are still
   // owed half a bead or more of `due` kg in all; species.size() when none.
   std::size_t next_species(double due, const std::vector<char>& blocked);

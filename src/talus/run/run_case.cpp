@@ -247,11 +247,9 @@ void refuse_unsplit_parts(const config::Case& c, int ranks) {
                     "threads use the cores) or with mpirun -np 1 (this run has {} ranks)",
                     c.file, what, ranks));
   };
-  if (c.chute && c.chute->inflow) refuse("feed beads through [inflow]");
   for (const config::Output& o : c.outputs) {
     if (!o.by_default) refuse(fmt::format("write [output.{}] files", o.name));
   }
-  if (!c.inserts.empty()) refuse("insert beads ([[insert]])");
   if (!c.outlets.empty()) refuse("take beads out ([[outlets]])");
 }
 

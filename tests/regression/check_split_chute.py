@@ -10,8 +10,9 @@ one-process runs within their seed-to-seed scatter: the times at which 10, 50 an
 collected mass has left the exit, the segregation intensity S of both bin methods, and the
 fill fraction reached. Exactly, as on one process: the fill's count and mass when both took
 one attempt (every rank places the same fill), the particle balance (inserted = collected +
-in the chute + escaped), every bead collected at most once, and the summary's ranks table; and the run on 2 ranks
-repeats bit for bit (its exit records, bins and monitor).
+in the chute + escaped), every bead collected at most once, the summary's ranks table and the segregation series
+written; and the run on 2 ranks repeats bit for bit (its exit records, bins, monitor and
+segregation series).
 
 Then resumed on another rank count, each within the same scatter: a checkpoint of the run on 2
 ranks, taken while it settles, resumed on 3 ranks and on one process, and a checkpoint of one
@@ -93,6 +94,11 @@ def figures(out, s):
     return got
 
 
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def check_exact(s, ref, label):
     p = s["particles"]
     assert p["inserted"] == p["in_chute"] + p["collected"] + p["escaped"], (label, p)
@@ -135,17 +141,24 @@ def main():
             assert len(r["particles_at_end"]) == ranks and r["imbalance"] >= 1.0, (label, r)
             report.append(f"{label}: {s['particles']['inserted']} beads, "
                           f"{s['particle_steps']:.4g} particle-steps")
+            # The default segregation series, from every rank's beads, as one process writes it.
+            series = [rows(os.path.join(d, "segregation.csv"))
+                      for d in (out, os.path.join(work, f"{name}-one-{SEEDS[0]}"))]
+            assert list(series[0][0]) == list(series[1][0]), (label, series[0][0])
+            assert abs(len(series[0]) - len(series[1])) <= 0.1 * len(series[1]), label
+            assert series[0][0]["time"] == series[1][0]["time"], label
             within(label, figures(out, s), scatter, report)
         if name != "dam-break":
             continue
         # A fixed rank and thread count repeats bit for bit: the 2-rank run again.
         out = os.path.join(work, f"{name}-ranks-2-again")
         run(on(2) + [seeded], out)
-        for file in ("exit.csv", "bins.csv", "monitor_1.csv"):
+        for file in ("exit.csv", "bins.csv", "monitor_1.csv", "segregation.csv"):
             with open(os.path.join(work, f"{name}-ranks-2", file), "rb") as a, \
                     open(os.path.join(out, file), "rb") as b:
                 assert a.read() == b.read(), f"2 ranks twice: {file} differs"
-        report.append("2 ranks twice: exit.csv, bins.csv and monitor_1.csv the same, bit for bit")
+        report.append("2 ranks twice: exit.csv, bins.csv, monitor_1.csv and segregation.csv the "
+                      "same, bit for bit")
         # Resumed on another rank count: a checkpoint at 0.15 s (while settling) of a run on 2
         # ranks, resumed on 3 ranks and on one process; one of one process, resumed on 2 ranks.
         early = ["--set", "simulation.end_time=0.15"]

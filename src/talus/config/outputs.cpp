@@ -108,13 +108,14 @@ Factory read_walls(io::TableReader& t, const Case& c) {
 struct Entry {
   std::string_view name;
   Factory (*read)(io::TableReader&, const Case&);
+  bool splits = false;  // Output::splits
 };
 
 // The outputs, by the name of their table.
 constexpr Entry kOutputs[] = {
     {"trajectory", read_trajectory},
     {"vtk", read_vtk},
-    {"segregation", read_segregation},
+    {"segregation", read_segregation, true},
     {"walls", read_walls},
 };
 
@@ -130,7 +131,7 @@ void add_default_outputs(Case& c) {
   toml::table empty;
   if (!asked("segregation") && moving >= 2) {
     io::TableReader defaults(empty, "output.segregation", c.file);
-    c.outputs.push_back({"segregation", read_segregation(defaults, c), true});
+    c.outputs.push_back({"segregation", read_segregation(defaults, c), true, true});
   }
   // The walls' loads for a case of walls of its own (a chute's are the chute's).
   if (!asked("walls") && !c.walls.empty() && !c.chute) {
@@ -240,7 +241,7 @@ void read_fields(io::TableReader& root, Case& c) {
 void read_outputs(io::TableReader& output, Case& c) {
   for (const Entry& e : kOutputs) {
     if (auto t = output.table(e.name)) {
-      c.outputs.push_back({std::string(e.name), e.read(*t, c)});
+      c.outputs.push_back({std::string(e.name), e.read(*t, c), false, e.splits});
       t->finish();
     }
   }

@@ -54,10 +54,24 @@ double lacey_of(const state::ParticleStore& p, std::uint16_t focus, double cell)
 }  // namespace
 
 SegregationRow SegregationWriter::sample(const engine::Simulation& sim) const {
-  const state::ParticleStore& p = sim.particles();
+  if (!sim.domain())
+    return row_of(
+        sim.particles(), sim.time(), [&](std::size_t i) { return sim.velocity(i); },
+        [&](std::size_t i) { return sim.angular_velocity(i); });
+  // A split run's moving beads, every rank's, on every rank.
+  const state::ParticleStore all = sim.gather_particles(
+      [](const state::ParticleStore& p, std::size_t i) { return !p.is_fixed(i); });
+  return row_of(
+      all, sim.time(), [&](std::size_t i) { return all.v[i]; },
+      [&](std::size_t i) { return all.w[i]; });
+}
+
+template <class Velocity, class Spin>
+SegregationRow SegregationWriter::row_of(const state::ParticleStore& p, double time,
+                                         Velocity&& velocity, Spin&& spin) const {
   const std::size_t k = spec_.labels.size();
   SegregationRow row;
-  row.time = time_of(sim.time());
+  row.time = time_of(time);
   std::vector<double> sum(k, 0.0);
   std::vector<std::size_t> count(k, 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -67,7 +81,7 @@ SegregationRow SegregationWriter::sample(const engine::Simulation& sim) const {
       sum[p.species[i]] += h;
       ++count[p.species[i]];
     }
-    const core::Vec3 v = sim.velocity(i), w = sim.angular_velocity(i);
+    const core::Vec3 v = velocity(i), w = spin(i);
     row.translational += 0.5 * p.mass[i] * core::norm2(v);
     row.rotational += 0.5 * 0.4 * p.mass[i] * p.radius[i] * p.radius[i] * core::norm2(w);
   }
@@ -86,7 +100,8 @@ SegregationRow SegregationWriter::sample(const engine::Simulation& sim) const {
 
 void SegregationWriter::observe(const engine::Simulation& sim) { rows_.push_back(sample(sim)); }
 
-void SegregationWriter::finish(const engine::Simulation&) {
+void SegregationWriter::finish(const engine::Simulation& sim) {
+  if (sim.domain() && sim.domain()->rank() != 0) return;  // every rank has the rows; 0 writes
   std::string seg = "time";
   for (std::size_t k = 0; k < spec_.labels.size(); ++k)
     if (spec_.moving[k]) seg += ",com_" + spec_.labels[k];

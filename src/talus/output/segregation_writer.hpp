@@ -14,6 +14,7 @@
 
 #include "talus/core/vec3.hpp"
 #include "talus/engine/observer.hpp"
+#include "talus/state/particle_store.hpp"
 
 namespace talus::output {
 
@@ -50,10 +51,14 @@ class SegregationWriter : public engine::Observer {
   const std::vector<SegregationRow>& rows() const { return rows_; }
   const std::vector<std::string>& labels() const { return spec_.labels; }
   const std::vector<char>& moving() const { return spec_.moving; }
-  // The row of the simulation's state now (what observe records).
+  // The row of the simulation's state now (what observe records). In a split run every rank
+  // must ask at the same step (the beads are gathered from every rank).
   SegregationRow sample(const engine::Simulation& sim) const;
 
  private:
+  template <class Velocity, class Spin>
+  SegregationRow row_of(const state::ParticleStore& p, double time, Velocity&& velocity,
+                        Spin&& spin) const;
   std::filesystem::path dir_;
   SegregationSpec spec_;
   std::vector<SegregationRow> rows_;

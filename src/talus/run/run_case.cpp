@@ -44,7 +44,11 @@ std::vector<std::unique_ptr<engine::Observer>> writers(const config::Case& c,
       return x.z - base->elevation(x.x);
     };
   }
-  for (const config::Output& o : c.outputs) w.push_back(o.make(at));
+  for (const config::Output& o : c.outputs) {
+    // A split run writes the outputs that split (refuse_unsplit_parts refused the others it
+    // was asked for; the others it gets by default are left out).
+    if (!options.comm || options.comm->size() < 2 || o.splits) w.push_back(o.make(at));
+  }
   return w;
 }
 
@@ -140,20 +144,19 @@ void add_ranks(toml::table& summary, const engine::SplitReport& ranks) {
                            {"particles_at_end", per_rank},
                            {"imbalance", ranks.imbalance},
                            {"note",
-                            "phase_seconds and listed_pairs_at_end are rank 0's; the outputs a "
-                            "case gets by default (segregation, walls) are not written by a "
-                            "split run yet"}});
+                            "phase_seconds and listed_pairs_at_end are rank 0's; the walls' "
+                            "loads, which a case with walls gets by default, are not written "
+                            "by a split run yet"}});
 }
 
-// A chute case, on one process or split over the ranks of `comm` (no writers yet; every rank
-// runs it, and rank 0 writes the files).
+// A chute case, on one process or split over the ranks of `comm` (every rank runs it, and rank
+// 0 writes the files).
 CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int threads,
                           Checkpointer& checkpoint, core::Comm* comm) {
   const bool root = !comm || comm->rank() == 0;
   toml::table measured;  // what the writers measured, while they are still there
   auto start = [&](const std::string* state) {
-    std::vector<std::unique_ptr<engine::Observer>> owned;
-    if (!comm) owned = writers(c, options, state != nullptr);
+    std::vector<std::unique_ptr<engine::Observer>> owned = writers(c, options, state != nullptr);
     std::vector<engine::Observer*> view;
     for (auto& o : owned) view.push_back(o.get());
     chute::ChuteResult r = chute::run_chute(
@@ -248,7 +251,7 @@ void refuse_unsplit_parts(const config::Case& c, int ranks) {
                     c.file, what, ranks));
   };
   for (const config::Output& o : c.outputs) {
-    if (!o.by_default) refuse(fmt::format("write [output.{}] files", o.name));
+    if (!o.by_default && !o.splits) refuse(fmt::format("write [output.{}] files", o.name));
   }
   if (!c.outlets.empty()) refuse("take beads out ([[outlets]])");
 }
@@ -271,8 +274,7 @@ CaseResult run_plain_case(const config::Case& c, const RunOptions& options, int 
   auto start = [&](const io::Checkpoint* ck) {
     auto p =
         std::make_unique<Plain>(Plain{build_simulation(c), BeadFlow(c), {}, {}, {}, {}, {}, {}});
-    // A split run writes no files but its summary yet (refuse_unsplit_parts).
-    if (!comm) p->owned = writers(c, options, ck);
+    p->owned = writers(c, options, ck);
     for (auto& o : p->owned) p->view.push_back(o.get());
     p->observers = p->view;
     if (options.progress && root) {

@@ -84,7 +84,7 @@ CLI::App* add_run(CLI::App& app, Options& o) {
       "`mpirun -np N talus run CASE` (a build with MPI) splits one run over N ranks in\n"
       "slabs (a chute's along s, a plain case's along its longest axis; docs/cluster.md);\n"
       "its checkpoints resume on any rank count. [[outlets]] and [output] files but the\n"
-      "segregation series do not split yet and are refused.\n"
+      "segregation series do not split yet and are refused ([[fields]] do).\n"
       "Checkpoints of the whole state go to OUT/checkpoint/ every [checkpoint] every_wall\n"
       "seconds of wall time (default 600) or every simulated seconds, when a signal stops\n"
       "the run, and at its end (at_end = false: not); the newest `keep` (default 2) are kept.\n"

@@ -21,6 +21,9 @@ process resumed on 2 ranks.
 The same for the chute fed by an inflow (INFLOW_CASE): on 2 and 3 ranks every rank places the
 same beads, which its slab keeps, as many as one process places.
 
+And the coarse-grained fields of a periodic incline ([[fields]]) on 2 ranks against one
+process: the same mass per unit area, and the bulk's packing within 5 %.
+
 Usage: check_split_chute.py TALUS CASE INFLOW_CASE WORKDIR"""
 
 import csv
@@ -179,6 +182,25 @@ def main():
             assert ("ranks" in s) == (after != "1"), label
             check_exact(s, ref, label)
             within(label, figures(out, s), scatter, report)
+    # Coarse-grained fields of a periodic incline: on 2 ranks each rank spreads its own beads
+    # and contacts, and the sums are added. The mass per unit area is the bed's, on any rank
+    # count; the bulk's packing is the flow's, within 5 %.
+    incline = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data",
+                           "incline-bagnold.toml")
+    short = ["--set", "simulation.end_time=0.5", "--set", "fields.0.start=0.2", "--no-figures"]
+    profiles = []
+    for label, cmd in (("one process", [talus, "run"]), ("2 ranks", on(2))):
+        out = os.path.join(work, f"fields-{label.replace(' ', '-')}")
+        run(cmd + [incline, *short], out)
+        table = rows(os.path.join(out, "fields_depth.csv"))
+        dn = float(table[1]["n"]) - float(table[0]["n"])
+        bulk = [float(r["packing"]) for r in table if 0.002 <= float(r["n"]) <= 0.012]
+        profiles.append((sum(float(r["density"]) for r in table) * dn,
+                         statistics.mean(bulk)))
+        report.append(f"fields on {label}: {profiles[-1][0]:.6g} kg/m^2, bulk packing "
+                      f"{profiles[-1][1]:.4f}")
+    assert abs(profiles[1][0] - profiles[0][0]) <= 1e-5 * profiles[0][0], profiles
+    assert abs(profiles[1][1] - profiles[0][1]) <= 0.05 * profiles[0][1], profiles
     print("\n".join(report))
 
 

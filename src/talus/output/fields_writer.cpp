@@ -111,16 +111,29 @@ void FieldsWriter::spread(const Point& p, const double* values, std::size_t firs
 
 void FieldsWriter::observe(const engine::Simulation& sim) {
   const state::ParticleStore& p = sim.particles();
+  // A split run's rank spreads its own beads and the contacts it counts (own_contact_count's
+  // rule), and the sample's sums are added over the ranks: every rank then has the same.
+  const std::size_t own = sim.owned_count();
   double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < own; ++i) {
     if (p.is_fixed(i)) continue;
     const Point q = frame(p.x[i]);
     if (in_region(q)) top = std::max(top, q.n);
   }
+  sim.max_over_ranks({&top, 1});
   if (top > -std::numeric_limits<double>::infinity()) grow_to(top);
   if (n_axis_.count == 0) grow_to(0.0);
+  std::vector<double> before;
+  if (sim.domain()) {
+    before.swap(sums_);
+    sums_.assign(before.size(), 0.0);
+  }
+  const auto counted = [&](std::uint32_t i, std::uint32_t j) {
+    const bool oi = i < own, oj = j < own;
+    return (oi && oj) || (oi && p.id[i] < p.id[j]) || (oj && p.id[j] < p.id[i]);
+  };
   double v[11];
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < own; ++i) {
     if (p.is_fixed(i)) continue;
     const Point q = frame(p.x[i]);
     if (!in_region(q)) continue;
@@ -148,6 +161,7 @@ void FieldsWriter::observe(const engine::Simulation& sim) {
     for (int k = 0; k < q; ++k) spread(frame(a + ((k + 0.5) / q) * r), tensor, 11, 6);
   };
   sim.for_each_pair_contact([&](const engine::PairContact& c) {
+    if (!counted(c.i, c.j)) return;
     const bool fi = p.is_fixed(c.i), fj = p.is_fixed(c.j);
     const Vec3 xi = p.x[c.i];
     if (!fi && !fj) return segment(xi, xi + c.branch, c.force);
@@ -164,6 +178,10 @@ void FieldsWriter::observe(const engine::Simulation& sim) {
     const Vec3 xi = p.x[c.i];
     segment(xi, xi + (p.radius[c.i] - 0.5 * c.overlap) * c.normal, c.force);
   });
+  if (sim.domain()) {
+    sim.sum_over_ranks(sums_);
+    for (std::size_t k = 0; k < sums_.size(); ++k) sums_[k] += before[k];
+  }
   ++samples_;
 }
 
@@ -259,7 +277,8 @@ std::string FieldsWriter::csv() const {
   return out;
 }
 
-void FieldsWriter::finish(const engine::Simulation&) {
+void FieldsWriter::finish(const engine::Simulation& sim) {
+  if (sim.domain() && sim.domain()->rank() != 0) return;  // every rank has the sums; 0 writes
   io::write_file_atomically(dir_ / fmt::format("fields_{}.csv", spec_.name), csv());
 }
 

@@ -90,14 +90,15 @@ add_test(NAME cli.sweep_resume_and_failure
 add_test(NAME cli.sweep_on_a_cluster
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep_cluster.py ${TALUS_BIN}
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_cluster)
-# The dam break and an inflow on one process (five seeds) and on 2 and 3 ranks, compared
-# within the seeds' scatter, and resumed across rank counts (a minute and a quarter).
+# Runs split over ranks against one process: the dam break and an inflow (five seeds on one
+# process) on 2 and 3 ranks within the seeds' scatter, resumed across rank counts; fields of
+# an incline and a pour into an outlet on 2 ranks (a minute and a half).
 if(TALUS_WITH_MPI)
-  add_test(NAME mpi.chute_on_1_2_3_ranks
-    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_split_chute.py ${TALUS_BIN}
+  add_test(NAME mpi.split_runs_on_1_2_3_ranks
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_split_runs.py ${TALUS_BIN}
             ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-chute.toml
-            ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-inflow.toml ${CMAKE_CURRENT_BINARY_DIR}/split_chute)
-  set_tests_properties(mpi.chute_on_1_2_3_ranks PROPERTIES PROCESSORS 2
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-inflow.toml ${CMAKE_CURRENT_BINARY_DIR}/split_runs)
+  set_tests_properties(mpi.split_runs_on_1_2_3_ranks PROPERTIES PROCESSORS 2
     ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()
 add_test(NAME cli.plot_synthetic_sweep

@@ -91,8 +91,9 @@ struct ChuteRunOptions {
   // Splits each fill, once placed, over these ranks (engine/domain.hpp); every rank runs the
   // same case and gets the same result. One process when null.
   core::Comm* comm = nullptr;
-  // Writers that a checkpoint resumed from may have no state for (a split run's, which writes
-  // no default outputs): the run goes on without them (ChuteResult::dropped).
+  // Writers that a checkpoint resumed from may have no state for (a split run's, which leaves
+  // out the default outputs that do not split): the run goes on without them
+  // (ChuteResult::dropped), and a state saved for one it does not have is passed over.
   std::function<bool(const std::string&)> optional_outputs;
 };
 

@@ -15,6 +15,20 @@
 
 namespace talus::engine {
 
+namespace {
+
+// Particles gathered from the ranks of a split run, in id order: the order one process keeps
+// them in until it removes or re-orders any, and the same whatever the rank count.
+void sort_by_id(state::ParticleStore& p) {
+  std::vector<std::uint32_t> order(p.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+  p.permute(order);
+}
+
+}  // namespace
+
 Simulation::Simulation(contact::PairTable table, std::vector<geometry::Wall> walls,
                        Settings settings)
     : table_(std::move(table)),
@@ -292,11 +306,7 @@ void Simulation::save_split(core::ArchiveWriter& out) const {
       in.get(springs->data() + at, m);
     }
   }
-  std::vector<std::uint32_t> order(all.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
-  all.permute(order);
+  sort_by_id(all);
   const auto by_key = [](const contact::SavedSpring& a, const contact::SavedSpring& b) {
     return a.key < b.key;
   };
@@ -576,11 +586,7 @@ state::ParticleStore Simulation::gathered(const core::Bytes& mine) const {
     core::ByteReader in(b);
     while (!in.at_end()) all.append_packed(in);
   }
-  std::vector<std::uint32_t> order(all.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
-  all.permute(order);
+  sort_by_id(all);
   if (kicks_behind_) {
     for (std::size_t i = 0; i < all.size(); ++i) {
       const Vec3 v = integrate::velocity_at_step(all, settings_.time_step, i);

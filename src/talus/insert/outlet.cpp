@@ -1,5 +1,8 @@
 #include "talus/insert/outlet.hpp"
 
+#include <algorithm>
+#include <unordered_set>
+
 #include "talus/engine/simulation.hpp"
 
 namespace talus::insert {
@@ -7,7 +10,8 @@ namespace talus::insert {
 void Outlet::update(engine::Simulation& sim) {
   const state::ParticleStore& p = sim.particles();
   bool any = false;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // A split run's rank takes out its own beads (gather() collects the records).
+  for (std::size_t i = 0; i < sim.owned_count(); ++i) {
     if (p.is_fixed(i) || !spec_.takes(p.x[i])) continue;
     if (!any) flag_.assign(p.size(), 0);
     any = true;
@@ -23,6 +27,24 @@ void Outlet::update(engine::Simulation& sim) {
     records_.push_back(r);
   }
   if (any) sim.remove_particles(flag_);
+}
+
+void Outlet::gather(const engine::Simulation& sim) {
+  if (!sim.domain()) return;
+  core::Bytes mine;
+  core::append_bytes(mine, records_.data(), records_.size());
+  records_.clear();
+  for (const core::Bytes& b : sim.domain()->comm().all_gather(mine)) {
+    core::ByteReader in(b);
+    while (!in.at_end()) records_.push_back(in.get<OutletRecord>());
+  }
+  // In time order, as one process records them; a bead is taken out once, so the records
+  // every rank holds from an earlier gather are kept once.
+  std::sort(records_.begin(), records_.end(), [](const OutletRecord& a, const OutletRecord& b) {
+    return a.time != b.time ? a.time < b.time : a.id < b.id;
+  });
+  std::unordered_set<std::uint32_t> seen;
+  std::erase_if(records_, [&](const OutletRecord& r) { return !seen.insert(r.id).second; });
 }
 
 void Outlet::save(core::ArchiveWriter& out) const {

@@ -43,6 +43,9 @@ class Outlet : public engine::Updater {
   void update(engine::Simulation& sim) override;
   void save(core::ArchiveWriter& out) const override;
   void restore(core::ArchiveReader& in) override;
+  // A split run's records, every rank's, on every rank, in time order (each rank takes out its
+  // own beads): before a checkpoint and at the end. Every rank must call it at the same step.
+  void gather(const engine::Simulation& sim);
 
   const OutletSpec& spec() const { return spec_; }
   const std::vector<OutletRecord>& records() const { return records_; }

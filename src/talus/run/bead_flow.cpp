@@ -35,6 +35,10 @@ std::size_t BeadFlow::taken_out() const {
   return n;
 }
 
+void BeadFlow::gather(const engine::Simulation& sim) {
+  for (const auto& o : outlets) o->gather(sim);
+}
+
 void BeadFlow::save(core::ArchiveWriter& out) const {
   out.section("bead-flow");
   for (const engine::Updater* u : updaters) u->save(out);

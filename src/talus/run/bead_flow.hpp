@@ -28,6 +28,9 @@ struct BeadFlow {
   void start(engine::Simulation& sim);
   std::size_t inserted() const;
   std::size_t taken_out() const;
+  // The outlets' records of every rank of a split run (Outlet::gather), before a checkpoint
+  // and at the end.
+  void gather(const engine::Simulation& sim);
   void save(core::ArchiveWriter& out) const;
   void restore(core::ArchiveReader& in);
 };

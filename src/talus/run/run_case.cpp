@@ -52,13 +52,13 @@ std::vector<std::unique_ptr<engine::Observer>> writers(const config::Case& c,
   return w;
 }
 
-// Whether an output (by its name) is one the case gets by default: a run split over ranks
-// writes none, so resuming across a split their states may be missing or left over
-// (engine::restore_observers).
+// Whether an output (by its name) is one the case gets by default that a run split over
+// ranks leaves out (the walls' loads): resuming across a split, its state may be missing or
+// left over (engine::restore_observers).
 std::function<bool(const std::string&)> by_default_output(const config::Case& c) {
   return [&c](const std::string& name) {
     return std::any_of(c.outputs.begin(), c.outputs.end(), [&](const config::Output& out) {
-      return out.by_default && out.name == name;
+      return out.by_default && !out.splits && out.name == name;
     });
   };
 }
@@ -207,11 +207,12 @@ engine::RunResult summed_over_ranks(const engine::Simulation& sim, engine::RunRe
 
 // The state of a plain run for a checkpoint: the simulation, the insertions and outlets, the
 // writers and the run so far.
-void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim, const BeadFlow& flow,
+void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim, BeadFlow& flow,
                 std::span<engine::Observer* const> view, const engine::RunResult& so_far) {
   a.section("plain-run");
   a.put(summed_over_ranks(sim, so_far));
   sim.save(a);
+  flow.gather(sim);
   flow.save(a);
   engine::save_observers(a, {view.begin(), view.end()});
 }
@@ -251,9 +252,10 @@ void refuse_unsplit_parts(const config::Case& c, int ranks) {
                     c.file, what, ranks));
   };
   for (const config::Output& o : c.outputs) {
-    if (!o.by_default && !o.splits) refuse(fmt::format("write [output.{}] files", o.name));
+    if (!o.by_default && !o.splits)
+      refuse(o.name == "sensors" ? std::string("count beads through [[sensors]]")
+                                 : fmt::format("write [output.{}] files", o.name));
   }
-  if (!c.outlets.empty()) refuse("take beads out ([[outlets]])");
 }
 
 // A plain case: built from the case file, or restored from a checkpoint, then split over the
@@ -314,6 +316,7 @@ CaseResult run_plain_case(const config::Case& c, const RunOptions& options, int 
                             engine::Loop{p->flow.updaters, p->observers, {}, true, &checkpoint});
   r.run += p->before;
   r.run = summed_over_ranks(sim, r.run);
+  p->flow.gather(sim);
   r.resumed_from = p->from;
   r.interrupted = r.run.interrupted;
   // Counted over the ranks: each contact once, by the rank whose particle has the lower id.

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""The dam break split over ranks (issue 26): the tiny chute filled behind its gate, released
-and run until empty, on one process with five seeds, and with seed 1 under
+"""Runs split over ranks (issue 26). The dam break: the tiny chute filled behind its gate,
+released and run until empty, on one process with five seeds, and with seed 1 under
 `mpirun -np 2` and `-np 3`.
 
 A split run is not bit for bit the one-process run (a bead's forces are summed in an order that
@@ -24,7 +24,10 @@ same beads, which its slab keeps, as many as one process places.
 And the coarse-grained fields of a periodic incline ([[fields]]) on 2 ranks against one
 process: the same mass per unit area, and the bulk's packing within 5 %.
 
-Usage: check_split_chute.py TALUS CASE INFLOW_CASE WORKDIR"""
+And a stream poured into an outlet on 2 ranks, and on 2 resumed on 3: the same beads in, as
+many out (within 2) and the discharge rate within 1 % of one process's.
+
+Usage: check_split_runs.py TALUS CASE INFLOW_CASE WORKDIR"""
 
 import csv
 import json
@@ -201,6 +204,34 @@ def main():
                       f"{profiles[-1][1]:.4f}")
     assert abs(profiles[1][0] - profiles[0][0]) <= 1e-5 * profiles[0][0], profiles
     assert abs(profiles[1][1] - profiles[0][1]) <= 0.05 * profiles[0][1], profiles
+    # A stream poured into an outlet ([[insert]] at a rate, [[outlets]]; its sensors, which do
+    # not split, left out): every rank inserts the same beads and takes out its own, and the
+    # records are gathered. On 2 ranks, and on 2 then resumed on 3, as on one process.
+    pour = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data",
+                             "pour.toml")).read()
+    start, end = pour.index("[[sensors]]"), pour.index("[[outlets]]")
+    pour_case = os.path.join(work, "pour.toml")
+    with open(pour_case, "w") as f:
+        f.write(pour[:start] + pour[end:])
+    one = run([talus, "run", pour_case], os.path.join(work, "pour-one"))
+    two = run(on(2) + [pour_case], os.path.join(work, "pour-2"))
+    resumed = os.path.join(work, "pour-2-to-3")
+    run(on(2) + [pour_case, "--set", "simulation.end_time=0.15"], resumed)
+    r = subprocess.run(on(3) + [pour_case, "--resume", resumed, "--set", "simulation.end_time=0.3",
+                                "--quiet", "--threads", "1"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, (r.returncode, r.stdout, r.stderr)
+    with open(os.path.join(resumed, "summary.json")) as f:
+        three = json.load(f)
+    for label, s in (("pour on 2 ranks", two), ("pour on 2 ranks, resumed on 3", three)):
+        c, ref = s["particle_count"], one["particle_count"]
+        assert c["inserted"] == ref["inserted"], (label, c, ref)
+        assert c["initial"] + c["inserted"] == c["final"] + c["taken_out"], (label, c)
+        assert abs(c["taken_out"] - ref["taken_out"]) <= 2, (label, c, ref)
+        rate, ref_rate = s["outlets"][0]["steady_rate"], one["outlets"][0]["steady_rate"]
+        assert abs(rate - ref_rate) <= 0.01 * ref_rate, (label, rate, ref_rate)
+        report.append(f"{label}: {c['inserted']} in, {c['taken_out']} out (one process "
+                      f"{ref['taken_out']}), {rate:.6g} kg/s (one process {ref_rate:.6g})")
     print("\n".join(report))
 
 

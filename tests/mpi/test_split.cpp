@@ -14,6 +14,7 @@
 #include "support.hpp"
 #include "talus/core/comm.hpp"
 #include "talus/neighbor/contact_key.hpp"
+#include "talus/output/wall_load_writer.hpp"
 
 using namespace talus;
 
@@ -241,14 +242,28 @@ TEST(Split, TheBlockFlowsAsOnOneProcess) {
   engine::Simulation one = sliding_block(true), nudged = sliding_block(true, 1e-12),
                      split = sliding_block(true);
   split.split_over(*world);
-  for (int n = 0; n < 8000; ++n) {
+  // The floor's load (output::wall_loads, summed over the ranks of the split run), averaged
+  // over the last 2,000 steps.
+  double load_one = 0.0, load_nudged = 0.0, load_split = 0.0;
+  for (int n = 1; n <= 8000; ++n) {
     one.step();
     nudged.step();
     split.step();
+    if (n <= 6000) continue;
+    load_one += output::wall_loads(one)[0].force.z / 2000.0;
+    load_nudged += output::wall_loads(nudged)[0].force.z / 2000.0;
+    load_split += output::wall_loads(split)[0].force.z / 2000.0;
   }
   const std::vector<Own> own = gather_own(split);
   if (world->rank() != 0) return;
   ASSERT_EQ(own.size(), one.particles().size());
+  // A split run whose loads were not summed over its ranks would carry 1/N of one process's.
+  EXPECT_LT(load_one, 0.0) << "the floor is pushed down";
+  EXPECT_LT(std::abs(load_split - load_one),
+            10.0 * std::max(std::abs(load_nudged - load_one), 1e-5 * std::abs(load_one)))
+      << load_split << " against " << load_one << " (nudged " << load_nudged << ")";
+  std::printf("floor load: one process %.9g, nudged %.9g, split %.9g N\n", load_one, load_nudged,
+              load_split);
   auto means = [](auto&& vx, auto&& z, std::size_t n) {
     double a = 0.0, b = 0.0;
     for (std::size_t q = 0; q < n; ++q) {

@@ -300,7 +300,7 @@ class ChuteRun {
   const ChuteCase& cc_;
   const geometry::Chute chute_;
   ChuteRunOptions opt_;
-  std::vector<engine::Observer*> writers_;  // opt_.observers, less those a restore dropped
+  std::vector<engine::Observer*> writers_;  // opt_.observers
   ChuteResult out_;
   Stage stage_ = Stage::kSettle;
   std::optional<engine::Simulation> sim_;
@@ -693,11 +693,8 @@ void ChuteRun::restore(std::string_view state) {
   if (a.get<std::uint64_t>() != feeds_.size())
     throw core::ArchiveError("saved with a different inflow or [[insert]] entries");
   for (const auto& f : feeds_) f->restore(a);
-  for (engine::Observer* o :
-       engine::restore_observers(a, checkpointed_observers(), opt_.optional_outputs)) {
-    std::erase(writers_, o);
-    out_.dropped.push_back(o);
-  }
+  engine::restore_observers(a, checkpointed_observers());
+
   if (!a.at_end()) throw core::ArchiveError("trailing data after the chute run's state");
 }
 

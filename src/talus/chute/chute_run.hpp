@@ -3,7 +3,6 @@
 // reservoir behind the gate and let it settle (or feed an inflow), open the gate at t = 0,
 // record every particle that leaves, and stop when the chute is empty or at the end time.
 
-#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -76,9 +75,6 @@ struct ChuteResult {
   engine::PhaseTimes phase_times;  // rank 0's in a split run
   std::size_t neighbor_builds = 0;
   std::optional<engine::SplitReport> ranks;  // a split run's
-  // Writers the run went on without: resumed from a checkpoint that has no state for them
-  // (ChuteRunOptions::optional_outputs).
-  std::vector<const engine::Observer*> dropped;
 };
 
 struct ChuteRunOptions {
@@ -91,10 +87,6 @@ struct ChuteRunOptions {
   // Splits each fill, once placed, over these ranks (engine/domain.hpp); every rank runs the
   // same case and gets the same result. One process when null.
   core::Comm* comm = nullptr;
-  // Writers that a checkpoint resumed from may have no state for (a split run's, which leaves
-  // out the default outputs that do not split): the run goes on without them
-  // (ChuteResult::dropped), and a state saved for one it does not have is passed over.
-  std::function<bool(const std::string&)> optional_outputs;
 };
 
 // Throws InputError when the fill cannot be placed (it does not fit behind the gate).

@@ -116,7 +116,7 @@ constexpr Entry kOutputs[] = {
     {"trajectory", read_trajectory},
     {"vtk", read_vtk},
     {"segregation", read_segregation, true},
-    {"walls", read_walls},
+    {"walls", read_walls, true},
 };
 
 }  // namespace
@@ -136,7 +136,7 @@ void add_default_outputs(Case& c) {
   // The walls' loads for a case of walls of its own (a chute's are the chute's).
   if (!asked("walls") && !c.walls.empty() && !c.chute) {
     io::TableReader defaults(empty, "output.walls", c.file);
-    c.outputs.push_back({"walls", read_walls(defaults, c), true});
+    c.outputs.push_back({"walls", read_walls(defaults, c), true, true});
   }
 }
 

@@ -18,9 +18,7 @@ void save_observers(core::ArchiveWriter& out, std::span<const Observer* const> o
   }
 }
 
-std::vector<Observer*> restore_observers(core::ArchiveReader& in,
-                                         std::span<Observer* const> observers,
-                                         const std::function<bool(const std::string&)>& optional) {
+void restore_observers(core::ArchiveReader& in, std::span<Observer* const> observers) {
   in.expect_section("observers");
   const auto n = in.get<std::uint64_t>();
   std::vector<char> restored(observers.size(), 0);
@@ -29,11 +27,9 @@ std::vector<Observer*> restore_observers(core::ArchiveReader& in,
     const std::string state = in.get_string();
     const auto it = std::find_if(observers.begin(), observers.end(),
                                  [&](const Observer* o) { return o->name() == name; });
-    if (it == observers.end()) {
-      if (optional && optional(name)) continue;
+    if (it == observers.end())
       throw core::ArchiveError("saved with the output '" + name.substr(0, 40) +
                                "', which this run does not have");
-    }
     const auto at = static_cast<std::size_t>(it - observers.begin());
     if (restored[at]) throw core::ArchiveError("the output '" + name + "' saved twice");
     core::ArchiveReader r(state);
@@ -43,14 +39,10 @@ std::vector<Observer*> restore_observers(core::ArchiveReader& in,
     if (!r.at_end()) throw core::ArchiveError("trailing data after the output '" + name + "'");
     restored[at] = 1;
   }
-  std::vector<Observer*> lacking;
   for (std::size_t i = 0; i < observers.size(); ++i) {
-    if (restored[i]) continue;
-    if (!optional || !optional(observers[i]->name()))
+    if (!restored[i])
       throw core::ArchiveError("no saved state for the output '" + observers[i]->name() + "'");
-    lacking.push_back(observers[i]);
   }
-  return lacking;
 }
 
 }  // namespace talus::engine

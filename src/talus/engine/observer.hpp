@@ -3,10 +3,8 @@
 // files; they never change it (they get a const reference). Writers are observers too. Each
 // has a name, unique in its run, under which a checkpoint keeps its state.
 
-#include <functional>
 #include <span>
 #include <string>
-#include <vector>
 
 #include "talus/core/archive.hpp"
 #include "talus/engine/trigger.hpp"
@@ -54,13 +52,7 @@ class Observer {
 // The observers' states for a checkpoint, each under its name with its trigger's.
 void save_observers(core::ArchiveWriter& out, std::span<const Observer* const> observers);
 // Restores each observer from the state saved under its name, whatever the order; throws
-// core::ArchiveError when a saved name is not among them, or one of them has no saved state,
-// unless optional(name) holds: a state saved for no observer is then passed over, and the
-// observers with none are returned. (The outputs a case gets by default, which a run split
-// over ranks does not write: one process resuming its checkpoint goes on without them, and
-// a split run resuming one process's checkpoint leaves their states.)
-std::vector<Observer*> restore_observers(
-    core::ArchiveReader& in, std::span<Observer* const> observers,
-    const std::function<bool(const std::string&)>& optional = {});
+// core::ArchiveError when a saved name is not among them, or one of them has no saved state.
+void restore_observers(core::ArchiveReader& in, std::span<Observer* const> observers);
 
 }  // namespace talus::engine

@@ -21,6 +21,21 @@ std::vector<WallLoad> wall_loads(const engine::Simulation& sim) {
     load.force -= c.force;
     load.torque -= core::cross(at - load.about, c.force);
   });
+  if (sim.domain()) {
+    // A split run's rank has its own beads' wall contacts: the loads are summed over the ranks.
+    std::vector<double> sums;
+    for (const WallLoad& l : loads) {
+      for (int a = 0; a < 3; ++a) sums.push_back(l.force[a]);
+      for (int a = 0; a < 3; ++a) sums.push_back(l.torque[a]);
+    }
+    sim.sum_over_ranks(sums);
+    for (std::size_t w = 0; w < loads.size(); ++w) {
+      for (int a = 0; a < 3; ++a) {
+        loads[w].force[a] = sums[6 * w + static_cast<std::size_t>(a)];
+        loads[w].torque[a] = sums[6 * w + 3 + static_cast<std::size_t>(a)];
+      }
+    }
+  }
   return loads;
 }
 
@@ -45,6 +60,7 @@ void WallLoadWriter::observe(const engine::Simulation& sim) {
 void WallLoadWriter::finish(const engine::Simulation& sim) {
   // The end is always a row, for the summary.
   if (rows_.empty() || rows_.back().time != time_of(sim.time())) observe(sim);
+  if (sim.domain() && sim.domain()->rank() != 0) return;  // every rank has the rows; 0 writes
   std::string out = "time";
   for (const std::string& n : names_) {
     for (const char* q : {"fx", "fy", "fz", "tx", "ty", "tz"}) out += fmt::format(",{}_{}", n, q);

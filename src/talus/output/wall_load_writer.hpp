@@ -20,7 +20,8 @@ struct WallLoad {
   core::Vec3 about;   // m
 };
 
-// Each wall's load now (removed walls: none).
+// Each wall's load now (removed walls: none); in a split run, summed over the ranks (every
+// rank must ask at the same step).
 std::vector<WallLoad> wall_loads(const engine::Simulation& sim);
 
 struct WallLoadRow {

@@ -2,8 +2,6 @@
 
 #include <omp.h>
 
-#include <algorithm>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -50,17 +48,6 @@ std::vector<std::unique_ptr<engine::Observer>> writers(const config::Case& c,
     if (!options.comm || options.comm->size() < 2 || o.splits) w.push_back(o.make(at));
   }
   return w;
-}
-
-// Whether an output (by its name) is one the case gets by default that a run split over
-// ranks leaves out (the walls' loads): resuming across a split, its state may be missing or
-// left over (engine::restore_observers).
-std::function<bool(const std::string&)> by_default_output(const config::Case& c) {
-  return [&c](const std::string& name) {
-    return std::any_of(c.outputs.begin(), c.outputs.end(), [&](const config::Output& out) {
-      return out.by_default && !out.splits && out.name == name;
-    });
-  };
 }
 
 // summary.json for people and tools, summary.toml for Talus to read back (sweeps); the JSON
@@ -143,10 +130,7 @@ void add_ranks(toml::table& summary, const engine::SplitReport& ranks) {
                            {"axis", std::string(1, "xyz"[ranks.axis])},
                            {"particles_at_end", per_rank},
                            {"imbalance", ranks.imbalance},
-                           {"note",
-                            "phase_seconds and listed_pairs_at_end are rank 0's; the walls' "
-                            "loads, which a case with walls gets by default, are not written "
-                            "by a split run yet"}});
+                           {"note", "phase_seconds and listed_pairs_at_end are rank 0's"}});
 }
 
 // A chute case, on one process or split over the ranks of `comm` (every rank runs it, and rank
@@ -160,9 +144,7 @@ CaseResult run_chute_case(const config::Case& c, const RunOptions& options, int 
     std::vector<engine::Observer*> view;
     for (auto& o : owned) view.push_back(o.get());
     chute::ChuteResult r = chute::run_chute(
-        c.chute_input(),
-        {view, options.progress && root, &checkpoint, state, comm, by_default_output(c)});
-    for (const engine::Observer* o : r.dropped) std::erase(view, o);
+        c.chute_input(), {view, options.progress && root, &checkpoint, state, comm});
     add_writer_summaries(measured, view);
     return r;
   };
@@ -217,17 +199,14 @@ void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim, BeadFlow&
   engine::save_observers(a, {view.begin(), view.end()});
 }
 
-// Restores into `sim`, `flow` and the writers of `view`, dropping from `view` those a split
-// run's checkpoint has no state for (by_default_output).
 engine::RunResult restore_plain(std::string_view state, engine::Simulation& sim, BeadFlow& flow,
-                                std::vector<engine::Observer*>& view,
-                                const std::function<bool(const std::string&)>& optional) {
+                                std::span<engine::Observer* const> view) {
   core::ArchiveReader a(state);
   a.expect_section("plain-run");
   const auto before = a.get<engine::RunResult>();
   sim.restore(a);
   flow.restore(a);
-  for (engine::Observer* o : engine::restore_observers(a, view, optional)) std::erase(view, o);
+  engine::restore_observers(a, view);
   if (!a.at_end()) throw core::ArchiveError("trailing data after the run's state");
   return before;
 }
@@ -284,11 +263,7 @@ CaseResult run_plain_case(const config::Case& c, const RunOptions& options, int 
       p->observers.push_back(p->progress.get());
     }
     if (ck) {
-      p->before = restore_plain(ck->state, p->sim, p->flow, p->view, by_default_output(c));
-      std::erase_if(p->observers, [&](engine::Observer* o) {
-        return o != p->progress.get() &&
-               std::find(p->view.begin(), p->view.end(), o) == p->view.end();
-      });
+      p->before = restore_plain(ck->state, p->sim, p->flow, p->view);
       p->from = ck->file.string();
     } else {
       p->flow.start(p->sim);

@@ -12,7 +12,7 @@ fill fraction reached. Exactly, as on one process: the fill's count and mass whe
 one attempt (every rank places the same fill), the particle balance (inserted = collected +
 in the chute + escaped), every bead collected at most once, the summary's ranks table and the segregation series
 written; and the run on 2 ranks repeats bit for bit (its exit records, bins, monitor and
-segregation series).
+segregation series), also with 2 threads in each rank.
 
 Then resumed on another rank count, each within the same scatter: a checkpoint of the run on 2
 ranks, taken while it settles, resumed on 3 ranks and on one process, and a checkpoint of one
@@ -165,6 +165,18 @@ def main():
                 assert a.read() == b.read(), f"2 ranks twice: {file} differs"
         report.append("2 ranks twice: exit.csv, bins.csv, monitor_1.csv and segregation.csv the "
                       "same, bit for bit")
+        # Threads within the ranks (hybrid): 2 ranks of 2 threads give the same files, as
+        # threads do on one process (Determinism.OneAndTwoThreadsAgreeBitForBit).
+        out = os.path.join(work, f"{name}-ranks-2-threads-2")
+        hybrid = [mpirun, *extra, "--oversubscribe", "-np", "2", "-x", "OMP_NUM_THREADS=2",
+                  talus, "run", seeded, "--out", out, "--quiet", "--threads", "2"]
+        r = subprocess.run(hybrid, capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, (hybrid, r.returncode, r.stdout, r.stderr)
+        for file in ("exit.csv", "bins.csv", "segregation.csv"):
+            with open(os.path.join(work, f"{name}-ranks-2", file), "rb") as a, \
+                    open(os.path.join(out, file), "rb") as b:
+                assert a.read() == b.read(), f"2 ranks of 2 threads: {file} differs"
+        report.append("2 ranks of 2 threads: exit.csv, bins.csv and segregation.csv as with 1")
         # Resumed on another rank count: a checkpoint at 0.15 s (while settling) of a run on 2
         # ranks, resumed on 3 ranks and on one process; one of one process, resumed on 2 ranks.
         early = ["--set", "simulation.end_time=0.15"]

@@ -126,24 +126,15 @@ void ExitRemoval::choose_watched(const engine::Simulation& sim) {
 ExitRemoval::Gathered ExitRemoval::gathered(const engine::Simulation& sim) const {
   if (!sim.domain()) return {records_, escapes_, recorded_ids_};
   core::Bytes mine;
-  core::append_bytes(mine, static_cast<std::uint64_t>(records_.size()));
-  core::append_bytes(mine, records_.data(), records_.size());
-  core::append_bytes(mine, static_cast<std::uint64_t>(escapes_.size()));
-  core::append_bytes(mine, escapes_.data(), escapes_.size());
-  core::append_bytes(mine, static_cast<std::uint64_t>(recorded_ids_.size()));
-  core::append_bytes(mine, recorded_ids_.data(), recorded_ids_.size());
+  core::append_vector(mine, records_);
+  core::append_vector(mine, escapes_);
+  core::append_vector(mine, recorded_ids_);
   Gathered all;
-  const auto take = [](core::ByteReader& in, auto& into) {
-    const auto n = in.get<std::uint64_t>();
-    const std::size_t at = into.size();
-    into.resize(at + n);
-    in.get(into.data() + at, n);
-  };
   for (const core::Bytes& b : sim.domain()->comm().all_gather(mine)) {
     core::ByteReader in(b);
-    take(in, all.records);
-    take(in, all.escapes);
-    take(in, all.recorded_ids);
+    in.append_to(all.records);
+    in.append_to(all.escapes);
+    in.append_to(all.recorded_ids);
   }
   // In time order, as one process records them; of a bead recorded twice (by a rank it left
   // before it cleared the lip, and by the next), the first.

@@ -5,6 +5,7 @@
 // TALUS_WITH_MPI), and a run without it is one process and has no communicator.
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <span>
@@ -61,6 +62,13 @@ void append_bytes(Bytes& out, const T& value) {
   append_bytes(out, &value, 1);
 }
 
+// A vector with its length in front, for ByteReader::append_to.
+template <class T>
+void append_vector(Bytes& out, const std::vector<T>& values) {
+  append_bytes(out, static_cast<std::uint64_t>(values.size()));
+  append_bytes(out, values.data(), values.size());
+}
+
 // Reads values off the front of a message.
 class ByteReader {
  public:
@@ -76,6 +84,14 @@ class ByteReader {
     static_assert(std::is_trivially_copyable_v<T>);
     if (count > 0) std::memcpy(values, bytes_.data() + at_, count * sizeof(T));
     at_ += count * sizeof(T);
+  }
+  // A vector that append_vector wrote, appended to `into`.
+  template <class T>
+  void append_to(std::vector<T>& into) {
+    const auto n = get<std::uint64_t>();
+    const std::size_t at = into.size();
+    into.resize(at + n);
+    get(into.data() + at, n);
   }
   bool at_end() const { return at_ >= bytes_.size(); }
 

@@ -19,18 +19,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // equal shares.
 constexpr std::size_t kBinsPerRank = 1024;
 
-void put_springs(core::Bytes& out, const std::vector<contact::SavedSpring>& springs) {
-  core::append_bytes(out, static_cast<std::uint64_t>(springs.size()));
-  core::append_bytes(out, springs.data(), springs.size());
-}
-
-void get_springs(core::ByteReader& in, std::vector<contact::SavedSpring>& into) {
-  const auto n = in.get<std::uint64_t>();
-  const std::size_t at = into.size();
-  into.resize(at + n);
-  in.get(into.data() + at, n);
-}
-
 // The springs that arrived replace this rank's copies of them (the one sent is its owner's,
 // which has had the whole contact); of two that arrived for one pair, the first is kept.
 void merge_springs(std::vector<contact::SavedSpring>& mine,
@@ -198,8 +186,8 @@ void Domain::migrate(state::ParticleStore& p, std::vector<contact::SavedSpring>&
   for (std::size_t r = 0; r < n; ++r) {
     core::append_bytes(out[r], static_cast<std::uint64_t>(leaving[r].size()));
     for (std::uint32_t i : leaving[r]) p.pack(i, out[r]);
-    put_springs(out[r], pair_out[r]);
-    put_springs(out[r], wall_out[r]);
+    core::append_vector(out[r], pair_out[r]);
+    core::append_vector(out[r], wall_out[r]);
   }
   p.remove_flagged(left);
   const std::vector<core::Bytes> in = comm_.all_to_all(out);
@@ -208,8 +196,8 @@ void Domain::migrate(state::ParticleStore& p, std::vector<contact::SavedSpring>&
     core::ByteReader r(message);
     const auto count = r.get<std::uint64_t>();
     for (std::uint64_t k = 0; k < count; ++k) p.append_packed(r);
-    get_springs(r, pair_in);
-    get_springs(r, wall_in);
+    r.append_to(pair_in);
+    r.append_to(wall_in);
   }
   merge_springs(pairs, pair_in);
   merge_springs(walls, wall_in);

@@ -281,10 +281,8 @@ void Simulation::save_split(core::ArchiveWriter& out) const {
   core::append_bytes(mine, particles_.next_id());
   core::append_bytes(mine, static_cast<std::uint64_t>(owned_));
   for (std::size_t i = 0; i < owned_; ++i) particles_.pack(i, mine);
-  for (const auto* springs : {&pairs, &walls}) {
-    core::append_bytes(mine, static_cast<std::uint64_t>(springs->size()));
-    core::append_bytes(mine, springs->data(), springs->size());
-  }
+  core::append_vector(mine, pairs);
+  core::append_vector(mine, walls);
   double figures[2] = {static_cast<double>(own_contact_count()), 0.0};
   sum_over_ranks({figures, 1});
   figures[1] = max_overlap_ratio_;
@@ -299,12 +297,8 @@ void Simulation::save_split(core::ArchiveWriter& out) const {
     all.reserve_ids(in.get<std::uint32_t>());
     const auto n = in.get<std::uint64_t>();
     for (std::uint64_t k = 0; k < n; ++k) all.append_packed(in);
-    for (auto* springs : {&pairs, &walls}) {
-      const auto m = in.get<std::uint64_t>();
-      const std::size_t at = springs->size();
-      springs->resize(at + m);
-      in.get(springs->data() + at, m);
-    }
+    in.append_to(pairs);
+    in.append_to(walls);
   }
   sort_by_id(all);
   const auto by_key = [](const contact::SavedSpring& a, const contact::SavedSpring& b) {

@@ -24,8 +24,10 @@ same beads, which its slab keeps, as many as one process places.
 And the coarse-grained fields of a periodic incline ([[fields]]) on 2 ranks against one
 process: the same mass per unit area, and the bulk's packing within 5 %.
 
-And a stream poured into an outlet on 2 ranks, and on 2 resumed on 3: the same beads in, as
-many out (within 2) and the discharge rate within 1 % of one process's.
+And a stream poured into an outlet through two sensors on 2 and 3 ranks, and on 2 resumed on 3: the
+same beads in, as many out (within 2), the discharge rate within 1 % of one process's, and the
+same net count through each sensor, with sensors.csv's rows, and the same VTK snapshots and
+trajectory (the same beads, at the same places to 1e-9 m), as on one process.
 
 Usage: check_split_runs.py TALUS CASE INFLOW_CASE WORKDIR"""
 
@@ -36,6 +38,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 SEEDS = [1, 2, 3, 4, 5]
 # How many seed-to-seed standard deviations a split run may lie from the mean of the seeds.
@@ -117,6 +120,97 @@ def check_exact(s, ref, label):
     elif s["fill"]["attempts"] == ref["fill"]["attempts"] == 1:
         assert s["fill"]["count"] == ref["fill"]["count"], (label, s["fill"], ref["fill"])
         assert abs(s["fill"]["mass"] - ref["fill"]["mass"]) <= 1e-12 * ref["fill"]["mass"], label
+
+
+def csv_numbers(path):
+    """A CSV file's rows after its header, as numbers."""
+    with open(path) as f:
+        return [[float(v) for v in line.split(",")] for line in f.read().splitlines()[1:]]
+
+
+def vtk_frames(folder):
+    """(time, ids, positions flattened) of each snapshot that particles.pvd lists (ascii)."""
+    frames = []
+    for d in ET.parse(os.path.join(folder, "particles.pvd")).getroot().iter("DataSet"):
+        arrays = {a.get("Name"): a.text.split() for a in
+                  ET.parse(os.path.join(folder, d.get("file"))).getroot().iter("DataArray")}
+        frames.append((float(d.get("timestep")), [int(v) for v in arrays["id"]],
+                       [float(v) for v in arrays["position"]]))
+    return frames
+
+
+def check_pour(talus, on, work, report):
+    # A stream poured into an outlet ([[insert]] at a rate, [[outlets]], [[sensors]]): every
+    # rank inserts the same beads, takes out its own and counts its own through the sensors, and
+    # the records and tallies are gathered. Thrown sideways at 0.3 m/s, across the cuts (the
+    # case splits along y from empty) and through a second sensor, normal to y, that every bead crosses
+    # once: a bead that moves to another rank must keep its last look (without the hand-over
+    # at the rebuilds, 3 ranks counted 612 of its 613 small beads). On 2 ranks and
+    # on 3, and on 2 resumed on 3 (which splits along z, across the first sensor), as on one
+    # process.
+    pour = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data",
+                             "pour.toml")).read()
+    pour = pour.replace("velocity = [0.0, 0.0, -0.5]", "velocity = [0.0, 0.3, -0.5]")
+    at = pour.index("[[outlets]]")
+    pour = (pour[:at] + '[[sensors]]\nname = "across"\npoint = [0.0, 0.02, 0.0]\n'
+            'normal = [0.0, 1.0, 0.0]\ninterval = 0.01\n\n' + pour[at:])
+    pour += '\n[output.vtk]\nevery = 5000\nformat = "ascii"\n\n' \
+            '[output.trajectory]\nparticles = "all"\nevery = 2500\n'
+    pour_case = os.path.join(work, "pour.toml")
+    with open(pour_case, "w") as f:
+        f.write(pour)
+    one = run([talus, "run", pour_case], os.path.join(work, "pour-one"))
+    two = run(on(2) + [pour_case], os.path.join(work, "pour-2"))
+    on_three = run(on(3) + [pour_case], os.path.join(work, "pour-3"))
+    resumed = os.path.join(work, "pour-2-to-3")
+    run(on(2) + [pour_case, "--set", "simulation.end_time=0.15"], resumed)
+    r = subprocess.run(on(3) + [pour_case, "--resume", resumed, "--set", "simulation.end_time=0.3",
+                                "--quiet", "--threads", "1"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, (r.returncode, r.stdout, r.stderr)
+    with open(os.path.join(resumed, "summary.json")) as f:
+        three = json.load(f)
+    one_rows = csv_numbers(os.path.join(work, "pour-one", "sensors.csv"))
+    one_frames = vtk_frames(os.path.join(work, "pour-one"))
+    one_path = csv_numbers(os.path.join(work, "pour-one", "trajectory.csv"))
+    for label, s, folder in (("pour on 2 ranks", two, os.path.join(work, "pour-2")),
+                             ("pour on 3 ranks", on_three, os.path.join(work, "pour-3")),
+                             ("pour on 2 ranks, resumed on 3", three, resumed)):
+        c, ref = s["particle_count"], one["particle_count"]
+        assert c["inserted"] == ref["inserted"], (label, c, ref)
+        assert c["initial"] + c["inserted"] == c["final"] + c["taken_out"], (label, c)
+        assert abs(c["taken_out"] - ref["taken_out"]) <= 2, (label, c, ref)
+        rate, ref_rate = s["outlets"][0]["steady_rate"], one["outlets"][0]["steady_rate"]
+        assert abs(rate - ref_rate) <= 0.01 * ref_rate, (label, rate, ref_rate)
+        # From empty it splits along y; resumed, along the fallen beads' z.
+        assert s["ranks"]["axis"] == ("z" if s is three else "y"), (label, s["ranks"])
+        # Few contacts, so the paths agree to rounding: every bead counted as on one process.
+        for got, want in zip(s["sensors"], one["sensors"]):
+            assert got["name"] == want["name"] and got["net_count"] == want["net_count"], \
+                (label, got, want)
+            for k, m in want["net_mass"].items():
+                assert abs(got["net_mass"][k] - m) <= 1e-12 + 1e-9 * abs(m), (label, got, want)
+        assert sum(one["sensors"][1]["net_count"].values()) == c["inserted"], one["sensors"]
+        got_rows = csv_numbers(os.path.join(folder, "sensors.csv"))
+        assert [r[0] for r in got_rows] == [r[0] for r in one_rows], label
+        for got, want in zip(got_rows, one_rows):
+            assert all(abs(a - b) <= 1e-12 + 1e-8 * abs(b) for a, b in zip(got, want)), \
+                (label, got, want)
+        # The VTK snapshots and the trajectory, gathered at rank 0: the same frames, beads (in
+        # id order) and, to rounding, places.
+        frames = vtk_frames(folder)
+        assert [f[0] for f in frames] == [f[0] for f in one_frames], label
+        for (t, ids, x), (_, want_ids, want_x) in zip(frames, one_frames):
+            assert ids == want_ids, (label, t, len(ids), len(want_ids))
+            assert max((abs(a - b) for a, b in zip(x, want_x)), default=0.0) <= 1e-9, (label, t)
+        path = csv_numbers(os.path.join(folder, "trajectory.csv"))
+        assert [r[:2] for r in path] == [r[:2] for r in one_path], label
+        assert max(abs(a - b) for r, q in zip(path, one_path) for a, b in zip(r[2:5], q[2:5])) \
+            <= 1e-9, label
+        report.append(f"{label}: {c['inserted']} in, {c['taken_out']} out (one process "
+                      f"{ref['taken_out']}), {rate:.6g} kg/s (one process {ref_rate:.6g}); "
+                      f"through the sensors {[s_['net_count'] for s_ in s['sensors']]}; "
+                      f"{len(frames)} VTK frames, {len(path)} trajectory rows")
 
 
 def main():
@@ -216,34 +310,7 @@ def main():
                       f"{profiles[-1][1]:.4f}")
     assert abs(profiles[1][0] - profiles[0][0]) <= 1e-5 * profiles[0][0], profiles
     assert abs(profiles[1][1] - profiles[0][1]) <= 0.05 * profiles[0][1], profiles
-    # A stream poured into an outlet ([[insert]] at a rate, [[outlets]]; its sensors, which do
-    # not split, left out): every rank inserts the same beads and takes out its own, and the
-    # records are gathered. On 2 ranks, and on 2 then resumed on 3, as on one process.
-    pour = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data",
-                             "pour.toml")).read()
-    start, end = pour.index("[[sensors]]"), pour.index("[[outlets]]")
-    pour_case = os.path.join(work, "pour.toml")
-    with open(pour_case, "w") as f:
-        f.write(pour[:start] + pour[end:])
-    one = run([talus, "run", pour_case], os.path.join(work, "pour-one"))
-    two = run(on(2) + [pour_case], os.path.join(work, "pour-2"))
-    resumed = os.path.join(work, "pour-2-to-3")
-    run(on(2) + [pour_case, "--set", "simulation.end_time=0.15"], resumed)
-    r = subprocess.run(on(3) + [pour_case, "--resume", resumed, "--set", "simulation.end_time=0.3",
-                                "--quiet", "--threads", "1"],
-                       capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, (r.returncode, r.stdout, r.stderr)
-    with open(os.path.join(resumed, "summary.json")) as f:
-        three = json.load(f)
-    for label, s in (("pour on 2 ranks", two), ("pour on 2 ranks, resumed on 3", three)):
-        c, ref = s["particle_count"], one["particle_count"]
-        assert c["inserted"] == ref["inserted"], (label, c, ref)
-        assert c["initial"] + c["inserted"] == c["final"] + c["taken_out"], (label, c)
-        assert abs(c["taken_out"] - ref["taken_out"]) <= 2, (label, c, ref)
-        rate, ref_rate = s["outlets"][0]["steady_rate"], one["outlets"][0]["steady_rate"]
-        assert abs(rate - ref_rate) <= 0.01 * ref_rate, (label, rate, ref_rate)
-        report.append(f"{label}: {c['inserted']} in, {c['taken_out']} out (one process "
-                      f"{ref['taken_out']}), {rate:.6g} kg/s (one process {ref_rate:.6g})")
+    check_pour(talus, on, work, report)
     print("\n".join(report))
 
 

@@ -646,6 +646,7 @@ std::uint64_t ChuteRun::save(core::ArchiveWriter& a, const engine::RunResult& so
     exit_->save(a);
   a.put<std::uint64_t>(feeds_.size());
   for (const auto& f : feeds_) f->save(a);
+  for (engine::Observer* o : writers_) o->gather(*sim_);
   std::vector<const engine::Observer*> observers(writers_.begin(), writers_.end());
   for (const auto& m : out_.monitors) observers.push_back(&m);
   for (const auto& m : regime_) observers.push_back(&m);

@@ -108,15 +108,14 @@ Factory read_walls(io::TableReader& t, const Case& c) {
 struct Entry {
   std::string_view name;
   Factory (*read)(io::TableReader&, const Case&);
-  bool splits = false;  // Output::splits
 };
 
 // The outputs, by the name of their table.
 constexpr Entry kOutputs[] = {
     {"trajectory", read_trajectory},
     {"vtk", read_vtk},
-    {"segregation", read_segregation, true},
-    {"walls", read_walls, true},
+    {"segregation", read_segregation},
+    {"walls", read_walls},
 };
 
 }  // namespace
@@ -131,12 +130,12 @@ void add_default_outputs(Case& c) {
   toml::table empty;
   if (!asked("segregation") && moving >= 2) {
     io::TableReader defaults(empty, "output.segregation", c.file);
-    c.outputs.push_back({"segregation", read_segregation(defaults, c), true, true});
+    c.outputs.push_back({"segregation", read_segregation(defaults, c)});
   }
   // The walls' loads for a case of walls of its own (a chute's are the chute's).
   if (!asked("walls") && !c.walls.empty() && !c.chute) {
     io::TableReader defaults(empty, "output.walls", c.file);
-    c.outputs.push_back({"walls", read_walls(defaults, c), true, true});
+    c.outputs.push_back({"walls", read_walls(defaults, c)});
   }
 }
 
@@ -232,18 +231,19 @@ void read_fields(io::TableReader& root, Case& c) {
     spec.s_period = c.chute->chute.periodic ? c.chute->chute.length : 0.0;
     spec.base = c.chute->chute.base;
     f.finish();
-    c.outputs.push_back({"fields-" + spec.name,
-                         [spec](const OutputPlace& at) {
-                           return std::make_unique<output::FieldsWriter>(at.dir, spec);
-                         },
-                         false, true});
+    c.outputs.push_back({
+        "fields-" + spec.name,
+        [spec](const OutputPlace& at) {
+          return std::make_unique<output::FieldsWriter>(at.dir, spec);
+        },
+    });
   }
 }
 
 void read_outputs(io::TableReader& output, Case& c) {
   for (const Entry& e : kOutputs) {
     if (auto t = output.table(e.name)) {
-      c.outputs.push_back({std::string(e.name), e.read(*t, c), false, e.splits});
+      c.outputs.push_back({std::string(e.name), e.read(*t, c)});
       t->finish();
     }
   }

@@ -30,6 +30,9 @@ class Observer {
   // is saved beside it (save_observers).
   virtual void save(core::ArchiveWriter& out) const { (void)out; }
   virtual void restore(core::ArchiveReader& in) { (void)in; }
+  // Before a checkpoint saves it: a split run's observer whose tallies are spread over the
+  // ranks collects them (every rank calls it at the same step).
+  virtual void gather(const Simulation& sim) { (void)sim; }
 
   Trigger& trigger() { return trigger_; }
   const Trigger& trigger() const { return trigger_; }

@@ -17,15 +17,8 @@ namespace talus::engine {
 
 namespace {
 
-// Particles gathered from the ranks of a split run, in id order: the order one process keeps
-// them in until it removes or re-orders any, and the same whatever the rank count.
-void sort_by_id(state::ParticleStore& p) {
-  std::vector<std::uint32_t> order(p.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
-  p.permute(order);
-}
+// Particles gathered from the ranks of a split run, in id order (state::slots_by_id).
+void sort_by_id(state::ParticleStore& p) { p.permute(state::slots_by_id(p)); }
 
 }  // namespace
 
@@ -572,10 +565,11 @@ SplitReport Simulation::split_report() const {
   return r;
 }
 
-state::ParticleStore Simulation::gathered(const core::Bytes& mine) const {
+state::ParticleStore Simulation::gathered(const core::Bytes& mine, bool at_root) const {
   state::ParticleStore all;
-  const std::vector<core::Bytes> by_rank =
-      domain_ ? domain_->comm().all_gather(mine) : std::vector<core::Bytes>{mine};
+  const std::vector<core::Bytes> by_rank = !domain_  ? std::vector<core::Bytes>{mine}
+                                           : at_root ? domain_->comm().gather(mine, 0)
+                                                     : domain_->comm().all_gather(mine);
   for (const core::Bytes& b : by_rank) {
     core::ByteReader in(b);
     while (!in.at_end()) all.append_packed(in);

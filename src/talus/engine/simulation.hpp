@@ -138,11 +138,12 @@ class Simulation {
   // call it at the same step.
   template <class Keep>
   state::ParticleStore gather_particles(Keep&& keep) const {
-    core::Bytes mine;
-    for (std::size_t i = 0; i < owned_count(); ++i) {
-      if (keep(particles_, i)) particles_.pack(i, mine);
-    }
-    return gathered(mine);
+    return gathered(packed(keep), false);
+  }
+  // The same at rank 0 only (the others get none): what rank 0 writes to a file.
+  template <class Keep>
+  state::ParticleStore gather_particles_at_root(Keep&& keep) const {
+    return gathered(packed(keep), true);
   }
   // The contacts of the last step that are this rank's to count: those of its own particles,
   // a pair with a ghost when the own particle's id is the lower (the ghost's owner counts the
@@ -226,8 +227,18 @@ class Simulation {
 
  private:
   void save_split(core::ArchiveWriter& out) const;
-  // The particles packed in `mine` on every rank, gathered (gather_particles).
-  state::ParticleStore gathered(const core::Bytes& mine) const;
+  // This rank's own particles for which keep(particles(), slot) holds, packed.
+  template <class Keep>
+  core::Bytes packed(Keep& keep) const {
+    core::Bytes mine;
+    for (std::size_t i = 0; i < owned_count(); ++i) {
+      if (keep(particles_, i)) particles_.pack(i, mine);
+    }
+    return mine;
+  }
+  // The particles packed in `mine` on every rank, gathered on every rank or at rank 0 only
+  // (gather_particles, gather_particles_at_root).
+  state::ParticleStore gathered(const core::Bytes& mine, bool at_root) const;
   void build_pair_list();
   void find_wall_candidates();
   void reorder_particles();

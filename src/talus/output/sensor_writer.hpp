@@ -5,6 +5,11 @@
 // sensor's disc; a jump of more than half a periodic box (a bead wrapped round it) is none.
 // sensors.csv gives the cumulative net mass every `interval` seconds; the totals go into
 // summary.json.
+//
+// In a split run each rank looks at its own beads and counts their crossings. A bead that came
+// to the rank at a rebuild gets its last look from the rank that had it (hand_over), so that
+// a crossing in the step it moved is counted. The tallies are added over the ranks for each
+// row, at a checkpoint (gather) and at the end.
 
 #include <cstdint>
 #include <filesystem>
@@ -34,30 +39,55 @@ class SensorWriter : public engine::Observer {
   std::string name() const override { return "sensors"; }
   void observe(const engine::Simulation& sim) override;
   void finish(const engine::Simulation& sim) override;
+  void gather(const engine::Simulation& sim) override;
   void save(core::ArchiveWriter& out) const override;
   void restore(core::ArchiveReader& in) override;
 
   const std::vector<SensorSpec>& sensors() const { return sensors_; }
   const std::vector<std::string>& labels() const { return labels_; }
-  // Net mass through each sensor per species so far (sensor-major), kg, and beads.
-  const std::vector<double>& mass() const { return mass_; }
-  const std::vector<std::int64_t>& count() const { return count_; }
-  // Simulated times of the first and last crossing of each sensor (NaN: none yet).
-  const std::vector<double>& first() const { return first_; }
-  const std::vector<double>& last() const { return last_; }
+  // The net mass through each sensor per species so far (sensor-major), kg, and beads; in a
+  // split run, over every rank at the last gather or finish.
+  std::vector<double> mass() const { return totals().mass; }
+  std::vector<std::int64_t> count() const { return totals().count; }
+  // Simulated times of the first and last crossing of each sensor (NaN: none).
+  std::vector<double> first() const { return totals().first; }
+  std::vector<double> last() const { return totals().last; }
 
  private:
-  void add_row(double time);
+  struct Tally {
+    std::vector<double> mass;
+    std::vector<std::int64_t> count;
+    std::vector<double> first, last;
+  };
+  Tally none() const;  // no crossing yet
+  // Leaves a restored run's tallies to rank 0 (whole_run_).
+  void take_share(const engine::Simulation& sim);
+  // The whole run's tallies, over every rank (every rank at the same step).
+  Tally summed(const engine::Simulation& sim);
+  // One process's tallies, or a split run's at the last gather or finish.
+  const Tally& totals() const;
+  // Looks before for this rank's beads that came from another at the last rebuild.
+  void hand_over(const engine::Simulation& sim, std::uint64_t look_before);
   std::filesystem::path dir_;
   double interval_;
   double next_row_ = 0.0;
   std::vector<SensorSpec> sensors_;
   std::vector<std::string> labels_;
-  std::vector<double> mass_;
-  std::vector<std::int64_t> count_;
-  std::vector<double> first_, last_;
-  // Each bead's centre at the last look, by id (NaN: not seen yet).
+  // This rank's tallies (the whole run's when restored: whole_run_), and a split run's over
+  // every rank at the last gather or finish.
+  Tally mine_, total_;
+  bool whole_run_ = false;
+  // Each bead's centre at the last look at it, by id (NaN: not seen yet), and that look's
+  // number (looks_ counts them).
   std::vector<core::Vec3> seen_;
+  std::vector<std::uint64_t> seen_at_;
+  std::uint64_t looks_ = 0;
+  // A split run's: this rank's beads at the last look, and the lists' builds then.
+  std::vector<std::uint32_t> mine_before_;
+  std::size_t builds_before_ = static_cast<std::size_t>(-1);
+  // Every bead's centre at the last look, from its owner, for a checkpoint (gather).
+  std::vector<core::Vec3> seen_all_;
+  bool split_ = false;
   std::vector<SensorRow> rows_;
 };
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <type_traits>
 #include <vector>
@@ -129,13 +130,21 @@ void wall_triangles(const geometry::Wall& w, double t, const Vec3& lo, const Vec
 }  // namespace
 
 std::string walls_vtp(const engine::Simulation& sim, VtkFormat format) {
+  // The particles' span (every rank's own, in a split run), for the planes' squares.
   const state::ParticleStore& p = sim.particles();
-  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  double span[6] = {kNone, kNone, kNone, kNone, kNone, kNone};  // -lo, then hi
+  for (std::size_t i = 0; i < sim.owned_count(); ++i) {
     for (int a = 0; a < 3; ++a) {
-      lo[a] = i == 0 ? p.x[i][a] : std::min(lo[a], p.x[i][a]);
-      hi[a] = i == 0 ? p.x[i][a] : std::max(hi[a], p.x[i][a]);
+      span[a] = std::max(span[a], -p.x[i][a]);
+      span[3 + a] = std::max(span[3 + a], p.x[i][a]);
     }
+  }
+  sim.max_over_ranks(span);
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+  if (span[0] != kNone) {
+    lo = {-span[0], -span[1], -span[2]};
+    hi = {span[3], span[4], span[5]};
   }
   std::vector<geometry::Facet> tri;
   std::vector<std::int32_t> wall;
@@ -169,9 +178,14 @@ std::string walls_vtp(const engine::Simulation& sim, VtkFormat format) {
   return out;
 }
 
-std::string particles_vtp(const engine::Simulation& sim, VtkFormat format) {
-  const state::ParticleStore& p = sim.particles();
-  const std::size_t n = p.size();
+namespace {
+
+// The .vtp file of the particles of `p` in the order of their slots in `o`, with velocity(slot)
+// and spin(slot) at the step.
+template <class Velocity, class Spin>
+std::string vtp_of(const state::ParticleStore& p, const std::vector<std::uint32_t>& o,
+                   Velocity&& velocity, Spin&& spin, VtkFormat format) {
+  const std::size_t n = o.size();
   std::string out;
   out.reserve(200 + n * 200);
   out +=
@@ -183,21 +197,22 @@ std::string particles_vtp(const engine::Simulation& sim, VtkFormat format) {
       "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
       n, n);
   out += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  data_array<double>(out, format, "radius", 1, n, [&](std::size_t i, int) { return p.radius[i]; });
+  data_array<double>(out, format, "radius", 1, n,
+                     [&](std::size_t i, int) { return p.radius[o[i]]; });
   data_array<double>(out, format, "velocity", 3, n,
-                     [&](std::size_t i, int c) { return sim.velocity(i)[c]; });
+                     [&](std::size_t i, int c) { return velocity(o[i])[c]; });
   data_array<double>(out, format, "angular_velocity", 3, n,
-                     [&](std::size_t i, int c) { return sim.angular_velocity(i)[c]; });
+                     [&](std::size_t i, int c) { return spin(o[i])[c]; });
   data_array<std::int32_t>(out, format, "species", 1, n,
-                           [&](std::size_t i, int) { return p.species[i]; });
-  data_array<std::int64_t>(out, format, "id", 1, n, [&](std::size_t i, int) { return p.id[i]; });
+                           [&](std::size_t i, int) { return p.species[o[i]]; });
+  data_array<std::int64_t>(out, format, "id", 1, n, [&](std::size_t i, int) { return p.id[o[i]]; });
   // Glued beads (a rough base) apart from the moving ones, to hide or colour them.
   data_array<std::uint8_t>(out, format, "fixed", 1, n, [&](std::size_t i, int) {
-    return static_cast<std::uint8_t>(p.is_fixed(i));
+    return static_cast<std::uint8_t>(p.is_fixed(o[i]));
   });
   out += "      </PointData>\n      <Points>\n";
   data_array<double>(out, format, "position", 3, n,
-                     [&](std::size_t i, int c) { return p.x[i][c]; });
+                     [&](std::size_t i, int c) { return p.x[o[i]][c]; });
   out += "      </Points>\n      <Verts>\n";
   data_array<std::int64_t>(out, format, "connectivity", 1, n,
                            [](std::size_t i, int) { return static_cast<std::int64_t>(i); });
@@ -207,12 +222,29 @@ std::string particles_vtp(const engine::Simulation& sim, VtkFormat format) {
   return out;
 }
 
+}  // namespace
+
+std::string particles_vtp(const engine::Simulation& sim, VtkFormat format) {
+  // In the order of the ids, the same whatever re-orders the slots or splits the run.
+  if (!sim.domain()) {
+    return vtp_of(
+        sim.particles(), state::slots_by_id(sim.particles()),
+        [&](std::size_t i) { return sim.velocity(i); },
+        [&](std::size_t i) { return sim.angular_velocity(i); }, format);
+  }
+  // Gathered at rank 0, as LAMMPS' dumps are: one file whatever the rank count.
+  const state::ParticleStore all =
+      sim.gather_particles_at_root([](const state::ParticleStore&, std::size_t) { return true; });
+  if (sim.domain()->rank() != 0) return {};
+  return vtp_of(
+      all, state::slots_by_id(all), [&](std::size_t i) { return all.v[i]; },
+      [&](std::size_t i) { return all.w[i]; }, format);
+}
+
 VtkWriter::VtkWriter(std::filesystem::path dir, std::int64_t every, VtkFormat format)
     : Observer(engine::Trigger::every_steps(static_cast<std::uint64_t>(every))),
       dir_(std::move(dir)),
-      format_(format) {
-  std::filesystem::create_directories(dir_ / "vtk");
-}
+      format_(format) {}
 
 void VtkWriter::observe(const engine::Simulation& sim) {
   // Step 0 again: a new simulation (a chute refilled) starts the series afresh.
@@ -224,8 +256,16 @@ void VtkWriter::observe(const engine::Simulation& sim) {
 }
 
 void VtkWriter::write_snapshot(const engine::Simulation& sim) {
+  // Every rank makes the files (a split run's gather), rank 0 writes them.
+  const bool writes = !sim.domain() || sim.domain()->rank() == 0;
   const std::string name = fmt::format("vtk/particles_{:09d}.vtp", sim.step_count());
-  io::write_file_atomically(dir_ / name, particles_vtp(sim, format_));
+  const std::string particles = particles_vtp(sim, format_);
+  if (writes) {
+    // Made by the writing process at its first snapshot: a split run's other ranks build
+    // their writers while rank 0 checks the folder for an earlier run's files.
+    std::filesystem::create_directories(dir_ / "vtk");
+    io::write_file_atomically(dir_ / name, particles);
+  }
   snapshots_.emplace_back(sim.time(), name);
   // The walls: at every snapshot while one moves; else once, and again when one is removed.
   std::vector<char> active;
@@ -239,7 +279,8 @@ void VtkWriter::write_snapshot(const engine::Simulation& sim) {
   }
   if (!drawn || (!moving && !wall_snapshots_.empty() && active == walls_drawn_)) return;
   const std::string walls = fmt::format("vtk/walls_{:09d}.vtp", sim.step_count());
-  io::write_file_atomically(dir_ / walls, walls_vtp(sim, format_));
+  const std::string drawn_walls = walls_vtp(sim, format_);
+  if (writes) io::write_file_atomically(dir_ / walls, drawn_walls);
   wall_snapshots_.emplace_back(sim.time(), walls);
   walls_drawn_ = active;
 }
@@ -247,7 +288,7 @@ void VtkWriter::write_snapshot(const engine::Simulation& sim) {
 void VtkWriter::finish(const engine::Simulation& sim) {
   // The final state is always in the series.
   if (snapshots_.empty() || snapshots_.back().first != sim.time()) write_snapshot(sim);
-  write_index();
+  if (!sim.domain() || sim.domain()->rank() == 0) write_index();
 }
 
 void VtkWriter::save(core::ArchiveWriter& out) const {

@@ -1,5 +1,6 @@
 #pragma once
-// VTK snapshots for ParaView: one PolyData file (.vtp) per snapshot, with radius, velocity,
+// VTK snapshots for ParaView: one PolyData file (.vtp) per snapshot, its particles in id order
+// (whatever re-orders the slots or splits the run), with radius, velocity,
 // angular velocity, species, id and fixed (1 for a glued bead) as point data, and a .pvd index that
 // lists them with their times (open particles.pvd in ParaView; a Glyph filter scaled by radius
 // draws the spheres). The walls go into walls.pvd: their triangles at every snapshot while one
@@ -20,10 +21,13 @@ namespace talus::output {
 // text's size, and every bit of the doubles) or text, for reading by eye.
 enum class VtkFormat { kBinary, kAscii };
 
-// The .vtp file of one snapshot of the simulation's particles.
+// The .vtp file of one snapshot of the simulation's particles. A split run's ranks make it
+// together (every rank at the same step): rank 0 gets every rank's particles in id order, the
+// others an empty string.
 std::string particles_vtp(const engine::Simulation& sim, VtkFormat format = VtkFormat::kBinary);
 // The .vtp file of its active walls where they are now, as triangles with each one's wall
-// number (cell data "wall"): all but a chute's own surface (chute.vtp).
+// number (cell data "wall"): all but a chute's own surface (chute.vtp). Every rank of a split
+// run at the same step (the planes are drawn over the particles' span on every rank).
 std::string walls_vtp(const engine::Simulation& sim, VtkFormat format = VtkFormat::kBinary);
 
 class VtkWriter : public engine::Observer {

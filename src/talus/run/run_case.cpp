@@ -42,11 +42,7 @@ std::vector<std::unique_ptr<engine::Observer>> writers(const config::Case& c,
       return x.z - base->elevation(x.x);
     };
   }
-  for (const config::Output& o : c.outputs) {
-    // A split run writes the outputs that split (refuse_unsplit_parts refused the others it
-    // was asked for; the others it gets by default are left out).
-    if (!options.comm || options.comm->size() < 2 || o.splits) w.push_back(o.make(at));
-  }
+  for (const config::Output& o : c.outputs) w.push_back(o.make(at));
   return w;
 }
 
@@ -196,6 +192,7 @@ void save_plain(core::ArchiveWriter& a, const engine::Simulation& sim, BeadFlow&
   sim.save(a);
   flow.gather(sim);
   flow.save(a);
+  for (engine::Observer* o : view) o->gather(sim);
   engine::save_observers(a, {view.begin(), view.end()});
 }
 
@@ -219,22 +216,6 @@ std::string case_fingerprint(const config::Case& c) {
   std::ostringstream o;
   o << t;
   return io::fingerprint_of(o.str());
-}
-
-// What a run split over ranks does not do yet, refused before any rank starts.
-void refuse_unsplit_parts(const config::Case& c, int ranks) {
-  auto refuse = [&](std::string_view what) {
-    throw core::InputError(
-        "", 0,
-        fmt::format("{}: a run split over ranks does not {} yet; run it as one process (its "
-                    "threads use the cores) or with mpirun -np 1 (this run has {} ranks)",
-                    c.file, what, ranks));
-  };
-  for (const config::Output& o : c.outputs) {
-    if (!o.by_default && !o.splits)
-      refuse(o.name == "sensors" ? std::string("count beads through [[sensors]]")
-                                 : fmt::format("write [output.{}] files", o.name));
-  }
 }
 
 // A plain case: built from the case file, or restored from a checkpoint, then split over the
@@ -335,7 +316,6 @@ CaseResult run_case(const config::Case& c, const RunOptions& options) {
   // Split over the ranks of a launch (engine/domain.hpp): every rank runs the case, rank 0
   // alone keeps the output folder.
   core::Comm* comm = options.comm && options.comm->size() > 1 ? options.comm : nullptr;
-  if (comm) refuse_unsplit_parts(c, comm->size());
   const bool root = !comm || comm->rank() == 0;
   std::optional<io::FolderLock> lock;
   if (root) lock.emplace(options.out_dir);

@@ -26,20 +26,23 @@ void add_writer_summaries(toml::table& summary, std::span<engine::Observer* cons
     if (const auto* sensors = dynamic_cast<const output::SensorWriter*>(o)) {
       toml::array list;
       const std::size_t n = sensors->labels().size();
+      const auto net_mass = sensors->mass();
+      const auto net_count = sensors->count();
+      const auto first = sensors->first(), last = sensors->last();
       for (std::size_t s = 0; s < sensors->sensors().size(); ++s) {
         toml::table mass, count;
         double total = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
-          mass.insert(sensors->labels()[k], sensors->mass()[s * n + k]);
-          count.insert(sensors->labels()[k], sensors->count()[s * n + k]);
-          total += sensors->mass()[s * n + k];
+          mass.insert(sensors->labels()[k], net_mass[s * n + k]);
+          count.insert(sensors->labels()[k], net_count[s * n + k]);
+          total += net_mass[s * n + k];
         }
-        const double span = sensors->last()[s] - sensors->first()[s];
+        const double span = last[s] - first[s];
         list.push_back(toml::table{{"name", sensors->sensors()[s].name},
                                    {"net_mass", mass},
                                    {"net_count", count},
-                                   {"first_crossing", sensors->first()[s]},
-                                   {"last_crossing", sensors->last()[s]},
+                                   {"first_crossing", first[s]},
+                                   {"last_crossing", last[s]},
                                    {"mean_rate", span > 0.0 ? total / span : 0.0}});
       }
       summary.insert_or_assign("sensors", list);

@@ -1,5 +1,6 @@
 #include "talus/state/particle_store.hpp"
 
+#include <algorithm>
 #include <type_traits>
 
 #include "talus/core/constants.hpp"
@@ -142,6 +143,14 @@ void ParticleStore::restore(core::ArchiveReader& in) {
     fixed_count_ += is_fixed(i);
     if (id[i] >= next_id_) throw core::ArchiveError("a particle id beyond the next id");
   }
+}
+
+std::vector<std::uint32_t> slots_by_id(const ParticleStore& p) {
+  std::vector<std::uint32_t> order(p.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+  return order;
 }
 
 void SlotIndex::build(const ParticleStore& p) {

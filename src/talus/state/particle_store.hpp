@@ -101,6 +101,10 @@ struct ParticleStore {
   } scratch_;
 };
 
+// The slots of a store in the order of their particles' ids: the order one process keeps them
+// in until it removes or re-orders any, and the same whatever the rank count.
+std::vector<std::uint32_t> slots_by_id(const ParticleStore& p);
+
 // The slot of each id in a store: a table indexed by id while the ids are not much sparser
 // than the particles, a sorted list searched otherwise (a long run that removed most of what
 // it inserted, or an archive's ids, which are not to be trusted with an allocation).

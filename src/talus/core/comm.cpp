@@ -28,6 +28,12 @@ class MpiComm final : public Comm {
     int started = 0;
     MPI_Initialized(&started);
     if (!started) {
+      // Open MPI's shared-memory transport copies a message of more than a few kB between
+      // ranks of one machine through the kernel (CMA, a system call and page pinning each);
+      // a rank's ghost update, tens to hundreds of kB every step, goes faster through its
+      // copy-in, copy-out buffers (bench/README.md: the dense case's messages took half the
+      // time). Unless the user chose otherwise.
+      ::setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
       // Threads share a rank's work, and only the thread that started MPI calls it.
       int provided = 0;
       MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);

@@ -208,7 +208,7 @@ void Simulation::reorder_particles() {
 }
 
 void Simulation::build_pair_list() {
-  list_.build(particles_, settings_.skin, list_box_);
+  list_.build(particles_, settings_.skin, list_box_, owned_count());
   pair_buffer_.reset(list_.pair_count(), kNearSkinFraction * settings_.skin);
 }
 

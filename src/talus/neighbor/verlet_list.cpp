@@ -156,8 +156,10 @@ void require_three_cells(const CellGrid& grid, const PeriodicBox& box, double re
 
 }  // namespace
 
-void VerletList::build(const state::ParticleStore& p, double skin, const PeriodicBox& box) {
+void VerletList::build(const state::ParticleStore& p, double skin, const PeriodicBox& box,
+                       std::size_t rows) {
   const std::size_t n = p.size();
+  rows = std::min(rows, n);
   skin_ = skin;
   ++builds_;
   drift_.reset();
@@ -196,10 +198,10 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   // its own buffer, and once all are found puts its block in place after the blocks before
   // it, so the list is the same for any thread count. Each thread writes only its own block's
   // part of the list and of the positions at the build.
-  const int teams = core::team_for(n, kParallelBuildMin);
+  const int teams = core::team_for(rows, kParallelBuildMin);
   rows_.resize(static_cast<std::size_t>(teams));
   for (Rows& r : rows_) r.out.clear();  // a block OpenMP does not start adds no rows
-  core::in_blocks(n, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
+  core::in_blocks(rows, teams, [&](std::size_t t, std::size_t lo, std::size_t hi) {
     std::vector<std::uint64_t>& out = rows_[t].out;
     find_rows(search, lo, hi, rows_[t].found, out, first);
     std::copy(p.x.data() + lo, p.x.data() + hi,
@@ -227,6 +229,10 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
       at = end;
     }
   });
+  // The partners only: empty rows.
+  std::copy(p.x.data() + rows, p.x.data() + n,
+            x_at_build_.begin() + static_cast<std::ptrdiff_t>(rows));
+  std::fill(first.begin() + static_cast<std::ptrdiff_t>(rows) + 1, first.end(), first[rows]);
 }
 
 void VerletList::remove_particles(std::span<const std::uint32_t> slot_after,

@@ -77,7 +77,11 @@ inline constexpr std::size_t kParallelBuildMin = 4096;
 
 class VerletList {
  public:
-  void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {});
+  // The rows of particles [0, rows) (all of them by default); the others are partners only:
+  // a split run's ghosts, whose pairs with each other no rank needs (their owners have them).
+  void build(const state::ParticleStore& p, double skin, const PeriodicBox& box = {},
+             std::size_t rows = kAllRows);
+  static constexpr std::size_t kAllRows = ~std::size_t{0};
   // Whether some pair may have come closer by half the skin or more since the build: some
   // particle may be farther than that from where the flow's common displacement took it
   // (FlowDrift).

@@ -547,6 +547,46 @@ TEST(VerletList, PeriodicBoxMatchesMinimumImageBruteForce) {
   }
 }
 
+// A split run's list (Simulation::build_pair_list): rows for its own particles, the first ones,
+// and its ghosts after them as partners only. Own particles in the cell order of their own grid
+// (as the run re-orders them before it makes the ghosts), ghosts on both sides of the slab and
+// one far away (a parked ghost): the list holds each pair with an own particle once, and the
+// ghosts' rows are empty; in cell order (half the stencil for the own, all of it for the
+// ghosts) and not.
+TEST(VerletList, RowsForTheFirstParticlesWithTheOthersAsPartners) {
+  std::mt19937 rng(26);
+  neighbor::PeriodicBox box;
+  box.periodic = {false, true, false};
+  box.lo = {0.0, 0.0, 0.0};
+  box.hi = {0.1, 0.02, 0.02};
+  const double skin = 0.0004;
+  for (int trial = 0; trial < 3; ++trial) {
+    state::ParticleStore p;
+    std::uniform_real_distribution<double> own_x(0.01, 0.03), left(0.004, 0.01), right(0.03, 0.036),
+        uy(0.0, 0.02), rad(0.0005, 0.0015);
+    for (int i = 0; i < 1500; ++i)
+      p.add({0, 0, rad(rng), {own_x(rng), uy(rng), uy(rng)}, {}, {}}, 2500.0);
+    // The largest size among the own, so that the list's cells are those of their order.
+    p.add({0, 0, 0.0015, {0.02, 0.01, 0.01}, {}, {}}, 2500.0);
+    if (trial > 0) put_in_cell_order(p, skin, box);
+    const std::size_t own = p.size();
+    for (int i = 0; i < 400; ++i) {
+      const double x = i % 2 ? left(rng) : right(rng);
+      p.add({0, 0, rad(rng), {x, uy(rng), uy(rng)}, {}, {}}, 2500.0);
+    }
+    p.add({0, 0, 0.001, {1e5, 0.01, 0.01}, {}, {}}, 2500.0);
+    neighbor::VerletList l;
+    l.build(p, skin, box, own);
+    PairSet want;
+    for (const auto& pr : brute_force_periodic(p, skin, box))
+      if (std::min(pr.first, pr.second) < own) want.insert(pr);
+    EXPECT_EQ(listed(p, l), want) << "trial " << trial;
+    EXPECT_EQ(l.pair_count(), want.size()) << "each pair once";
+    for (std::size_t i = own; i < p.size(); ++i) EXPECT_EQ(l.first[i], l.first[i + 1]) << i;
+    EXPECT_GT(want.size(), 1000u);
+  }
+}
+
 // The grid numbers its cells with the axis of most cells slowest, whichever that is and
 // whichever axes are periodic: the list is the brute force's for a box long along each axis
 // in turn, under each set of periodic axes, in cell order (half the stencil) and not.

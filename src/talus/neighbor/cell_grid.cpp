@@ -17,8 +17,10 @@ int cell_count(double cells, double max_cells) {
 }
 }  // namespace
 
-void CellGrid::build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box) {
+void CellGrid::build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box,
+                     std::size_t rows) {
   const std::size_t n = p.size();
+  rows = std::min(rows, n);
   // First by world axis.
   core::Vec3 lo, hi, width;
   int dims[3];
@@ -26,20 +28,20 @@ void CellGrid::build(const state::ParticleStore& p, double min_cell, const Perio
     lo[a] = std::numeric_limits<double>::max();
     hi[a] = -std::numeric_limits<double>::max();
   }
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < rows; ++i) {
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], p.x[i][a]);
       hi[a] = std::max(hi[a], p.x[i][a]);
     }
   }
-  if (n == 0) lo = hi = {};
+  if (rows == 0) lo = hi = {};
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(hi[a] - lo[a]))
       throw core::SimulationError(fmt::format(
           "a particle's position along {} is not finite: the state has blown up", "xyz"[a]));
   }
   double cell = min_cell > 0.0 ? min_cell : 1.0;
-  const double max_cells = std::max(1000.0, 4.0 * static_cast<double>(n));
+  const double max_cells = std::max(1000.0, 4.0 * static_cast<double>(rows));
   for (;;) {
     double total = 1.0;
     for (int a = 0; a < 3; ++a) {
@@ -81,6 +83,15 @@ void CellGrid::build(const state::ParticleStore& p, double min_cell, const Perio
   items_.resize(n);
   fill_.assign(start_.begin(), start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  others_from_.clear();
+  firsts_before_.clear();
+  if (rows == n) return;
+  // Each cell's items are in slot order: the first particles, then the others.
+  others_from_.assign(start_.begin(), start_.end() - 1);
+  firsts_before_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < rows; ++i) ++others_from_[cell_of_[i]];
+  for (std::size_t c = 0; c < cells; ++c)
+    firsts_before_[c + 1] = firsts_before_[c] + (others_from_[c] - start_[c]);
 }
 
 }  // namespace talus::neighbor

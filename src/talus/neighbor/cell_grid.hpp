@@ -24,7 +24,13 @@ class CellGrid {
   // more than four cells per particle (wider cells stay correct for the search).
   // Along a periodic axis of `box` the grid covers the box exactly (positions wrapped into
   // it), with cells of at least min_cell; elsewhere the particles' bounding box.
-  void build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box = {});
+  //
+  // With `rows` < p.size(), the grid is that of particles [0, rows) alone (a split run's own),
+  // and the others (its ghosts) are placed in it too, clamped into the edge cells when
+  // outside: a cell then lists its first particles before the others (others_from), and a
+  // partner within one cell of a first particle is still in a cell next to its cell.
+  void build(const state::ParticleStore& p, double min_cell, const PeriodicBox& box = {},
+             std::size_t rows = ~std::size_t{0});
 
   // The world axis (0 x, 1 y, 2 z) of grid axis g.
   int axis(int g) const { return axis_[g]; }
@@ -43,6 +49,10 @@ class CellGrid {
   // Particles of cell c: items()[start()[c] .. start()[c + 1]), in slot order.
   const std::vector<std::uint32_t>& start() const { return start_; }
   const std::vector<std::uint32_t>& items() const { return items_; }
+  // Built with rows < p.size(): where each cell's particles from `rows` on start in items(),
+  // and the particles before `rows` in the cells before c (their first slot, in cell order).
+  const std::vector<std::uint32_t>& others_from() const { return others_from_; }
+  const std::vector<std::uint32_t>& firsts_before() const { return firsts_before_; }
 
  private:
   // By grid axis.
@@ -54,6 +64,7 @@ class CellGrid {
   std::vector<std::uint32_t> start_;
   std::vector<std::uint32_t> items_;
   std::vector<std::uint32_t> fill_;
+  std::vector<std::uint32_t> others_from_, firsts_before_;
 };
 
 }  // namespace talus::neighbor

@@ -80,6 +80,7 @@ struct RowSearch {
   double skin;
   bool cell_order;   // particles stored in cell order (see VerletList::build)
   bool periodic[3];  // along the grid's axes
+  bool partners;     // particles after the rows' (a split run's ghosts): CellGrid::others_from
 };
 
 // The rows of particles [lo, hi): each row's partners, sorted, appended to `out` as
@@ -97,27 +98,34 @@ void find_rows(const RowSearch& s, std::size_t lo, std::size_t hi,
   // Candidates j in items[ka .. kb), all at the same image shift. Each is written at the end of
   // the found ones, which advances only if it is a partner: no branch on the outcome, which is
   // as good as random.
-  auto scan = [&](std::size_t i, std::uint32_t ka, std::uint32_t kb, std::uint8_t code) {
+  // `direct`: k is the slot (cell order), and every candidate comes after i.
+  auto scan = [&](std::size_t i, std::uint32_t ka, std::uint32_t kb, std::uint8_t code,
+                  bool direct) {
     if (found.size() < nf + (kb - ka) + 1) found.resize(2 * (nf + (kb - ka) + 1));
     std::uint64_t* const row = found.data();
     const Vec3 xi = x[i] - s.shifts[code];
     const double ri = radius[i] + s.skin;
     const bool i_fixed = inv_mass[i] == 0.0;
     for (std::uint32_t k = ka; k < kb; ++k) {
-      const std::uint32_t j = cell_order ? k : items[k];
+      const std::uint32_t j = direct ? k : items[k];
       const double cut = ri + radius[j];
-      const bool partner = core::norm2(x[j] - xi) < cut * cut && (cell_order || j > i) &&
+      const bool partner = core::norm2(x[j] - xi) < cut * cut && (direct || j > i) &&
                            !(i_fixed && inv_mass[j] == 0.0);  // two fixed spheres
       row[nf] = (static_cast<std::uint64_t>(j) << 8) | code;
       nf += partner;
     }
   };
+  const auto& others_from = s.grid.others_from();
+  const auto& firsts_before = s.grid.firsts_before();
   // The runs of candidate cells are the same for every particle of one cell (in cell order,
   // all but the start of the own cell's run, which is the particle after it): found once per
   // cell.
-  CellRun cell_runs[27];
-  std::size_t n_runs = 0;
+  CellRun cell_runs[27], all_runs[27];
+  std::size_t n_runs = 0, n_all = 0;
   std::size_t runs_of = ~std::size_t{0};  // the cell they are for
+  // In cell order with partners after the rows: the rows' particles of the cells from i's on
+  // as above (by slot), and the partners in all 27 (each after every row).
+  const bool two_kinds = cell_order && s.partners;
   for (std::size_t i = lo; i < hi; ++i) {
     const int c[3] = {s.grid.coord(x[i], 0), s.grid.coord(x[i], 1), s.grid.coord(x[i], 2)};
     const std::size_t own = s.grid.index(c[0], c[1], c[2]);
@@ -125,12 +133,26 @@ void find_rows(const RowSearch& s, std::size_t lo, std::size_t hi,
     if (own != runs_of) {
       runs_of = own;
       n_runs = stencil_runs(s.grid, c, own, cell_order, s.periodic, cell_runs);
+      if (two_kinds) n_all = stencil_runs(s.grid, c, own, false, s.periodic, all_runs);
     }
-    for (std::size_t r = 0; r < n_runs; ++r) {
-      const CellRun& run = cell_runs[r];
-      const std::uint32_t ka =
-          cell_order && run.ca == own ? static_cast<std::uint32_t>(i + 1) : start[run.ca];
-      scan(i, ka, start[run.cb + 1], run.code);
+    if (two_kinds) {
+      for (std::size_t r = 0; r < n_runs; ++r) {
+        const CellRun& run = cell_runs[r];
+        const std::uint32_t ka =
+            run.ca == own ? static_cast<std::uint32_t>(i + 1) : firsts_before[run.ca];
+        scan(i, ka, firsts_before[run.cb + 1], run.code, true);
+      }
+      for (std::size_t r = 0; r < n_all; ++r) {
+        for (std::size_t cell = all_runs[r].ca; cell <= all_runs[r].cb; ++cell)
+          scan(i, others_from[cell], start[cell + 1], all_runs[r].code, false);
+      }
+    } else {
+      for (std::size_t r = 0; r < n_runs; ++r) {
+        const CellRun& run = cell_runs[r];
+        const std::uint32_t ka =
+            cell_order && run.ca == own ? static_cast<std::uint32_t>(i + 1) : start[run.ca];
+        scan(i, ka, start[run.cb + 1], run.code, cell_order);
+      }
     }
     // Partners in ascending order: the list, and so the force sums, do not depend on the
     // grid's layout. (In cell order they mostly come out sorted already.)
@@ -178,22 +200,34 @@ void VerletList::build(const state::ParticleStore& p, double skin, const Periodi
   // The grid covers only the particles' bounding box (the box along periodic axes); a cell is
   // at least one cut-off wide.
   const double reach = cutoff(p, skin);
-  grid_.build(p, reach, box);
+  grid_.build(p, reach, box, rows);
   require_three_cells(grid_, box, reach);
   const auto shifts = box.shifts();
   // Particles stored in cell order (Simulation re-orders them so before a build): then every
   // partner j > i lies in i's own cell or in a cell of higher index, and the cells of lower
   // index, half the stencil, need not be visited at all; and a cell's particles are the
   // slots start[c] .. start[c + 1] themselves.
+  // With partners after the rows (a split run's ghosts), each cell lists its rows' particles
+  // first: those in cell order are in the slots firsts_before[c] on, cell by cell.
+  const bool partners = rows < n;
   bool cell_order = true;
-  for (std::size_t k = 0; k < n && cell_order; ++k) cell_order = grid_.items()[k] == k;
+  if (!partners) {
+    for (std::size_t k = 0; k < n && cell_order; ++k) cell_order = grid_.items()[k] == k;
+  } else {
+    const auto& start = grid_.start();
+    for (std::size_t c = 0; c + 1 < start.size() && cell_order; ++c) {
+      for (std::uint32_t k = start[c]; k < grid_.others_from()[c] && cell_order; ++k)
+        cell_order = grid_.items()[k] == grid_.firsts_before()[c] + (k - start[c]);
+    }
+  }
   const RowSearch search{
       p,
       grid_,
       shifts,
       skin,
       cell_order,
-      {box.periodic[grid_.axis(0)], box.periodic[grid_.axis(1)], box.periodic[grid_.axis(2)]}};
+      {box.periodic[grid_.axis(0)], box.periodic[grid_.axis(1)], box.periodic[grid_.axis(2)]},
+      partners};
   // Rows are independent: each thread finds those of a contiguous block of particles into
   // its own buffer, and once all are found puts its block in place after the blocks before
   // it, so the list is the same for any thread count. Each thread writes only its own block's

@@ -43,7 +43,7 @@ RunResult run_until(Simulation& sim, double end_time, const Loop& loop) {
     // A checkpoint holds a state from which the run goes on: after the end test, so that a
     // resumed run does not skip it.
     // Every rank of a split run stops at one step.
-    const bool stop = sim.any_rank(core::stop_requested());
+    const bool stop = agrees_now(sim) && sim.any_rank(core::stop_requested());
     if (loop.checkpoint && (stop || loop.checkpoint->due(sim))) {
       ScopedPhase timer(sim.phase_times(), Phase::kObservers);
       loop.checkpoint->write(sim, so_far());

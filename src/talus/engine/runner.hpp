@@ -29,6 +29,14 @@ struct RunResult {
   }
 };
 
+// A split run's ranks agree on what only a clock or a signal says (a stop, a checkpoint due by
+// wall time) every this many steps, each agreement a reduction: at most that many steps later
+// than one process, which looks at every step.
+inline constexpr std::uint64_t kAgreeEvery = 16;
+inline bool agrees_now(const Simulation& sim) {
+  return !sim.domain() || sim.step_count() % kAgreeEvery == 0;
+}
+
 struct Loop {
   std::span<Updater* const> updaters;
   std::span<Observer* const> observers;

@@ -34,6 +34,8 @@ SensorWriter::Tally SensorWriter::none() const {
 
 void SensorWriter::observe(const engine::Simulation& sim) {
   const state::ParticleStore& p = sim.particles();
+  // Step 0 again: a new simulation (a chute refilled), whose ids are not the last one's.
+  if (sim.step_count() == 0) ++looks_;
   const std::uint64_t look = ++looks_;
   if (seen_.size() < p.next_id()) {
     seen_.resize(p.next_id(), {kUnseen, kUnseen, kUnseen});

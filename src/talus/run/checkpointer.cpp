@@ -31,7 +31,7 @@ bool Checkpointer::due(const engine::Simulation& sim) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_wall_).count();
     // The ranks of a split run write together: when the first of them is due.
-    return sim.any_rank(elapsed >= spec_.every_wall);
+    return engine::agrees_now(sim) && sim.any_rank(elapsed >= spec_.every_wall);
   }
   return false;
 }

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <unordered_set>
 
 #include "talus/core/error.hpp"
+#include "talus/core/records.hpp"
 
 #include "talus/engine/simulation.hpp"
 
@@ -136,15 +136,10 @@ ExitRemoval::Gathered ExitRemoval::gathered(const engine::Simulation& sim) const
     in.append_to(all.escapes);
     in.append_to(all.recorded_ids);
   }
-  // In time order, as one process records them; of a bead recorded twice (by a rank it left
-  // before it cleared the lip, and by the next), the first.
-  const auto by_time = [](const auto& a, const auto& b) {
-    return a.time != b.time ? a.time < b.time : a.id < b.id;
-  };
-  std::sort(all.records.begin(), all.records.end(), by_time);
-  std::sort(all.escapes.begin(), all.escapes.end(), by_time);
-  std::unordered_set<std::uint32_t> seen;
-  std::erase_if(all.records, [&](const ExitRecord& r) { return !seen.insert(r.id).second; });
+  // Of a bead recorded twice (by a rank it left before it cleared the lip, and by the next),
+  // the first.
+  core::first_of_each_bead(all.records);
+  core::sort_by_time(all.escapes);
   std::sort(all.recorded_ids.begin(), all.recorded_ids.end());
   all.recorded_ids.erase(std::unique(all.recorded_ids.begin(), all.recorded_ids.end()),
                          all.recorded_ids.end());

@@ -1,8 +1,8 @@
 #include "talus/insert/outlet.hpp"
 
 #include <algorithm>
-#include <unordered_set>
 
+#include "talus/core/records.hpp"
 #include "talus/engine/simulation.hpp"
 
 namespace talus::insert {
@@ -38,13 +38,9 @@ void Outlet::gather(const engine::Simulation& sim) {
     core::ByteReader in(b);
     while (!in.at_end()) records_.push_back(in.get<OutletRecord>());
   }
-  // In time order, as one process records them; a bead is taken out once, so the records
-  // every rank holds from an earlier gather are kept once.
-  std::sort(records_.begin(), records_.end(), [](const OutletRecord& a, const OutletRecord& b) {
-    return a.time != b.time ? a.time < b.time : a.id < b.id;
-  });
-  std::unordered_set<std::uint32_t> seen;
-  std::erase_if(records_, [&](const OutletRecord& r) { return !seen.insert(r.id).second; });
+  // A bead is taken out once: the records every rank holds from an earlier gather are kept
+  // once.
+  core::first_of_each_bead(records_);
 }
 
 void Outlet::save(core::ArchiveWriter& out) const {

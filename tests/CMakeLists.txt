@@ -35,6 +35,10 @@ talus_test(unit_tests
 )
 # Runs split over ranks, under mpirun on 2 and 3 ranks (more ranks than cores: --oversubscribe;
 # as root Open MPI needs the two ALLOW variables).
+# Tests that start ranks: one thread each, mpirun allowed as root, and, in a sanitizer build,
+# no leak report (Open MPI keeps allocations until the process ends).
+set(TALUS_RANKS_ENV
+    "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
 if(TALUS_WITH_MPI)
   add_executable(mpi_tests mpi/test_split.cpp)
   target_link_libraries(mpi_tests PRIVATE talus_lib GTest::gtest)
@@ -45,7 +49,7 @@ if(TALUS_WITH_MPI)
       COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ranks}
               $<TARGET_FILE:mpi_tests>)
     set_tests_properties(mpi.split_on_${ranks}_ranks PROPERTIES PROCESSORS 2
-      ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+      ENVIRONMENT "${TALUS_RANKS_ENV}")
   endforeach()
 endif()
 
@@ -92,14 +96,16 @@ add_test(NAME cli.sweep_on_a_cluster
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_cluster)
 # Runs split over ranks against one process: the dam break and an inflow (five seeds on one
 # process) on 2 and 3 ranks within the seeds' scatter, resumed across rank counts; fields of
-# an incline and a pour into an outlet on 2 ranks (a minute and a half).
+# an incline on 2 ranks; a pour into an outlet through sensors, with VTK snapshots and a
+# trajectory, on 2 and 3 ranks and resumed from 2 on 3 (a minute and a half; five minutes
+# under the sanitizers).
 if(TALUS_WITH_MPI)
   add_test(NAME mpi.split_runs_on_1_2_3_ranks
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_split_runs.py ${TALUS_BIN}
             ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-chute.toml
             ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-inflow.toml ${CMAKE_CURRENT_BINARY_DIR}/split_runs)
   set_tests_properties(mpi.split_runs_on_1_2_3_ranks PROPERTIES PROCESSORS 2
-    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    ENVIRONMENT "${TALUS_RANKS_ENV}")
 endif()
 add_test(NAME cli.plot_synthetic_sweep
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep_plot.py ${TALUS_BIN}
@@ -160,5 +166,6 @@ add_test(NAME style.clang_format
 set_tests_properties(cli.vtk_read_by_vtk cli.examples_run cli.bad_input_exit_codes cli.tiny_chute_end_to_end
   cli.periodic_chute
   cli.output_folder_and_disk_faults
-  cli.sweep_resume_and_failure cli.sweep_on_a_cluster cli.plot_synthetic_sweep cli.signals_stop_cleanly
+  cli.sweep_resume_and_failure cli.plot_synthetic_sweep cli.signals_stop_cleanly
   cli.checkpoint_resume cli.bad_inputs_refused PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+set_tests_properties(cli.sweep_on_a_cluster PROPERTIES ENVIRONMENT "${TALUS_RANKS_ENV}")

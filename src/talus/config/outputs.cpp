@@ -231,12 +231,9 @@ void read_fields(io::TableReader& root, Case& c) {
     spec.s_period = c.chute->chute.periodic ? c.chute->chute.length : 0.0;
     spec.base = c.chute->chute.base;
     f.finish();
-    c.outputs.push_back({
-        "fields-" + spec.name,
-        [spec](const OutputPlace& at) {
-          return std::make_unique<output::FieldsWriter>(at.dir, spec);
-        },
-    });
+    c.outputs.push_back({"fields-" + spec.name, [spec](const OutputPlace& at) {
+                           return std::make_unique<output::FieldsWriter>(at.dir, spec);
+                         }});
   }
 }
 

@@ -13,6 +13,23 @@ namespace talus::output {
 namespace {
 constexpr double kUnseen = std::numeric_limits<double>::quiet_NaN();
 constexpr double kNone = -std::numeric_limits<double>::infinity();
+
+void append_look(core::Bytes& out, std::uint32_t id, const core::Vec3& x) {
+  core::append_bytes(out, id);
+  core::append_bytes(out, x);
+}
+
+// Every rank's looks (append_look), on every rank: f(id, x) for each.
+template <class F>
+void for_each_look_sent(const engine::Simulation& sim, const core::Bytes& mine, F&& f) {
+  for (const core::Bytes& b : sim.domain()->comm().all_gather(mine)) {
+    core::ByteReader in(b);
+    while (!in.at_end()) {
+      const auto id = in.get<std::uint32_t>();
+      f(id, in.get<core::Vec3>());
+    }
+  }
+}
 }  // namespace
 
 SensorWriter::SensorWriter(std::filesystem::path dir, double interval,
@@ -92,21 +109,14 @@ void SensorWriter::hand_over(const engine::Simulation& sim, std::uint64_t look_b
   // The beads this rank had at the last look and has no longer (moved on, or removed).
   core::Bytes out;
   for (const std::uint32_t id : mine_before_) {
-    if (own[id] || seen_at_[id] != look_before) continue;
-    core::append_bytes(out, id);
-    core::append_bytes(out, seen_[id]);
+    if (!own[id] && seen_at_[id] == look_before) append_look(out, id, seen_[id]);
   }
-  for (const core::Bytes& b : sim.domain()->comm().all_gather(out)) {
-    core::ByteReader in(b);
-    while (!in.at_end()) {
-      const auto id = in.get<std::uint32_t>();
-      const auto x = in.get<core::Vec3>();
-      if (own[id] && seen_at_[id] != look_before) {
-        seen_[id] = x;
-        seen_at_[id] = look_before;
-      }
+  for_each_look_sent(sim, out, [&](std::uint32_t id, const core::Vec3& x) {
+    if (own[id] && seen_at_[id] != look_before) {
+      seen_[id] = x;
+      seen_at_[id] = look_before;
     }
-  }
+  });
 }
 
 void SensorWriter::take_share(const engine::Simulation& sim) {
@@ -143,23 +153,14 @@ SensorWriter::Tally SensorWriter::summed(const engine::Simulation& sim) {
 const SensorWriter::Tally& SensorWriter::totals() const { return split_ ? total_ : mine_; }
 
 void SensorWriter::gather(const engine::Simulation& sim) {
+  if (!sim.domain()) return;  // one process saves its own tallies and looks
   total_ = summed(sim);
-  if (!sim.domain()) return;
   // Every bead's look from the rank that owns it.
   const state::ParticleStore& p = sim.particles();
   core::Bytes mine;
-  for (std::size_t i = 0; i < sim.owned_count(); ++i) {
-    core::append_bytes(mine, p.id[i]);
-    core::append_bytes(mine, seen_[p.id[i]]);
-  }
+  for (std::size_t i = 0; i < sim.owned_count(); ++i) append_look(mine, p.id[i], seen_[p.id[i]]);
   seen_all_.assign(seen_.size(), {kUnseen, kUnseen, kUnseen});
-  for (const core::Bytes& b : sim.domain()->comm().all_gather(mine)) {
-    core::ByteReader in(b);
-    while (!in.at_end()) {
-      const auto id = in.get<std::uint32_t>();
-      seen_all_[id] = in.get<core::Vec3>();
-    }
-  }
+  for_each_look_sent(sim, mine, [&](std::uint32_t id, const core::Vec3& x) { seen_all_[id] = x; });
 }
 
 void SensorWriter::finish(const engine::Simulation& sim) {
